@@ -4,6 +4,8 @@
 // its mode shapes (for the deflection output).
 #include "flexfold/DirectModel.h"
 
+#include "internal/SpinupRun.h"
+
 #include <Eigen/Dense>
 
 #include <algorithm>
@@ -690,20 +692,8 @@ SpinupResult runDirectSpinup(const SpinupOptions& o) {
     mo.fidelity = o.fidelity;
     mo.numModes = o.numModes;
     const DirectModel model(plate, DirectHinge::spinup(o.profile, -1), mo);
-    const double L = o.beam.length_m, yTip = 0.5 * o.beam.chord_m, Ts = o.profile.spinupTime_s;
+    const double L = o.beam.length_m, yTip = 0.5 * o.beam.chord_m;
 
-    // Report times as runSpinup: the regular grid, plus the end of the spin-up.
-    std::vector<double> times;
-    const long nrep = long(std::ceil(o.duration_s / o.reportInterval_s - 1e-9));
-    for (long k = 1; k <= nrep; ++k) times.push_back(std::min(o.duration_s, k * o.reportInterval_s));
-    if (Ts < o.duration_s) times.push_back(Ts);
-    std::sort(times.begin(), times.end());
-    times.erase(std::unique(times.begin(), times.end(),
-                            [&](double a, double b) { return std::abs(a - b) <= 1e-9 * o.duration_s; }),
-                times.end());
-
-    SpinupResult r;
-    r.firstFrequency_rad_s = plate->getNaturalFrequency_rad_s(0);
     DirectState s = model.makeState(0);
     const int nh = model.getNumHinges(), n = model.getNumCoordinates(), nf = n - nh;
     std::vector<double> qbuf(s.q), ubuf(s.u), udot(n);
@@ -716,7 +706,11 @@ SpinupResult runDirectSpinup(const SpinupOptions& o) {
     });
     ode.setTolerances(o.accuracy, o.accuracy);
     std::vector<double> y(2 * nf, 0.0);
-    auto record = [&](double t) {
+    double t = 0;
+    internal::SpinupStepper m;
+    m.advanceTo = [&](double tr) { ode.integrate(t, y, tr); };
+    m.time = [&] { return t; };
+    m.sample = [&] {
         s.time_s = t;
         std::copy(y.begin(), y.begin() + nf, s.q.begin() + nh);
         std::copy(y.begin() + nf, y.end(), s.u.begin() + nh);
@@ -726,41 +720,10 @@ SpinupResult runDirectSpinup(const SpinupOptions& o) {
         smp.tipDeflection_m = model.calcDeflection(s, L, yTip);
         smp.hubAngle_rad = -s.q[0];
         smp.hubRate_rad_s = -s.u[0];
-        r.history.push_back(smp);
-        return smp.tipDeflection_m;
+        return smp;
     };
-    double t = 0;
-    record(t);
-    r.minTipDeflection_m = r.maxTipDeflection_m = r.history[0].tipDeflection_m;
-    for (double tr : times) {
-        try {
-            ode.integrate(t, y, tr);
-        } catch (const std::exception& e) {
-            r.diverged = true;
-            r.stopReason = "integrator failure at t = " + num(t) + " s: " + e.what();
-            break;
-        }
-        const double w = record(t);
-        if (std::abs(t - Ts) <= 1e-9 * o.duration_s) r.tipDeflectionAtSpinupEnd_m = w;
-        if (!std::isfinite(w)) {
-            r.history.pop_back();
-            r.diverged = true;
-            r.stopReason = "the tip deflection is not finite at t = " + num(t) + " s";
-            break;
-        }
-        if (w < r.minTipDeflection_m) { r.minTipDeflection_m = w; r.timeOfMin_s = t; }
-        if (w > r.maxTipDeflection_m) { r.maxTipDeflection_m = w; r.timeOfMax_s = t; }
-        if (o.progress) o.progress(t, o.duration_s);
-        if (std::abs(w) > L) {
-            r.diverged = true;
-            r.stopReason = "|tip deflection| = " + num(std::abs(w)) + " m exceeds the beam length " + num(L) +
-                           " m at t = " + num(t) + " s";
-            break;
-        }
-    }
-    r.endTime_s = r.history.back().t_s;
-    r.numSteps = int(ode.getStats().numSteps);
-    return r;
+    m.numSteps = [&] { return int(ode.getStats().numSteps); };
+    return internal::runSpinupLoop(o, plate->getNaturalFrequency_rad_s(0), m);
 }
 
 }  // namespace flexfold

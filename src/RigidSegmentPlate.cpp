@@ -3,6 +3,8 @@
 // MobilityLinearSpring forces, a Motion for the spin-up hub.
 #include "flexfold/RigidSegmentPlate.h"
 
+#include "internal/SpinupRun.h"
+
 #include <Eigen/Dense>
 
 #include <algorithm>
@@ -28,10 +30,10 @@ void require(bool ok, const std::string& message) {
 }
 
 // A thin strip lamina of length len along x (from the body origin) and chord c
-// along y: its mass properties about the body origin.
-MassProperties stripMassProperties(double mu, double len, double c) {
+// along y from y0: its mass properties about the body origin.
+MassProperties stripMassProperties(double mu, double len, double c, double y0) {
     const double m = mu * len;
-    const Vec3 com(0.5 * len, 0.5 * c, 0);
+    const Vec3 com(0.5 * len, y0 + 0.5 * c, 0);
     const Inertia Icom(m * c * c / 12, m * len * len / 12, m * (len * len + c * c) / 12);
     return MassProperties(m, com, Icom.shiftFromMassCenter(com, m));
 }
@@ -41,25 +43,6 @@ const Rotation& jointRotation() {
     static const Rotation R(UnitVec3(0, -1, 0), ZAxis);
     return R;
 }
-
-class PrescribedSpinup : public Motion::Custom::Implementation {
-public:
-    explicit PrescribedSpinup(const SpinupProfile& p) : profile_(p) {}
-    Implementation* clone() const override { return new PrescribedSpinup(*this); }
-    Motion::Level getLevel(const State&) const override { return Motion::Position; }
-    void calcPrescribedPosition(const State& s, int nq, Real* q) const override {
-        if (nq > 0) q[0] = profile_.angle(s.getTime());
-    }
-    void calcPrescribedPositionDot(const State& s, int nq, Real* qd) const override {
-        if (nq > 0) qd[0] = profile_.rate(s.getTime());
-    }
-    void calcPrescribedPositionDotDot(const State& s, int nq, Real* qdd) const override {
-        if (nq > 0) qdd[0] = profile_.acceleration(s.getTime());
-    }
-
-private:
-    SpinupProfile profile_;
-};
 
 }  // namespace
 
@@ -97,6 +80,8 @@ void RigidSegmentBeam::validate() const {
                            {massPerLength_kg_m, "massPerLength_kg_m"}})
         require(std::isfinite(v) && v > 0,
                 std::string("RigidSegmentBeam: ") + name + " = " + num(v) + " must be positive and finite");
+    require(std::isfinite(chordOffset_m),
+            "RigidSegmentBeam: chordOffset_m = " + num(chordOffset_m) + " must be finite");
 }
 
 // -------------------------------------------------------- RigidSegmentPlate ----
@@ -113,18 +98,18 @@ RigidSegmentPlate::RigidSegmentPlate(GeneralForceSubsystem& forces, MobilizedBod
             "RigidSegmentPlate: the force subsystem and the frame body belong to different systems");
     matter_ = &matter;
     frame_ = frame.getMobilizedBodyIndex();
-    const double L = beam.length_m, c = beam.chord_m, mu = beam.massPerLength_kg_m;
+    const double L = beam.length_m, c = beam.chord_m, mu = beam.massPerLength_kg_m, y0 = beam.chordOffset_m;
     const double ell = L / n_, k = getJointStiffness();
     const Rotation& R = jointRotation();
 
-    MobilizedBody::Weld root(frame, Transform(), Body::Rigid(stripMassProperties(mu, 0.5 * ell, c)), Transform());
+    MobilizedBody::Weld root(frame, Transform(), Body::Rigid(stripMassProperties(mu, 0.5 * ell, c, y0)), Transform());
     root_ = root.getMobilizedBodyIndex();
     MobilizedBody parent = root;
     double inboardLength = 0.5 * ell;  // length of the parent segment (its joint sits at its end)
     for (int j = 1; j <= n_; ++j) {
         const double len = j < n_ ? ell : 0.5 * ell;
         MobilizedBody::Pin seg(parent, Transform(R, Vec3(inboardLength, 0, 0)),
-                               Body::Rigid(stripMassProperties(mu, len, c)), Transform(R));
+                               Body::Rigid(stripMassProperties(mu, len, c, y0)), Transform(R));
         Force::MobilityLinearSpring(forces, seg, MobilizerUIndex(0), k, 0);
         segments_.push_back(seg.getMobilizedBodyIndex());
         parent = seg;
@@ -148,11 +133,12 @@ void RigidSegmentPlate::setJointAngles(State& state, const std::vector<double>& 
 }
 
 Vec3 RigidSegmentPlate::findPointLocationInFrame(const State& state, double x, double y) const {
-    const double L = beam_.length_m, c = beam_.chord_m, ell = L / n_;
-    const double tol = 1e-9 * std::max(L, c);
-    require(std::isfinite(x) && std::isfinite(y) && x >= -tol && x <= L + tol && y >= -tol && y <= c + tol,
+    const double L = beam_.length_m, c = beam_.chord_m, y0 = beam_.chordOffset_m, ell = L / n_;
+    const double tol = 1e-9 * std::max(L, c + std::abs(y0));
+    require(std::isfinite(x) && std::isfinite(y) && x >= -tol && x <= L + tol && y >= y0 - tol &&
+                y <= y0 + c + tol,
             "RigidSegmentPlate: the point (" + num(x) + ", " + num(y) + ") m is outside the plate [0, " + num(L) +
-                "] x [0, " + num(c) + "] m");
+                "] x [" + num(y0) + ", " + num(y0 + c) + "] m");
     // Segment holding x: the root half for x < ℓ/2, else j = floor(x/ℓ + ½) (1..n).
     int j = int(std::floor(x / ell + 0.5));
     j = std::max(0, std::min(n_, j));
@@ -198,7 +184,7 @@ std::vector<double> RigidSegmentPlate::calcClampedFrequencies_rad_s(const State&
 SpinupResult runRigidSegmentSpinup(const SpinupOptions& o, int numSegments, SegmentIntegrator which) {
     o.validate();
     const RigidSegmentBeam beam = RigidSegmentBeam::fromKaneBeam(o.beam);
-    const double L = beam.length_m, yTip = 0.5 * beam.chord_m, Ts = o.profile.spinupTime_s;
+    const double L = beam.length_m, yTip = 0.5 * beam.chord_m;
 
     MultibodySystem system;
     SimbodyMatterSubsystem matter(system);
@@ -206,20 +192,10 @@ SpinupResult runRigidSegmentSpinup(const SpinupOptions& o, int numSegments, Segm
     // Hub about −y_F, as runSpinup: a lagging tip has w < 0.
     MobilizedBody::Pin hub(matter.Ground(), Transform(jointRotation()), Body::Rigid(MassProperties(0, Vec3(0), Inertia(0))),
                            Transform(jointRotation()));
-    Motion::Custom(hub, new PrescribedSpinup(o.profile));
+    Motion::Custom(hub, new internal::PrescribedSpinupMotion(o.profile));
     const RigidSegmentPlate plate(forces, hub, beam, numSegments);
     State s = system.realizeTopology();
 
-    std::vector<double> times;
-    const long nrep = long(std::ceil(o.duration_s / o.reportInterval_s - 1e-9));
-    for (long k = 1; k <= nrep; ++k) times.push_back(std::min(o.duration_s, k * o.reportInterval_s));
-    if (Ts < o.duration_s) times.push_back(Ts);
-    std::sort(times.begin(), times.end());
-    times.erase(std::unique(times.begin(), times.end(),
-                            [&](double a, double b) { return std::abs(a - b) <= 1e-9 * o.duration_s; }),
-                times.end());
-
-    SpinupResult r;
     std::unique_ptr<Integrator> integ;
     if (which == SegmentIntegrator::CPodes)
         integ = std::make_unique<CPodesIntegrator>(system, CPodes::BDF, CPodes::Newton);
@@ -227,58 +203,34 @@ SpinupResult runRigidSegmentSpinup(const SpinupOptions& o, int numSegments, Segm
         integ = std::make_unique<RungeKuttaMersonIntegrator>(system);
     integ->setAccuracy(o.accuracy);
     integ->initialize(s);
+    double firstFrequency = 0;
     {
         // The chain's lowest frequency, for the result.
         State s0 = integ->getState();
         system.realize(s0, Stage::Position);
-        r.firstFrequency_rad_s = plate.calcClampedFrequencies_rad_s(s0)[0];
+        firstFrequency = plate.calcClampedFrequencies_rad_s(s0)[0];
     }
-    auto record = [&](const State& st) {
+    internal::SpinupStepper m;
+    m.advanceTo = [&](double t) {
+        while (integ->getTime() < t * (1 - 1e-14)) {
+            integ->stepTo(t);
+            if (integ->isSimulationOver() && integ->getTime() < t * (1 - 1e-14))
+                throw std::runtime_error(std::string("the integrator stopped: ") +
+                                         Integrator::getTerminationReasonString(integ->getTerminationReason()));
+        }
+    };
+    m.time = [&] { return integ->getTime(); };
+    m.sample = [&] {
+        const State& st = integ->getState();
         SpinupSample smp;
         smp.t_s = st.getTime();
         smp.tipDeflection_m = plate.calcDeflection(st, L, yTip);
         smp.hubAngle_rad = hub.getAngle(st);
         smp.hubRate_rad_s = hub.getRate(st);
-        r.history.push_back(smp);
-        return smp.tipDeflection_m;
+        return smp;
     };
-    record(integ->getState());
-    r.minTipDeflection_m = r.maxTipDeflection_m = r.history[0].tipDeflection_m;
-    for (double t : times) {
-        try {
-            while (integ->getTime() < t * (1 - 1e-14)) {
-                integ->stepTo(t);
-                if (integ->isSimulationOver() && integ->getTime() < t * (1 - 1e-14))
-                    throw std::runtime_error(std::string("the integrator stopped: ") +
-                                             Integrator::getTerminationReasonString(integ->getTerminationReason()));
-            }
-        } catch (const std::exception& e) {
-            r.diverged = true;
-            r.stopReason = "integrator failure at t = " + num(integ->getTime()) + " s: " + e.what();
-            break;
-        }
-        const double w = record(integ->getState());
-        const double tt = integ->getTime();
-        if (std::abs(tt - Ts) <= 1e-9 * o.duration_s) r.tipDeflectionAtSpinupEnd_m = w;
-        if (!std::isfinite(w)) {
-            r.history.pop_back();
-            r.diverged = true;
-            r.stopReason = "the tip deflection is not finite at t = " + num(tt) + " s";
-            break;
-        }
-        if (w < r.minTipDeflection_m) { r.minTipDeflection_m = w; r.timeOfMin_s = tt; }
-        if (w > r.maxTipDeflection_m) { r.maxTipDeflection_m = w; r.timeOfMax_s = tt; }
-        if (o.progress) o.progress(tt, o.duration_s);
-        if (std::abs(w) > L) {
-            r.diverged = true;
-            r.stopReason = "|tip deflection| = " + num(std::abs(w)) + " m exceeds the beam length " + num(L) +
-                           " m at t = " + num(tt) + " s";
-            break;
-        }
-    }
-    r.endTime_s = r.history.back().t_s;
-    r.numSteps = integ->getNumStepsTaken();
-    return r;
+    m.numSteps = [&] { return integ->getNumStepsTaken(); };
+    return internal::runSpinupLoop(o, firstFrequency, m);
 }
 
 }  // namespace flexfold

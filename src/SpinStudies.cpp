@@ -1,6 +1,7 @@
 #include "flexfold/SpinStudies.h"
 
 #include "flexfold/Linearization.h"
+#include "internal/SpinupRun.h"
 
 #include <algorithm>
 #include <cerrno>
@@ -140,26 +141,6 @@ void checkModes(const PlateModel& model, Fidelity fid, int numModes, const char*
                 std::to_string(minModes) + ", " + std::to_string(maxModes) + "] for " + toString(fid) +
                 " fidelity (the upper limit is the plate model's basis size)");
 }
-
-// The spin-up hub angle, prescribed exactly at position, rate and acceleration.
-class PrescribedHubAngle : public Motion::Custom::Implementation {
-public:
-    explicit PrescribedHubAngle(const SpinupProfile& p) : profile_(p) {}
-    Implementation* clone() const override { return new PrescribedHubAngle(*this); }
-    Motion::Level getLevel(const State&) const override { return Motion::Position; }
-    void calcPrescribedPosition(const State& s, int nq, Real* q) const override {
-        if (nq > 0) q[0] = profile_.angle(s.getTime());
-    }
-    void calcPrescribedPositionDot(const State& s, int nq, Real* qd) const override {
-        if (nq > 0) qd[0] = profile_.rate(s.getTime());
-    }
-    void calcPrescribedPositionDotDot(const State& s, int nq, Real* qdd) const override {
-        if (nq > 0) qdd[0] = profile_.acceleration(s.getTime());
-    }
-
-private:
-    SpinupProfile profile_;
-};
 
 }  // namespace
 
@@ -412,71 +393,33 @@ SpinupResult runSpinup(const SpinupOptions& o) {
     po.fidelity = o.fidelity;
     po.numModes = o.numModes;
     FlexiblePlate plate(forces, hub, model, po);
-    Motion::Custom(hub, new PrescribedHubAngle(o.profile));
+    Motion::Custom(hub, new internal::PrescribedSpinupMotion(o.profile));
     State s = system.realizeTopology();
 
-    // Report times: the regular grid, plus the end of the spin-up.
-    std::vector<double> times;
-    const long nrep = long(std::ceil(o.duration_s / o.reportInterval_s - 1e-9));
-    for (long k = 1; k <= nrep; ++k) times.push_back(std::min(o.duration_s, k * o.reportInterval_s));
-    const double Ts = o.profile.spinupTime_s;
-    if (Ts < o.duration_s) times.push_back(Ts);
-    std::sort(times.begin(), times.end());
-    times.erase(std::unique(times.begin(), times.end(),
-                            [&](double a, double b) { return std::abs(a - b) <= 1e-9 * o.duration_s; }),
-                times.end());
-
-    SpinupResult r;
-    r.firstFrequency_rad_s = model->getNaturalFrequency_rad_s(0);
     RungeKuttaMersonIntegrator integ(system);
     integ.setAccuracy(o.accuracy);
     integ.initialize(s);
-    auto record = [&](const State& st) {
+    internal::SpinupStepper m;
+    m.advanceTo = [&](double t) {
+        while (integ.getTime() < t * (1 - 1e-14)) {
+            integ.stepTo(t);
+            if (integ.isSimulationOver() && integ.getTime() < t * (1 - 1e-14))
+                throw std::runtime_error(std::string("the integrator stopped: ") +
+                                         Integrator::getTerminationReasonString(integ.getTerminationReason()));
+        }
+    };
+    m.time = [&] { return integ.getTime(); };
+    m.sample = [&] {
+        const State& st = integ.getState();
         SpinupSample smp;
         smp.t_s = st.getTime();
         smp.tipDeflection_m = plate.calcDeflection(st, L, yTip);
         smp.hubAngle_rad = hub.getAngle(st);
         smp.hubRate_rad_s = hub.getRate(st);
-        r.history.push_back(smp);
-        return smp.tipDeflection_m;
+        return smp;
     };
-    record(integ.getState());
-    r.minTipDeflection_m = r.maxTipDeflection_m = r.history[0].tipDeflection_m;
-    for (double t : times) {
-        try {
-            while (integ.getTime() < t * (1 - 1e-14)) {
-                integ.stepTo(t);
-                if (integ.isSimulationOver() && integ.getTime() < t * (1 - 1e-14))
-                    throw std::runtime_error(std::string("the integrator stopped: ") +
-                                             Integrator::getTerminationReasonString(integ.getTerminationReason()));
-            }
-        } catch (const std::exception& e) {
-            r.diverged = true;
-            r.stopReason = "integrator failure at t = " + num(integ.getTime()) + " s: " + e.what();
-            break;
-        }
-        const double w = record(integ.getState());
-        const double tt = integ.getTime();
-        if (std::abs(tt - Ts) <= 1e-9 * o.duration_s) r.tipDeflectionAtSpinupEnd_m = w;
-        if (!std::isfinite(w)) {
-            r.history.pop_back();
-            r.diverged = true;
-            r.stopReason = "the tip deflection is not finite at t = " + num(tt) + " s";
-            break;
-        }
-        if (w < r.minTipDeflection_m) { r.minTipDeflection_m = w; r.timeOfMin_s = tt; }
-        if (w > r.maxTipDeflection_m) { r.maxTipDeflection_m = w; r.timeOfMax_s = tt; }
-        if (o.progress) o.progress(tt, o.duration_s);
-        if (std::abs(w) > L) {
-            r.diverged = true;
-            r.stopReason = "|tip deflection| = " + num(std::abs(w)) + " m exceeds the beam length " + num(L) +
-                           " m at t = " + num(tt) + " s";
-            break;
-        }
-    }
-    r.endTime_s = r.history.back().t_s;
-    r.numSteps = integ.getNumStepsTaken();
-    return r;
+    m.numSteps = [&] { return integ.getNumStepsTaken(); };
+    return internal::runSpinupLoop(o, model->getNaturalFrequency_rad_s(0), m);
 }
 
 void writeSpinupCsv(const SpinupResult& r, const std::string& path) {

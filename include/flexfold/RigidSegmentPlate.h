@@ -46,6 +46,9 @@ struct RigidSegmentBeam {
     double chord_m = 0.1;                  ///< c > 0
     double bendingStiffness_N_m2 = 1.4e4;  ///< EI > 0
     double massPerLength_kg_m = 1.2;       ///< μ > 0
+    /** y_F of the strip's leading edge [m] (0: the plate convention; the
+     * strips of RigidSegmentGrid sit side by side). Finite. */
+    double chordOffset_m = 0;
     /** From a rectangular PlateModel: L = span, c = chord, EI = D c,
      * μ = ρ h c. Throws std::invalid_argument for a swept planform. */
     static RigidSegmentBeam fromPlateModel(const PlateModel& plate);
@@ -80,7 +83,7 @@ public:
     /** Sets the joint angles (size n). */
     void setJointAngles(SimTK::State& state, const std::vector<double>& beta) const;
     /** Deformed location in F of the material point with undeformed
-     * position (x, y) in F (0 ≤ x ≤ L, 0 ≤ y ≤ c); state at Position. */
+     * position (x, y) in F (0 ≤ x ≤ L, y0 ≤ y ≤ y0 + c, y0 the chord offset); state at Position. */
     SimTK::Vec3 findPointLocationInFrame(const SimTK::State& state, double x_m, double y_m) const;
     /** Its z component: the deflection normal to the undeformed plate, in F [m]. */
     double calcDeflection(const SimTK::State& state, double x_m, double y_m) const;

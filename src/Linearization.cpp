@@ -173,6 +173,14 @@ LinearizationResult linearize(const MultibodySystem& system, const State& state,
         std::vector<double> shape(L.numPlateModes);
         for (int i = 0; i < L.numPlateModes; ++i) shape[i] = std::abs(es.eigenvectors()(i, rt.k));
         r.etaShape.push_back(shape);
+        int imax = 0;
+        for (int i = 1; i < n; ++i)
+            if (std::abs(es.eigenvectors()(i, rt.k)) > std::abs(es.eigenvectors()(imax, rt.k))) imax = i;
+        const std::complex<double> pivot = es.eigenvectors()(imax, rt.k);
+        std::vector<double> real(n, 0.0);
+        if (std::abs(pivot) > 0)
+            for (int i = 0; i < n; ++i) real[i] = (es.eigenvectors()(i, rt.k) / pivot).real();
+        r.modeShape.push_back(real);
     }
     return r;
 }

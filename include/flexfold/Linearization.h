@@ -27,6 +27,12 @@ struct LinearizationResult {
     /** Modal participation: for root k, |η| part of its eigenvector per plate
      * mode (for mode shape drawing), plates concatenated. */
     std::vector<std::vector<double>> etaShape;
+    /** Real mode shape of root k over all coordinates (the plates' η, then
+     * the rigid coordinates in the order given): the displacement part of
+     * the eigenvector, its phase turned so that its largest component is
+     * real and positive, real part, scaled to a largest |value| of 1. Signs
+     * are meaningful (undamped modes are real up to that phase). */
+    std::vector<std::vector<double>> modeShape;
     /** Largest eigenvalue real part [1/s] (stability indicator). */
     double maxRealPart = 0;
 };

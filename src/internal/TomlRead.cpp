@@ -640,5 +640,75 @@ PlateModelSpec readPlateModelSpec(const toml::table& root, const std::string& fi
     return spec;
 }
 
+// ------------------------------------------------ arrays and angle units --
+
+namespace {
+std::string formatNumber(double v) {
+    std::ostringstream os;
+    os.precision(10);
+    os << v;
+    return os.str();
+}
+}  // namespace
+
+// An array of numbers under [path] key: each in range, length in [minLen, maxLen].
+std::vector<double> readNumberArray(const toml::table& root, TableReader& r, const std::string& key,
+                                   const Range& range, const std::string& unit, size_t minLen, size_t maxLen) {
+    r.declare(key);
+    const std::string full = r.getPath().empty() ? key : r.getPath() + "." + key;
+    const toml::node* n = root.at_path(full).node();
+    const std::string expected = "an array of " +
+                                 (minLen == maxLen ? std::to_string(minLen)
+                                                   : std::to_string(minLen) + ".." + std::to_string(maxLen)) +
+                                 " numbers, each " + range.describe() + (unit.empty() ? "" : " [" + unit + "]");
+    if (!n) throw std::invalid_argument(r.getFileName() + ": [" + r.getPath() + "] missing required key '" + key +
+                                        "' (" + expected + ")");
+    const toml::array* a = n->as_array();
+    if (!a) r.fail(key, "wrong type; expected " + expected);
+    if (a->size() < minLen || a->size() > maxLen)
+        r.fail(key, std::to_string(a->size()) + " elements; expected " + expected);
+    std::vector<double> v;
+    for (size_t i = 0; i < a->size(); ++i) {
+        const toml::node& e = *a->get(i);
+        if (!e.is_number()) r.fail(key, "element " + std::to_string(i + 1) + " is not a number; expected " + expected);
+        const double x = *e.value<double>();
+        if (!range.contains(x))
+            r.fail(key, "element " + std::to_string(i + 1) + " = " + formatNumber(x) + " is out of range; expected " + expected);
+        v.push_back(x);
+    }
+    return v;
+}
+
+void checkAngleUnitKeys(const toml::table& root, const TableReader& r, const std::vector<std::string>& known) {
+    const toml::node* tn = r.getPath().empty() ? &root : root.at_path(r.getPath()).node();
+    if (!tn || !tn->is_table()) return;
+    for (auto&& [k, v] : *tn->as_table()) {
+        (void)v;
+        const std::string key(k.str());
+        for (const char* suffix : {"_rad", "_radians", "_degrees"}) {
+            const std::string sfx(suffix);
+            if (key.size() > sfx.size() && key.compare(key.size() - sfx.size(), sfx.size(), sfx) == 0) {
+                const std::string stem = key.substr(0, key.size() - sfx.size());
+                const std::string deg = stem + "_deg";
+                if (std::find(known.begin(), known.end(), deg) != known.end())
+                    r.fail(key, "bad angle unit: angles in flexfold files are in degrees; write '" + deg + "'");
+            }
+        }
+        // Rates: NAME_rad_s where NAME_deg_s is known.
+        const std::string rs = "_rad_s";
+        if (key.size() > rs.size() && key.compare(key.size() - rs.size(), rs.size(), rs) == 0) {
+            const std::string deg = key.substr(0, key.size() - rs.size()) + "_deg_s";
+            if (std::find(known.begin(), known.end(), deg) != known.end())
+                r.fail(key, "bad angle unit: angular rates in flexfold files are in degrees per second; write '" +
+                                deg + "'");
+        }
+    }
+}
+
+void checkKeysAndAngleUnits(const toml::table& root, TableReader& r, const std::vector<std::string>& known) {
+    checkAngleUnitKeys(root, r, known);
+    r.checkKeys(known);
+}
+
 }  // namespace internal
 }  // namespace flexfold

@@ -127,5 +127,20 @@ private:
 PlateModelSpec readPlateModelSpec(const toml::table& root, const std::string& fileName,
                                   const std::string& prefix);
 
+/** An array of numbers under [path] key of the document `root` (declared as
+ * known on r): each in range, length in [minLen, maxLen]. */
+std::vector<double> readNumberArray(const toml::table& root, TableReader& r, const std::string& key,
+                                   const Range& range, const std::string& unit, std::size_t minLen,
+                                   std::size_t maxLen);
+
+/** Angles are in degrees in flexfold files: a key NAME_rad (NAME_radians,
+ * NAME_degrees) where NAME_deg is known, or NAME_rad_s where NAME_deg_s is
+ * known, fails with "bad angle unit ... write 'NAME_deg'" (call it before
+ * the generic unknown-key check). */
+void checkAngleUnitKeys(const toml::table& root, const TableReader& r, const std::vector<std::string>& known);
+
+/** checkAngleUnitKeys, then r.checkKeys(known). */
+void checkKeysAndAngleUnits(const toml::table& root, TableReader& r, const std::vector<std::string>& known);
+
 }  // namespace internal
 }  // namespace flexfold

@@ -1,0 +1,36 @@
+#pragma once
+/** @file
+ * Plots with gnuplot (Debian: gnuplot-nox): find a PNG terminal, run a
+ * script, write the PNG atomically (gnuplot draws into a temporary name that
+ * is renamed when gnuplot succeeds). The script is kept next to the PNG
+ * (NAME.gp, with the final PNG name) so that a user can re-plot by hand.
+ * Private to flexfold; the one gnuplot helper of the project (the spin
+ * studies' and the study commands' plots).
+ */
+#include <string>
+
+namespace flexfold {
+namespace internal {
+
+struct GnuplotOutcome {
+    bool written = false;  ///< the PNG exists
+    std::string message;   ///< what was done, or why not (gnuplot missing, ...)
+};
+
+/** gnuplot's single-quoted string literal of s. */
+std::string gnuplotQuote(const std::string& s);
+
+/** The PNG terminal gnuplot offers ("pngcairo", else "png"), or "" when
+ * gnuplot is missing or has neither (message then says which). Asks gnuplot
+ * once per process. */
+std::string findGnuplotPngTerminal(std::string& message);
+
+/** Runs `scriptBody` (everything after `set terminal` / `set output`) so that
+ * it draws into pngPath, width x height pixels. Never throws for a missing or
+ * failing gnuplot (the outcome says why); throws std::runtime_error if the
+ * script cannot be written. */
+GnuplotOutcome plotWithGnuplot(const std::string& scriptBody, const std::string& pngPath, int width_px = 1000,
+                               int height_px = 700);
+
+}  // namespace internal
+}  // namespace flexfold

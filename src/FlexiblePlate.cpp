@@ -114,6 +114,7 @@ FlexiblePlate::FlexiblePlate(GeneralForceSubsystem& forces, MobilizedBody& frame
         const Vec3 p(m.carrierPosition_m[k][0], m.carrierPosition_m[k][1], 0);
         const auto it = std::find(m.inPlaneCarriers.begin(), m.inPlaneCarriers.end(), k);
         d->qOff.push_back(off);
+        d->station.push_back(p);
         if (nonlinear && it != m.inPlaneCarriers.end()) {
             // In-plane carrier: x, y (constrained to d(η)) and ζ.
             MobilizedBody::Translation c(frame, Transform(p), carrierBody, Transform());

@@ -468,8 +468,13 @@ TEST(FlexiblePlate, ConstraintAndForceAreConsistentWithFiniteDifferences) {
     Vector_<SpatialVec> bodyF;
     Vector mobF;
     hp.matter.calcConstraintForcesFromMultipliers(s, lambda, bodyF, mobF);
+    // The constraint applies body forces (pairs on F and the carriers) and
+    // possibly mobility forces; their generalized force is mobF + Jᵀ bodyF.
+    Vector fromBodies;
+    hp.matter.multiplyBySystemJacobianTranspose(s, bodyF, fromBodies);
     const Vector GtL = ~G * lambda;
-    for (int j = 0; j < nu; ++j) EXPECT_NEAR(mobF[j], GtL[j], 1e-12 * (1 + std::abs(GtL[j])));
+    for (int j = 0; j < nu; ++j)
+        EXPECT_NEAR(mobF[j] + fromBodies[j], GtL[j], 1e-12 * (1 + std::abs(GtL[j]))) << "u " << j;
     // 5. The elastic force is minus the gradient of the potential energy it reports
     //    (gravity removed: compare the plate's own force subsystem contribution).
     HingedPlate noG(model, Fidelity::Nonlinear, 5, 0);

@@ -2,6 +2,9 @@
 
 #include "internal/Membrane.h"
 
+#include <stdexcept>
+#include <string>
+
 namespace flexfold {
 namespace internal {
 
@@ -129,13 +132,16 @@ Real PlateElasticForce::calcPotentialEnergy(const State& s) const {
 PlateForeshorteningConstraint::PlateForeshorteningConstraint(SimbodyMatterSubsystem& matter,
                                                              std::shared_ptr<const PlateData> d)
     : Implementation(matter, 2 * int(d->inPlane.size()), 0, 0), d_(std::move(d)) {
-    for (MobilizedBodyIndex c : d_->carriers) addConstrainedMobilizer(matter.getMobilizedBody(c));
+    if (int(d_->inPlane.size()) > kMaxInPlaneCarriers)
+        throw std::logic_error("PlateForeshorteningConstraint: " + std::to_string(d_->inPlane.size()) +
+                               " in-plane carriers; at most " + std::to_string(kMaxInPlaneCarriers));
+    // Constrained body 0 is F (the ancestor: every carrier is its child),
+    // body k+1 is carrier k.
+    addConstrainedBody(matter.getMobilizedBody(d_->frame));
+    for (MobilizedBodyIndex c : d_->carriers) addConstrainedBody(matter.getMobilizedBody(c));
 }
 
 namespace {
-// The constrained q's are the carriers' q's in order, so the carrier
-// offsets index them directly.
-inline const double* cqData(const Array_<Real, ConstrainedQIndex>& q) { return &q[ConstrainedQIndex(0)]; }
 // g = G z for one form G (n×n row-major).
 inline void formTimes(const double* G, const double* z, int n, double* g) {
     for (int i = 0; i < n; ++i) {
@@ -150,85 +156,113 @@ inline double dot(const double* a, const double* b, int n) {
     for (int i = 0; i < n; ++i) s += a[i] * b[i];
     return s;
 }
+inline const Vec3& linear(const SpatialVec& v) { return v[1]; }
+inline Vec3& updLinear(SpatialVec& v) { return v[1]; }
 }  // namespace
 
 void PlateForeshorteningConstraint::calcPositionErrors(const State&,
-                                                       const Array_<Transform, ConstrainedBodyIndex>&,
-                                                       const Array_<Real, ConstrainedQIndex>& cq,
+                                                       const Array_<Transform, ConstrainedBodyIndex>& X_AB,
+                                                       const Array_<Real, ConstrainedQIndex>&,
                                                        Array_<Real>& perr) const {
     const PlateData& d = *d_;
     const int n = d.n, nj = int(d.inPlane.size());
-    const double* q = cqData(cq);
     Buf z, g;
-    for (int k = 0; k < n; ++k) z[k] = q[d.zOff[k]];
+    for (int k = 0; k < n; ++k) z[k] = X_AB[ConstrainedBodyIndex(k + 1)].p()[2];
     for (int r = 0; r < nj; ++r) {
-        const int o = d.inPlaneQOff[r];
+        const int c = d.inPlane[r];
+        const Vec3 off = X_AB[ConstrainedBodyIndex(c + 1)].p() - d.station[c];
         formTimes(&d.Gx[size_t(r) * n * n], z.data(), n, g.data());
-        perr[2 * r] = q[o] - dot(z.data(), g.data(), n);
+        perr[2 * r] = off[0] - dot(z.data(), g.data(), n);
         formTimes(&d.Gy[size_t(r) * n * n], z.data(), n, g.data());
-        perr[2 * r + 1] = q[o + 1] - dot(z.data(), g.data(), n);
+        perr[2 * r + 1] = off[1] - dot(z.data(), g.data(), n);
     }
 }
 
 void PlateForeshorteningConstraint::calcPositionDotErrors(const State& s,
-                                                          const Array_<SpatialVec, ConstrainedBodyIndex>&,
-                                                          const Array_<Real, ConstrainedQIndex>& cqdot,
+                                                          const Array_<SpatialVec, ConstrainedBodyIndex>& V_AB,
+                                                          const Array_<Real, ConstrainedQIndex>&,
                                                           Array_<Real>& pverr) const {
     const PlateData& d = *d_;
     const int n = d.n, nj = int(d.inPlane.size());
-    const double* qd = cqData(cqdot);
     Buf z, zd, g;
     d.readZeta(s, z.data());
-    for (int k = 0; k < n; ++k) zd[k] = qd[d.zOff[k]];
+    for (int k = 0; k < n; ++k) zd[k] = linear(V_AB[ConstrainedBodyIndex(k + 1)])[2];
     for (int r = 0; r < nj; ++r) {
-        const int o = d.inPlaneQOff[r];
+        const Vec3& v = linear(V_AB[ConstrainedBodyIndex(d.inPlane[r] + 1)]);
         formTimes(&d.Gx[size_t(r) * n * n], z.data(), n, g.data());
-        pverr[2 * r] = qd[o] - 2 * dot(zd.data(), g.data(), n);
+        pverr[2 * r] = v[0] - 2 * dot(zd.data(), g.data(), n);
         formTimes(&d.Gy[size_t(r) * n * n], z.data(), n, g.data());
-        pverr[2 * r + 1] = qd[o + 1] - 2 * dot(zd.data(), g.data(), n);
+        pverr[2 * r + 1] = v[1] - 2 * dot(zd.data(), g.data(), n);
     }
 }
 
 void PlateForeshorteningConstraint::calcPositionDotDotErrors(const State& s,
-                                                             const Array_<SpatialVec, ConstrainedBodyIndex>&,
-                                                             const Array_<Real, ConstrainedQIndex>& cqdotdot,
+                                                             const Array_<SpatialVec, ConstrainedBodyIndex>& A_AB,
+                                                             const Array_<Real, ConstrainedQIndex>&,
                                                              Array_<Real>& paerr) const {
     const PlateData& d = *d_;
     const int n = d.n, nj = int(d.inPlane.size());
-    const double* qdd = cqData(cqdotdot);
     Buf z, zd, zdd, g, gd;
     d.readZeta(s, z.data());
     d.readZetaDot(s, zd.data());
-    for (int k = 0; k < n; ++k) zdd[k] = qdd[d.zOff[k]];
-    for (int r = 0; r < nj; ++r)
-        for (int a = 0; a < 2; ++a) {
-            const double* G = (a == 0 ? d.Gx.data() : d.Gy.data()) + size_t(r) * n * n;
+    for (int k = 0; k < n; ++k) zdd[k] = linear(A_AB[ConstrainedBodyIndex(k + 1)])[2];
+    for (int r = 0; r < nj; ++r) {
+        const Vec3& a = linear(A_AB[ConstrainedBodyIndex(d.inPlane[r] + 1)]);
+        for (int c = 0; c < 2; ++c) {
+            const double* G = (c == 0 ? d.Gx.data() : d.Gy.data()) + size_t(r) * n * n;
             formTimes(G, z.data(), n, g.data());
             formTimes(G, zd.data(), n, gd.data());
-            paerr[2 * r + a] =
-                qdd[d.inPlaneQOff[r] + a] - 2 * (dot(zd.data(), gd.data(), n) + dot(zdd.data(), g.data(), n));
+            paerr[2 * r + c] = a[c] - 2 * (dot(zd.data(), gd.data(), n) + dot(zdd.data(), g.data(), n));
         }
+    }
 }
 
 void PlateForeshorteningConstraint::addInPositionConstraintForces(const State& s, const Array_<Real>& lambda,
-                                                                  Array_<SpatialVec, ConstrainedBodyIndex>&,
-                                                                  Array_<Real, ConstrainedQIndex>& qForces) const {
+                                                                  Array_<SpatialVec, ConstrainedBodyIndex>& F_A,
+                                                                  Array_<Real, ConstrainedQIndex>&) const {
     const PlateData& d = *d_;
     const int n = d.n, nj = int(d.inPlane.size());
-    double* fq = &qForces[ConstrainedQIndex(0)];
-    Buf z, g;
-    d.readZeta(s, z.data());
-    // qForces += λ ∂perr/∂q (Simbody's convention: Gᵀ λ). Simbody calls this
+    // F_A += Gᵀ λ as body forces (Simbody's convention). Simbody calls this
     // with unit multipliers to build G M⁻¹ Gᵀ: skip the zero ones.
-    for (int r = 0; r < nj; ++r)
+    Buf z, fz;
+    bool any = false;
+    d.readZeta(s, z.data());
+    for (int k = 0; k < n; ++k) fz[k] = 0;
+    Vec2 fIn[kMaxInPlaneCarriers];
+    for (int r = 0; r < nj; ++r) {
+        fIn[r] = Vec2(lambda[2 * r], lambda[2 * r + 1]);
         for (int a = 0; a < 2; ++a) {
-            const double l = lambda[2 * r + a];
+            const double l = fIn[r][a];
             if (l == 0) continue;
-            fq[d.inPlaneQOff[r] + a] += l;
+            any = true;
+            Buf g;
             const double* G = (a == 0 ? d.Gx.data() : d.Gy.data()) + size_t(r) * n * n;
             formTimes(G, z.data(), n, g.data());
-            for (int j = 0; j < n; ++j) fq[d.zOff[j]] -= 2 * l * g[j];
+            for (int j = 0; j < n; ++j) fz[j] -= 2 * l * g[j];
         }
+    }
+    if (!any) return;
+    // Carrier origins in F (for the reactions on F).
+    const double* q = &s.getQ()[d.firstCarrierQ(s)];
+    SpatialVec& onF = F_A[ConstrainedBodyIndex(0)];
+    auto apply = [&](int k, const Vec3& f, const Vec3& pointInF) {
+        updLinear(F_A[ConstrainedBodyIndex(k + 1)]) += f;
+        onF[0] -= pointInF % f;
+        onF[1] -= f;
+    };
+    for (int k = 0; k < n; ++k) {
+        Vec3 f(0, 0, fz[k]);
+        Vec3 p = d.station[k];
+        p[2] = z[k];
+        for (int r = 0; r < nj; ++r)
+            if (d.inPlane[r] == k) {
+                f[0] = fIn[r][0];
+                f[1] = fIn[r][1];
+                p[0] += q[d.inPlaneQOff[r]];
+                p[1] += q[d.inPlaneQOff[r] + 1];
+            }
+        if (f != Vec3(0)) apply(k, f, p);
+    }
 }
 
 // ---------------------------------------------------------- plate load ----

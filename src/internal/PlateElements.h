@@ -12,6 +12,8 @@ namespace internal {
 /** Upper bound on modes in one plate: fixed-size stack buffers on hot paths. */
 constexpr int kMaxModes = 64;
 using Buf = std::array<double, kMaxModes>;
+/** In-plane carriers of one plate (the foreshortening constraint has 2 equations each). */
+constexpr int kMaxInPlaneCarriers = 8;
 
 struct PlateData {
     std::shared_ptr<const PlateModel> model;
@@ -29,6 +31,8 @@ struct PlateData {
     std::vector<int> qOff, zOff;
     /** In-plane (Translation) carriers: carrier index and its q offset. */
     std::vector<int> inPlane, inPlaneQOff;
+    /** Carrier k's station in F (its origin when all its q are 0; z = 0). */
+    std::vector<SimTK::Vec3> station;
     // Row-major copies of the hot-path matrices (n×n, and nj forms of n×n).
     std::vector<double> K, C, Sinv;
     std::vector<double> Gx, Gy;  // nj*n*n: Gx[r*n*n + i*n + j]
@@ -72,7 +76,17 @@ private:
     std::shared_ptr<const PlateData> d_;
 };
 
-/** Holds carrier k's in-plane coordinates at d_k(η) = (ζᵀGx_kζ, ζᵀGy_kζ). */
+/** Holds carrier k's in-plane coordinates at d_k(η) = (ζᵀGx_kζ, ζᵀGy_kζ).
+ *
+ * Written in terms of the constrained bodies' motion relative to the
+ * ancestor F (constrained body 0 is F, body k+1 is carrier k): carrier k's
+ * origin is at station_k + (x_k, y_k, ζ_k) in F, so ζ_k is the z of that
+ * origin in F and the in-plane coordinates are its x, y offsets. The forces
+ * are G^T λ as pairs: on each carrier at its origin and the opposite force on
+ * F at the same point, which is the virtual work of λ on the carrier
+ * coordinates exactly. Nothing goes through the carriers' q's, so Simbody
+ * treats it like its own point constraints (no per-mobilizer q→u
+ * conversions, which dominated the cost of a q-based version). */
 class PlateForeshorteningConstraint : public SimTK::Constraint::Custom::Implementation {
 public:
     PlateForeshorteningConstraint(SimTK::SimbodyMatterSubsystem& matter,

@@ -1,6 +1,8 @@
 // Tests of `flexfold modes`: the program run on the example model files (text
 // and --json output, JSON parsed with nlohmann), and bad files or options
 // refused with exit code 2 and a message that names the key.
+#include "support/TestSupport.h"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -19,37 +21,10 @@ using testing::HasSubstr;
 
 namespace {
 
-struct CliRun {
-    int exitCode = -1;
-    std::string out, err;
-};
-
-std::string readAll(const std::string& path) {
-    std::ifstream in(path);
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
-
-// Unique per process: CTest runs the tests of this file in parallel.
-std::string tempPath(const std::string& name) {
-    return testing::TempDir() + "flexfold_cli_" + std::to_string(getpid()) + "_" + name;
-}
-
-CliRun runCli(const std::string& args) {
-    const std::string errFile = tempPath("stderr.txt");
-    const std::string cmd = std::string("\"") + FLEXFOLD_CLI + "\" " + args + " 2>\"" + errFile + "\"";
-    CliRun r;
-    FILE* p = popen(cmd.c_str(), "r");
-    if (!p) return r;
-    char buf[4096];
-    size_t n;
-    while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-    const int status = pclose(p);
-    r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.err = readAll(errFile);
-    return r;
-}
+using flexfold::test::CliRun;
+using flexfold::test::readAll;
+using flexfold::test::runCli;
+using flexfold::test::tempPath;
 
 std::string model(const std::string& name) {
     return std::string("\"") + FLEXFOLD_SOURCE_DIR + "/examples/models/" + name + "\"";

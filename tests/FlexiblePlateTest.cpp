@@ -1,5 +1,6 @@
 // FlexiblePlate: the Simbody element against independent references
 // (continuum quadrature, Ritz frequencies, conservation laws, beam theory).
+#include "support/TestSupport.h"
 #include "flexfold/FlexiblePlate.h"
 #include "flexfold/Linearization.h"
 
@@ -38,30 +39,6 @@ std::shared_ptr<const PlateModel> makePlate(double span, double chord, double nu
     return std::make_shared<PlateModel>(pf, mat, opt);
 }
 
-// Gauss-Legendre nodes/weights on [0, 1] (Newton on P_n), written here so
-// the test's quadrature is independent of the library's.
-void gauss01(int n, std::vector<double>& x, std::vector<double>& w) {
-    x.resize(n);
-    w.resize(n);
-    for (int i = 0; i < n; ++i) {
-        double z = std::cos(Pi * (i + 0.75) / (n + 0.5)), dp = 0;
-        for (int it = 0; it < 100; ++it) {
-            double p0 = 1, p1 = z;
-            for (int k = 2; k <= n; ++k) {
-                const double p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
-                p0 = p1;
-                p1 = p2;
-            }
-            dp = n * (z * p1 - p0) / (z * z - 1);
-            const double dz = p1 / dp;
-            z -= dz;
-            if (std::abs(dz) < 1e-15) break;
-        }
-        x[i] = 0.5 * (1 - z);
-        w[i] = 1.0 / ((1 - z * z) * dp * dp);
-    }
-}
-
 // Continuum kinetic energy ½∫ m |v + ω×(r+U+w e_z) + U̇ + ẇ e_z|² dA, in F.
 double continuumKineticEnergy(const PlateModel& m, const Vec3& v, const Vec3& w, const std::vector<double>& eta,
                               const std::vector<double>& etad, bool foreshortening) {
@@ -69,7 +46,7 @@ double continuumKineticEnergy(const PlateModel& m, const Vec3& v, const Vec3& w,
     const double md = m.getMaterial().arealDensity();
     const int n = int(eta.size());
     std::vector<double> gx, gw;
-    gauss01(24, gx, gw);
+    flexfold::test::gaussLegendre01(24, gx, gw);
     double T = 0;
     for (size_t a = 0; a < gx.size(); ++a)
         for (size_t b = 0; b < gx.size(); ++b) {

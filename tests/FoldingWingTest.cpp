@@ -3,6 +3,7 @@
 // plate model's static solution with a gravity load vector integrated here,
 // the plate's Ritz frequencies, the work-energy balance, and a two-body
 // Simbody model built by hand with mass properties integrated here.
+#include "support/TestSupport.h"
 #include "flexfold/FoldingWing.h"
 
 #include <gtest/gtest.h>
@@ -19,35 +20,11 @@ namespace {
 
 const double kG = 9.81;
 
-// Gauss-Legendre nodes and weights on [0, 1] (Newton on P_n), independent of
-// the library's quadrature.
-void gaussLegendre01(int n, std::vector<double>& x, std::vector<double>& w) {
-    x.assign(size_t(n), 0);
-    w.assign(size_t(n), 0);
-    for (int i = 0; i < n; ++i) {
-        double z = std::cos(Pi * (i + 0.75) / (n + 0.5)), dp = 0;
-        for (int it = 0; it < 100; ++it) {
-            double p0 = 1, p1 = z;
-            for (int k = 2; k <= n; ++k) {
-                const double p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
-                p0 = p1;
-                p1 = p2;
-            }
-            dp = n * (z * p1 - p0) / (z * z - 1);
-            const double dz = p1 / dp;
-            z -= dz;
-            if (std::abs(dz) < 1e-15) break;
-        }
-        x[size_t(i)] = 0.5 * (1 - z);
-        w[size_t(i)] = 1.0 / ((1 - z * z) * dp * dp);
-    }
-}
-
 // ∫ f(x, y) dA over a planform by Gauss-Legendre in (s, t): x = s a,
 // y = y_LE(x) + t c(x), dA = a c(x) ds dt.
 double integratePlanform(const Planform& p, const std::function<double(double, double)>& f, int n = 24) {
     std::vector<double> g, w;
-    gaussLegendre01(n, g, w);
+    flexfold::test::gaussLegendre01(n, g, w);
     double sum = 0;
     for (int i = 0; i < n; ++i)
         for (int j = 0; j < n; ++j) {

@@ -4,6 +4,7 @@
 // plates (docs/calculix.md, plus a live coarse run), CalculiX's geometrically
 // nonlinear corner twist, the Simbody element's own linearisation, and an
 // independent quadrature of the membrane energy and the moment forms.
+#include "support/TestSupport.h"
 #include "flexfold/CalculixDriver.h"
 #include "flexfold/EquivalentMechanism.h"
 #include "flexfold/FlexiblePlate.h"
@@ -103,29 +104,6 @@ Planform plateByName(const std::string& name) {
     return sweptPlate();
 }
 
-// Gauss-Legendre rule on [0, 1] (Newton on P_n), independent of the library's.
-void gauss01(int n, std::vector<double>& x, std::vector<double>& w) {
-    x.resize(n);
-    w.resize(n);
-    for (int i = 0; i < n; ++i) {
-        double z = std::cos(kPi * (i + 0.75) / (n + 0.5)), dp = 0;
-        for (int it = 0; it < 100; ++it) {
-            double p0 = 1, p1 = z;
-            for (int k = 2; k <= n; ++k) {
-                const double p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
-                p0 = p1;
-                p1 = p2;
-            }
-            dp = n * (z * p1 - p0) / (z * z - 1);
-            const double dz = p1 / dp;
-            z -= dz;
-            if (std::abs(dz) < 1e-15) break;
-        }
-        x[i] = 0.5 * (1 - z);
-        w[i] = 1.0 / ((1 - z * z) * dp * dp);
-    }
-}
-
 // U(x, y) = −½ Σ η_i η_j (H1, H2) from evalH.
 Eigen::Vector2d inPlane(const PlateModel& pm, const Eigen::VectorXd& eta, double x, double y) {
     const int n = int(eta.size());
@@ -154,7 +132,7 @@ Quadrature integrateMembrane(const PlateModel& pm, const Eigen::VectorXd& eta, D
     const double nu = mat.poissonRatio, A0 = mat.youngsModulus_Pa * mat.thickness_m / (1 - nu * nu);
     const int n = int(eta.size());
     std::vector<double> g, wg;
-    gauss01(26, g, wg);
+    flexfold::test::gaussLegendre01(26, g, wg);
     const double a = pf.span_m, c = pf.rootChord_m, dh = 1e-5 * a;
     std::vector<flexfold::FieldValue> fv(n);
     Quadrature q;

@@ -3,6 +3,7 @@
 // linear model, a quasi-static Galerkin solution of the rotating beam
 // written here), their files, and the `flexfold campbell` / `flexfold spinup`
 // subcommands (JSON parsed, bad arguments refused with exit code 2).
+#include "support/TestSupport.h"
 #include "flexfold/SpinStudies.h"
 
 #include <gmock/gmock.h>
@@ -35,17 +36,8 @@ using testing::HasSubstr;
 
 constexpr double kPi = 3.14159265358979323846;
 
-// Unique per process: CTest runs the tests of this file in parallel.
-std::string tempPath(const std::string& name) {
-    return testing::TempDir() + "flexfold_spin_" + std::to_string(getpid()) + "_" + name;
-}
-
-std::string readAll(const std::string& path) {
-    std::ifstream in(path);
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
+using flexfold::test::readAll;
+using flexfold::test::tempPath;
 
 std::vector<std::vector<std::string>> readCsv(const std::string& path) {
     std::vector<std::vector<std::string>> rows;
@@ -337,26 +329,8 @@ TEST(SpinStudies, SpinupRefusesBadOptions) {
 // ------------------------------------------------------------------ CLI ----
 
 namespace {
-struct CliRun {
-    int exitCode = -1;
-    std::string out, err;
-};
-
-CliRun runCli(const std::string& args) {
-    const std::string errFile = tempPath("stderr.txt");
-    const std::string cmd = std::string("\"") + FLEXFOLD_CLI + "\" " + args + " 2>\"" + errFile + "\"";
-    CliRun r;
-    FILE* p = popen(cmd.c_str(), "r");
-    if (!p) return r;
-    char buf[4096];
-    size_t n;
-    while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-    const int status = pclose(p);
-    r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.err = readAll(errFile);
-    std::remove(errFile.c_str());
-    return r;
-}
+using flexfold::test::CliRun;
+using flexfold::test::runCli;
 
 const char* kNarrowModel = R"(
 description = "narrow plate, Poisson 0"

@@ -344,10 +344,12 @@ std::vector<StudyCase> makeStudyCases(const StudySpec& spec) {
                             throw std::invalid_argument(spec.fileName + ": the base scenario's fold hinge is " +
                                                         toString(fold.actuation.mode) +
                                                         "; a torque sweep drives it: use mode = \"free\" or \"servo\"");
+                        // The phase is the base scenario's (0 unless its fold torque is a sine with a phase).
+                        const double phase = fold.torque.kind == TimeSignal::Kind::Sine ? fold.torque.phase_rad : 0.0;
                         fold.torque.kind = TimeSignal::Kind::Sine;
                         fold.torque.amplitude = A;
                         fold.torque.frequency_Hz = f;
-                        fold.torque.phase_rad = 0;
+                        fold.torque.phase_rad = phase;
                         fold.torque.start_s = 0;
                         fold.torque.end_s = spec.driveEnd_s;
                         add(std::move(c));

@@ -1,0 +1,154 @@
+// Cost against accuracy of every model of the hinged plate, in one run
+// (issue 6; docs/reference-models.md, section 5). Google Benchmark reports
+// the time of one run (use --benchmark_repetitions=5 for medians); the
+// counter `error` is the run's relative error against a converged reference
+// computed once at start-up, so that time can be read at matched accuracy.
+//
+//  - Spinup/<model>/<n>: the Kane spin-up (Ωs = 6 rad/s, Ts = 15 s), first
+//    8 s (past the peak lag at 6.8 s), accuracy 1e-6. Reference: Richardson
+//    extrapolation of the 32- and 64-segment chains' peak tip deflection.
+//    error = |peak − reference| / |reference|.
+//  - Frequencies/<model>/<n>: the first five clamped frequencies of the
+//    1 m x 0.5 m aluminium plate. Reference: Ritz 14 x 11. error = the
+//    largest relative error of the five.
+//  - CompareReferencesQuick: the whole `flexfold compare-references --quick`
+//    study (spin-up, torque-driven swing, frequencies; CalculiX left out).
+#include "flexfold/CompareReferences.h"
+#include "flexfold/DirectModel.h"
+#include "flexfold/RigidSegmentGrid.h"
+#include "flexfold/RigidSegmentPlate.h"
+#include "flexfold/SpinStudies.h"
+
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+namespace {
+
+using namespace SimTK;
+
+flexfold::SpinupOptions spinupOptions() {
+    flexfold::SpinupOptions o;
+    o.duration_s = 8;
+    o.accuracy = 1e-6;
+    return o;
+}
+
+double spinupReferencePeak() {
+    static const double peak = [] {
+        const flexfold::SpinupOptions o = spinupOptions();
+        const double a = flexfold::runRigidSegmentSpinup(o, 32).minTipDeflection_m;
+        const double b = flexfold::runRigidSegmentSpinup(o, 64).minTipDeflection_m;
+        return (64.0 * 64 * b - 32.0 * 32 * a) / (64.0 * 64 - 32.0 * 32);
+    }();
+    return peak;
+}
+
+void report(benchmark::State& state, double peak) {
+    const double ref = spinupReferencePeak();
+    state.counters["error"] = std::abs(peak - ref) / std::abs(ref);
+    state.counters["peak_m"] = peak;
+}
+
+void BM_SpinupFlexiblePlate(benchmark::State& state) {
+    flexfold::SpinupOptions o = spinupOptions();
+    o.numModes = int(state.range(0));
+    double peak = 0;
+    for (auto _ : state) peak = flexfold::runSpinup(o).minTipDeflection_m;
+    report(state, peak);
+}
+BENCHMARK(BM_SpinupFlexiblePlate)->Name("Spinup/NonlinearFlexiblePlate")->Arg(3)->Arg(4)->Unit(benchmark::kMillisecond);
+
+void BM_SpinupDirect(benchmark::State& state) {
+    flexfold::SpinupOptions o = spinupOptions();
+    o.numModes = int(state.range(0));
+    double peak = 0;
+    for (auto _ : state) peak = flexfold::runDirectSpinup(o).minTipDeflection_m;
+    report(state, peak);
+}
+BENCHMARK(BM_SpinupDirect)->Name("Spinup/NonlinearDirect")->Arg(3)->Arg(4)->Unit(benchmark::kMillisecond);
+
+void BM_SpinupSegments(benchmark::State& state) {
+    const flexfold::SpinupOptions o = spinupOptions();
+    double peak = 0;
+    for (auto _ : state) peak = flexfold::runRigidSegmentSpinup(o, int(state.range(0))).minTipDeflection_m;
+    report(state, peak);
+}
+BENCHMARK(BM_SpinupSegments)->Name("Spinup/RigidSegments")->Arg(4)->Arg(8)->Arg(12)->Arg(16)->Unit(benchmark::kMillisecond);
+
+std::shared_ptr<const flexfold::PlateModel> aluminiumPlate(int spanwise) {
+    flexfold::Material m;
+    m.youngsModulus_Pa = 70e9;
+    m.poissonRatio = 0.3;
+    m.thickness_m = 0.002;
+    m.density_kg_m3 = 2700;
+    flexfold::PlateModelOptions o;
+    o.spanwiseFunctions = spanwise;
+    o.chordwiseFunctions = std::max(1, spanwise * 4 / 5);
+    return std::make_shared<flexfold::PlateModel>(flexfold::Planform::rectangle(1.0, 0.5), m, o);
+}
+
+const std::vector<double>& ritzReference() {
+    static const std::vector<double> ref = [] {
+        const auto p = aluminiumPlate(14);
+        std::vector<double> w;
+        for (int k = 0; k < 5; ++k) w.push_back(p->getNaturalFrequency_rad_s(k));
+        return w;
+    }();
+    return ref;
+}
+
+void reportFrequencies(benchmark::State& state, const std::vector<double>& w) {
+    const std::vector<double>& ref = ritzReference();
+    double e = 0;
+    for (int k = 0; k < 5; ++k) e = std::max(e, std::abs(w[k] - ref[k]) / ref[k]);
+    state.counters["error"] = e;
+}
+
+void BM_FrequenciesRitz(benchmark::State& state) {
+    std::vector<double> w(5);
+    for (auto _ : state) {
+        const auto p = aluminiumPlate(int(state.range(0)));
+        for (int k = 0; k < 5; ++k) w[k] = p->getNaturalFrequency_rad_s(k);
+    }
+    reportFrequencies(state, w);
+}
+BENCHMARK(BM_FrequenciesRitz)->Name("Frequencies/Ritz")->Arg(6)->Arg(8)->Unit(benchmark::kMillisecond);
+
+void BM_FrequenciesGrid(benchmark::State& state) {
+    const auto plate = aluminiumPlate(6);
+    const flexfold::RigidSegmentGridPlate gp = flexfold::RigidSegmentGridPlate::fromPlateModel(*plate);
+    const int ny = int(state.range(0));
+    std::vector<double> w;
+    for (auto _ : state) {
+        MultibodySystem sys;
+        SimbodyMatterSubsystem matter(sys);
+        GeneralForceSubsystem forces(sys);
+        MobilizedBody ground = matter.Ground();
+        const flexfold::RigidSegmentGrid grid(forces, ground, gp, 2 * ny, ny);
+        State s = sys.realizeTopology();
+        sys.realize(s, Stage::Position);
+        w = grid.calcClampedFrequencies_rad_s(s);
+    }
+    reportFrequencies(state, w);
+}
+BENCHMARK(BM_FrequenciesGrid)->Name("Frequencies/SegmentGrid")->Arg(3)->Arg(6)->Arg(12)->Unit(benchmark::kMillisecond);
+
+void BM_CompareReferencesQuick(benchmark::State& state) {
+    flexfold::CompareReferencesOptions o;
+    o.spinupDuration_s = 8;
+    o.swingDuration_s = 2;
+    o.segments = {4, 8, 16};
+    o.modes = {3};
+    o.gridStrips = {2, 4};
+    o.ritzFunctions = {6};
+    o.calculix = false;
+    for (auto _ : state) benchmark::DoNotOptimize(flexfold::runCompareReferences(o).rows.size());
+}
+BENCHMARK(BM_CompareReferencesQuick)->Unit(benchmark::kSecond)->Iterations(1);
+
+}  // namespace
+
+BENCHMARK_MAIN();

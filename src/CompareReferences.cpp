@@ -1,0 +1,893 @@
+// The compare-references study (see include/flexfold/CompareReferences.h and
+// docs/reference-models.md, section 5): every model on the same scenarios,
+// timed, against converged references.
+#include "flexfold/CompareReferences.h"
+
+#include "flexfold/DirectModel.h"
+#include "flexfold/FlexiblePlate.h"
+#include "flexfold/RigidSegmentGrid.h"
+#include "flexfold/RigidSegmentPlate.h"
+#include "flexfold/Scenario.h"  // writeFileAtomically
+#include "internal/CalculixFrequencies.h"
+#include "internal/Gnuplot.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <memory>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+namespace flexfold {
+
+using namespace SimTK;
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::string num(double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.6g", v);
+    return buf;
+}
+
+void require(bool ok, const std::string& message) {
+    if (!ok) throw std::invalid_argument(message);
+}
+
+void requireRange(double v, double lo, double hi, bool loOpen, const std::string& what) {
+    const bool ok = std::isfinite(v) && (loOpen ? v > lo : v >= lo) && v <= hi;
+    require(ok, "compare-references: " + what + " = " + num(v) + " is outside the allowed range " +
+                    (loOpen ? "(" : "[") + num(lo) + ", " + num(hi) + "]");
+}
+
+void requireInts(const std::vector<int>& v, int lo, int hi, size_t minCount, const std::string& what) {
+    require(v.size() >= minCount, "compare-references: " + what + " needs at least " + std::to_string(minCount) +
+                                      " value(s); " + std::to_string(v.size()) + " given");
+    std::set<int> seen;
+    for (int n : v) {
+        require(n >= lo && n <= hi, "compare-references: " + what + " value " + std::to_string(n) +
+                                        " is outside the allowed range [" + std::to_string(lo) + ", " +
+                                        std::to_string(hi) + "]");
+        require(seen.insert(n).second, "compare-references: " + what + " value " + std::to_string(n) + " is repeated");
+    }
+}
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// Runs f `repeats` times; returns the last result and the median wall time.
+template <class F>
+auto timed(int repeats, F f, double& time_s) {
+    std::vector<double> times;
+    decltype(f()) r{};
+    for (int k = 0; k < repeats; ++k) {
+        const auto t0 = std::chrono::steady_clock::now();
+        r = f();
+        times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+    time_s = median(times);
+    return r;
+}
+
+// Least squares y = a + p x.
+void fitLine(const std::vector<double>& x, const std::vector<double>& y, double& a, double& p) {
+    const double n = double(x.size());
+    double mx = 0, my = 0;
+    for (size_t i = 0; i < x.size(); ++i) { mx += x[i] / n; my += y[i] / n; }
+    double sxy = 0, sxx = 0;
+    for (size_t i = 0; i < x.size(); ++i) {
+        sxy += (x[i] - mx) * (y[i] - my);
+        sxx += (x[i] - mx) * (x[i] - mx);
+    }
+    p = sxx > 0 ? sxy / sxx : 0;
+    a = my - p * mx;
+}
+
+// ------------------------------------------------------------- histories ----
+
+// A sampled run: time, tip deflection in F, tip location in Ground.
+struct Track {
+    std::vector<double> t, w;
+    std::vector<Vec3> p;
+    long steps = 0;
+    bool diverged = false;
+    std::string note;
+};
+
+Track fromSpinup(const SpinupResult& r) {
+    Track h;
+    for (const SpinupSample& s : r.history) {
+        h.t.push_back(s.t_s);
+        h.w.push_back(s.tipDeflection_m);
+    }
+    h.steps = r.numSteps;
+    h.diverged = r.diverged;
+    if (r.diverged) h.note = r.stopReason;
+    return h;
+}
+
+// w∞ = (n2² w2 − n1² w1)/(n2² − n1²), sample by sample.
+Track richardson(const Track& a, double na, const Track& b, double nb) {
+    Track r;
+    const size_t n = std::min(a.t.size(), b.t.size());
+    const double wa = na * na, wb = nb * nb, d = wb - wa;
+    for (size_t k = 0; k < n; ++k) {
+        r.t.push_back(b.t[k]);
+        r.w.push_back((wb * b.w[k] - wa * a.w[k]) / d);
+        if (!a.p.empty()) r.p.push_back((wb * b.p[k] - wa * a.p[k]) / d);
+    }
+    return r;
+}
+
+double peakAbs(const std::vector<double>& w) {
+    double m = 0;
+    for (double v : w) m = std::max(m, std::abs(v));
+    return m;
+}
+
+// Errors of `h` against `ref`: of the peak |w| and the largest difference
+// (of w, or of the Ground location when both have it), relative to the
+// reference's peak |w|. A run that stopped early gets NaN.
+void measure(const Track& h, const Track& ref, bool useGround, CompareRow& row) {
+    row.steps = h.steps;
+    row.diverged = h.diverged;
+    row.note = h.note;
+    const double peak = peakAbs(ref.w);
+    if (h.diverged || h.t.size() < ref.t.size()) {
+        row.peakError = row.historyError = kNaN;
+        return;
+    }
+    double d = 0;
+    for (size_t k = 0; k < ref.t.size(); ++k)
+        d = std::max(d, useGround ? (h.p[k] - ref.p[k]).norm() : std::abs(h.w[k] - ref.w[k]));
+    row.historyError = d / peak;
+    row.peakError = useGround ? kNaN : std::abs(peakAbs(h.w) - peak) / peak;
+}
+
+// ---------------------------------------------------------------- swing ----
+
+class HingeTorque : public Force::Custom::Implementation {
+public:
+    HingeTorque(const MobilizedBody& body, double tau0, double f) : body_(body), tau0_(tau0), f_(f) {}
+    void calcForce(const State& s, Vector_<SpatialVec>&, Vector_<Vec3>&, Vector& mobilityForces) const override {
+        body_.applyOneMobilityForce(s, MobilizerUIndex(0), tau0_ * std::sin(2 * Pi * f_ * s.getTime()),
+                                    mobilityForces);
+    }
+    Real calcPotentialEnergy(const State&) const override { return 0; }
+
+private:
+    MobilizedBody body_;
+    double tau0_, f_;
+};
+
+const Rotation& pinOnY() {
+    static const Rotation R(UnitVec3(0, 1, 0), ZAxis);
+    return R;
+}
+
+struct SwingSetup {
+    KaneBeam beam;
+    double tau0, f, duration, dt, accuracy;
+};
+
+// Steps a Simbody system to every report time, sampling with `sample`.
+template <class Sample>
+Track stepSystem(const MultibodySystem& system, State& s, const SwingSetup& w, double constraintTol, Sample sample) {
+    RungeKuttaMersonIntegrator integ(system);
+    integ.setAccuracy(w.accuracy);
+    if (constraintTol > 0) integ.setConstraintTolerance(constraintTol);
+    integ.initialize(s);
+    Track h;
+    const long n = std::lround(w.duration / w.dt);
+    h.t.reserve(n + 1);
+    h.w.reserve(n + 1);
+    h.p.reserve(n + 1);
+    sample(integ.getState(), h);
+    for (long k = 1; k <= n; ++k) {
+        const double t = std::min(w.duration, k * w.dt);
+        while (integ.getTime() < t * (1 - 1e-14)) {
+            integ.stepTo(t);
+            if (integ.isSimulationOver() && integ.getTime() < t * (1 - 1e-14))
+                throw std::runtime_error(std::string("swing: the integrator stopped: ") +
+                                         Integrator::getTerminationReasonString(integ.getTerminationReason()));
+        }
+        sample(integ.getState(), h);
+    }
+    h.steps = integ.getNumStepsTaken();
+    return h;
+}
+
+Track swingFlexiblePlate(const SwingSetup& w, const std::shared_ptr<const PlateModel>& model, Fidelity fid,
+                         int modes) {
+    MultibodySystem system;
+    SimbodyMatterSubsystem matter(system);
+    GeneralForceSubsystem forces(system);
+    MobilizedBody::Pin hub(matter.Ground(), Transform(pinOnY()), Body::Rigid(MassProperties(0, Vec3(0), Inertia(0))),
+                           Transform(pinOnY()));
+    Force::Custom(forces, new HingeTorque(hub, w.tau0, w.f));
+    FlexiblePlateOptions po;
+    po.fidelity = fid;
+    po.numModes = fid == Fidelity::Rigid ? 1 : modes;  // (ignored by the rigid fidelity)
+    FlexiblePlate plate(forces, hub, model, po);
+    State s = system.realizeTopology();
+    const double L = w.beam.length_m, yc = 0.5 * w.beam.chord_m;
+    return stepSystem(system, s, w, 1e-2 * w.accuracy, [&](const State& st, Track& h) {
+        h.t.push_back(st.getTime());
+        h.w.push_back(plate.calcDeflection(st, L, yc));
+        h.p.push_back(plate.findPointLocationInGround(st, L, yc));
+    });
+}
+
+Track swingSegments(const SwingSetup& w, int n) {
+    MultibodySystem system;
+    SimbodyMatterSubsystem matter(system);
+    GeneralForceSubsystem forces(system);
+    MobilizedBody::Pin hub(matter.Ground(), Transform(pinOnY()), Body::Rigid(MassProperties(0, Vec3(0), Inertia(0))),
+                           Transform(pinOnY()));
+    Force::Custom(forces, new HingeTorque(hub, w.tau0, w.f));
+    const RigidSegmentPlate chain(forces, hub, RigidSegmentBeam::fromKaneBeam(w.beam), n);
+    State s = system.realizeTopology();
+    const double L = w.beam.length_m, yc = 0.5 * w.beam.chord_m;
+    return stepSystem(system, s, w, 0, [&](const State& st, Track& h) {
+        const Vec3 p_F = chain.findPointLocationInFrame(st, L, yc);
+        h.t.push_back(st.getTime());
+        h.w.push_back(p_F[2]);
+        h.p.push_back(hub.getBodyTransform(st) * p_F);
+    });
+}
+
+Track swingDirect(const SwingSetup& w, const std::shared_ptr<const PlateModel>& model, Fidelity fid, int modes) {
+    DirectModelOptions o;
+    o.fidelity = fid;
+    o.numModes = modes;
+    const double tau0 = w.tau0, f = w.f;
+    const DirectModel dm(model, DirectHinge::freeWithTorque([tau0, f](double t) { return tau0 * std::sin(2 * Pi * f * t); }),
+                         o);
+    DirectState s = dm.makeState(0);
+    const double L = w.beam.length_m, yc = 0.5 * w.beam.chord_m;
+    Track h;
+    const long n = std::lround(w.duration / w.dt);
+    h.t.reserve(n + 1);
+    h.w.reserve(n + 1);
+    h.p.reserve(n + 1);
+    const DirectRunStats st = dm.simulate(s, w.duration, w.accuracy, w.dt, [&](const DirectState& ds) {
+        h.t.push_back(ds.time_s);
+        h.w.push_back(dm.calcDeflection(ds, L, yc));
+        h.p.push_back(dm.findPointLocationInGround(ds, L, yc));
+        return true;
+    });
+    h.steps = st.numSteps;
+    return h;
+}
+
+// --------------------------------------------------------------- ratios ----
+
+// Segment chain of equal accuracy: e(n) = e0 (n0/n)² from the coarsest run,
+// t(n) = A n^p fitted over all runs.
+struct SegmentCostModel {
+    bool ok = false;
+    double n0 = 0, e0 = 0, a = 0, p = 0;
+    double segmentsFor(double e) const { return n0 * std::sqrt(e0 / e); }
+    double costFor(double e) const { return std::exp(a + p * std::log(segmentsFor(e))); }
+};
+
+SegmentCostModel fitSegments(const std::vector<CompareRow>& rows, const std::string& scenario) {
+    SegmentCostModel m;
+    std::vector<double> x, y;
+    const CompareRow* coarsest = nullptr;
+    for (const CompareRow& r : rows)
+        if (r.scenario == scenario && r.model == "rigid segments" && r.time_s > 0) {
+            x.push_back(std::log(double(r.size)));
+            y.push_back(std::log(r.time_s));
+            if (!coarsest || r.size < coarsest->size) coarsest = &r;
+        }
+    if (x.size() < 2 || !coarsest || !std::isfinite(coarsest->historyError) || coarsest->historyError <= 0) return m;
+    fitLine(x, y, m.a, m.p);
+    m.n0 = coarsest->size;
+    m.e0 = coarsest->historyError;
+    m.ok = true;
+    return m;
+}
+
+void addRatios(CompareReferencesResult& res, const std::string& scenario, double target) {
+    const SegmentCostModel seg = fitSegments(res.rows, scenario);
+    if (!seg.ok) return;
+    char detail[400];
+    for (const CompareRow& r : res.rows) {
+        if (r.scenario != scenario || !std::isfinite(r.historyError) || r.time_s <= 0) continue;
+        if (r.model != "nonlinear FlexiblePlate" && r.model != "nonlinear direct") continue;
+        const double nEq = seg.segmentsFor(r.historyError), tEq = seg.costFor(r.historyError);
+        std::snprintf(detail, sizeof detail,
+                      "%s (%s) has error %.3g%% in %.4g s; the segment chain needs %.1f segments for it "
+                      "(e = %.3g%% (%g/n)^2), %.4g s (t ~ n^%.2f)",
+                      r.model.c_str(), r.resolution.c_str(), 100 * r.historyError, r.time_s, nEq, 100 * seg.e0,
+                      seg.n0, tEq, seg.p);
+        res.ratios.push_back({scenario + ": rigid segments of equal accuracy / " + r.model + " (" + r.resolution + ")",
+                              tEq / r.time_s, detail});
+        if (r.historyError <= target) {
+            const double nT = seg.segmentsFor(target), tT = seg.costFor(target);
+            std::snprintf(detail, sizeof detail,
+                          "at the target error %.3g%%: %.1f segments%s, %.4g s, against %.4g s for %s (%s), whose "
+                          "error is %.3g%%",
+                          100 * target, nT, nT < seg.n0 ? " (extrapolated below the coarsest chain)" : "", tT, r.time_s, r.model.c_str(), r.resolution.c_str(),
+                          100 * r.historyError);
+            res.ratios.push_back({scenario + ": rigid segments at " + num(100 * target) + "% / " + r.model + " (" +
+                                      r.resolution + ")",
+                                  tT / r.time_s, detail});
+        }
+    }
+    // FlexiblePlate against the direct model, same modes.
+    for (const CompareRow& f : res.rows) {
+        if (f.scenario != scenario || f.model != "nonlinear FlexiblePlate") continue;
+        for (const CompareRow& d : res.rows)
+            if (d.scenario == scenario && d.model == "nonlinear direct" && d.size == f.size && d.time_s > 0) {
+                std::snprintf(detail, sizeof detail, "%.4g s against %.4g s, %d modes", f.time_s, d.time_s, f.size);
+                res.ratios.push_back({scenario + ": nonlinear FlexiblePlate / nonlinear direct (" + f.resolution + ")",
+                                      f.time_s / d.time_s, detail});
+            }
+    }
+}
+
+// ----------------------------------------------------------- the plate ----
+
+std::shared_ptr<const PlateModel> frequencyPlate(int spanwise) {
+    Material m;
+    m.youngsModulus_Pa = 70e9;
+    m.poissonRatio = 0.3;
+    m.thickness_m = 0.002;
+    m.density_kg_m3 = 2700;
+    PlateModelOptions o;
+    o.spanwiseFunctions = spanwise;
+    o.chordwiseFunctions = std::max(1, spanwise * 4 / 5);
+    return std::make_shared<PlateModel>(Planform::rectangle(1.0, 0.5), m, o);
+}
+
+double maxRelativeError(const std::vector<double>& w, const std::vector<double>& ref, int n) {
+    double e = 0;
+    for (int k = 0; k < n; ++k) e = std::max(e, std::abs(w[k] - ref[k]) / ref[k]);
+    return e;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------- options ----
+
+void CompareReferencesOptions::validate() const {
+    requireRange(spinupFinalRate_rad_s, 0, 1000, true, "the spin-up's final rate Omega_s [rad/s]");
+    requireRange(spinupTime_s, 0, 1e4, true, "the spin-up time T_s [s]");
+    requireRange(spinupDuration_s, 0, 1e4, true, "the spin-up duration [s]");
+    require(std::isfinite(swingTorque_N_m) && swingTorque_N_m != 0 && std::abs(swingTorque_N_m) <= 1e6,
+            "compare-references: the swing torque = " + num(swingTorque_N_m) +
+                " N m must be finite, non-zero and at most 1e6 in magnitude");
+    requireRange(swingFrequency_Hz, 0, 100, true, "the swing torque's frequency [Hz]");
+    requireRange(swingDuration_s, 0, 1e4, true, "the swing duration [s]");
+    requireInts(modes, 3, 12, 1, "modes");
+    requireInts(segments, 2, 512, 3, "segments");
+    requireInts(gridStrips, 1, 24, 0, "grid strips");
+    requireInts(ritzFunctions, 3, 12, 0, "Ritz functions");
+    requireInts(calculixMeshes, 2, 64, 0, "CalculiX meshes");
+    require(!scenarios.empty(), "compare-references: no scenario given; allowed: spinup, swing, frequencies");
+    for (const std::string& s : scenarios)
+        require(s == "spinup" || s == "swing" || s == "frequencies",
+                "compare-references: scenario '" + s + "' is not one of: spinup, swing, frequencies");
+    requireRange(accuracy, 0, 0.01, true, "the integrator accuracy");
+    requireRange(reportInterval_s, 0, 1, true, "the report interval [s]");
+    requireRange(targetError, 0, 0.5, true, "the target error");
+    require(repeats >= 1 && repeats <= 50, "compare-references: repeats = " + std::to_string(repeats) +
+                                               " is outside the allowed range [1, 50]");
+    require(spinupDuration_s / reportInterval_s <= 1e6 && swingDuration_s / reportInterval_s <= 1e6,
+            "compare-references: the report interval " + num(reportInterval_s) + " s gives more than 1e6 samples");
+}
+
+// ------------------------------------------------------------------ study ----
+
+CompareReferencesResult runCompareReferences(const CompareReferencesOptions& o) {
+    o.validate();
+    CompareReferencesResult res;
+    auto has = [&](const char* s) { return std::find(o.scenarios.begin(), o.scenarios.end(), s) != o.scenarios.end(); };
+    std::vector<int> segs = o.segments, modes = o.modes;
+    std::sort(segs.begin(), segs.end());
+    std::sort(modes.begin(), modes.end());
+    const int nSeg = int(segs.size()), nMod = int(modes.size());
+    const bool ccx = o.calculix && !o.calculixMeshes.empty() && has("frequencies") &&
+                     internal::isCalculixFound(o.calculixExecutable);
+    int total = 0, done = 0;
+    if (has("spinup")) total += nSeg + 2 * nMod + 3;
+    if (has("swing")) total += nSeg + 2 * nMod + 3;
+    if (has("frequencies"))
+        total += 1 + int(o.ritzFunctions.size()) + int(o.gridStrips.size()) + (ccx ? int(o.calculixMeshes.size()) : 0);
+    auto step = [&](const std::string& what) {
+        if (o.progress) o.progress(what, done, total);
+        ++done;
+    };
+    const KaneBeam beam;
+    const std::shared_ptr<const PlateModel> kane = beam.makePlateModel();
+
+    // ---------------------------------------------------------- spin-up --
+    if (has("spinup")) {
+        SpinupOptions so;
+        so.beam = beam;
+        so.profile.finalRate_rad_s = o.spinupFinalRate_rad_s;
+        so.profile.spinupTime_s = o.spinupTime_s;
+        so.duration_s = o.spinupDuration_s;
+        so.accuracy = o.accuracy;
+        so.reportInterval_s = o.reportInterval_s;
+        std::vector<Track> segTracks;
+        std::vector<CompareRow> segRows;
+        for (int n : segs) {
+            step("spinup: rigid segments, " + std::to_string(n) + " segments");
+            CompareRow row;
+            const SpinupResult r = timed(o.repeats, [&] { return runRigidSegmentSpinup(so, n); }, row.time_s);
+            segTracks.push_back(fromSpinup(r));
+            row.scenario = "spinup";
+            row.model = "rigid segments";
+            row.resolution = std::to_string(n) + " segments";
+            row.size = row.dof = n;
+            segRows.push_back(row);
+        }
+        const Track ref = richardson(segTracks[nSeg - 2], segs[nSeg - 2], segTracks[nSeg - 1], segs[nSeg - 1]);
+        double refMin = 0, tMin = 0;
+        for (size_t k = 0; k < ref.t.size(); ++k)
+            if (ref.w[k] < refMin) { refMin = ref.w[k]; tMin = ref.t[k]; }
+        res.referencePeak_m = refMin;
+        res.references.push_back("spinup: Richardson extrapolation of the " + std::to_string(segs[nSeg - 2]) + "- and " +
+                                 std::to_string(segs[nSeg - 1]) + "-segment histories; peak " + num(refMin) +
+                                 " m at t = " + num(tMin) + " s (|w|/L = " + num(std::abs(refMin) / beam.length_m) +
+                                 ")");
+        for (int i = 0; i < nSeg; ++i) {
+            measure(segTracks[i], ref, false, segRows[i]);
+            segRows[i].inReference = i >= nSeg - 2;
+            res.rows.push_back(segRows[i]);
+        }
+        {
+            step("spinup: rigid plate");
+            CompareRow row;
+            row.scenario = "spinup";
+            row.model = "rigid";
+            row.resolution = "-";
+            row.peakError = row.historyError = 1;  // w ≡ 0
+            row.time_s = 0;
+            row.note = "no deflection (w = 0): not run";
+            res.rows.push_back(row);
+        }
+        auto runFp = [&](Fidelity fid, int m, bool direct) {
+            const std::string model = std::string(toString(fid)) + (direct ? " direct" : " FlexiblePlate");
+            step("spinup: " + model + ", " + std::to_string(m) + " modes");
+            SpinupOptions mo = so;
+            mo.fidelity = fid;
+            mo.numModes = m;
+            CompareRow row;
+            const SpinupResult r =
+                timed(o.repeats, [&] { return direct ? runDirectSpinup(mo) : runSpinup(mo); }, row.time_s);
+            row.scenario = "spinup";
+            row.model = model;
+            row.resolution = std::to_string(m) + " modes";
+            row.size = row.dof = m;
+            measure(fromSpinup(r), ref, false, row);
+            res.rows.push_back(row);
+        };
+        runFp(Fidelity::Linear, modes.back(), false);
+        for (int m : modes) runFp(Fidelity::Nonlinear, m, false);
+        runFp(Fidelity::Linear, modes.back(), true);
+        for (int m : modes) runFp(Fidelity::Nonlinear, m, true);
+        addRatios(res, "spinup", o.targetError);
+    }
+
+    // ------------------------------------------------------------ swing --
+    if (has("swing")) {
+        const SwingSetup sw{beam, o.swingTorque_N_m, o.swingFrequency_Hz, o.swingDuration_s, o.reportInterval_s,
+                            o.accuracy};
+        std::vector<Track> segTracks;
+        std::vector<CompareRow> segRows;
+        for (int n : segs) {
+            step("swing: rigid segments, " + std::to_string(n) + " segments");
+            CompareRow row;
+            segTracks.push_back(timed(o.repeats, [&] { return swingSegments(sw, n); }, row.time_s));
+            row.scenario = "swing";
+            row.model = "rigid segments";
+            row.resolution = std::to_string(n) + " segments";
+            row.size = n;
+            row.dof = n + 1;
+            segRows.push_back(row);
+        }
+        const Track ref = richardson(segTracks[nSeg - 2], segs[nSeg - 2], segTracks[nSeg - 1], segs[nSeg - 1]);
+        res.references.push_back("swing: Richardson extrapolation of the " + std::to_string(segs[nSeg - 2]) + "- and " +
+                                 std::to_string(segs[nSeg - 1]) +
+                                 "-segment tip locations in Ground; peak |w| in F " + num(peakAbs(ref.w)) + " m");
+        for (int i = 0; i < nSeg; ++i) {
+            measure(segTracks[i], ref, true, segRows[i]);
+            segRows[i].inReference = i >= nSeg - 2;
+            res.rows.push_back(segRows[i]);
+        }
+        auto run = [&](Fidelity fid, int m, bool direct) {
+            const std::string model =
+                fid == Fidelity::Rigid ? "rigid" : std::string(toString(fid)) + (direct ? " direct" : " FlexiblePlate");
+            step("swing: " + model + (fid == Fidelity::Rigid ? "" : ", " + std::to_string(m) + " modes"));
+            CompareRow row;
+            const Track h = timed(o.repeats,
+                                  [&] { return direct ? swingDirect(sw, kane, fid, m) : swingFlexiblePlate(sw, kane, fid, m); },
+                                  row.time_s);
+            row.scenario = "swing";
+            row.model = model;
+            row.resolution = fid == Fidelity::Rigid ? "-" : std::to_string(m) + " modes";
+            row.size = fid == Fidelity::Rigid ? 0 : m;
+            row.dof = row.size + 1;
+            measure(h, ref, true, row);
+            res.rows.push_back(row);
+        };
+        run(Fidelity::Rigid, 0, false);
+        run(Fidelity::Linear, modes.back(), false);
+        for (int m : modes) run(Fidelity::Nonlinear, m, false);
+        run(Fidelity::Linear, modes.back(), true);
+        for (int m : modes) run(Fidelity::Nonlinear, m, true);
+        addRatios(res, "swing", o.targetError);
+    }
+
+    // ------------------------------------------------------ frequencies --
+    if (has("frequencies")) {
+        const int nf = 5;
+        step("frequencies: Ritz reference (14 x 11)");
+        const std::shared_ptr<const PlateModel> refPlate = frequencyPlate(14);
+        std::vector<double> ref(nf);
+        for (int k = 0; k < nf; ++k) ref[k] = refPlate->getNaturalFrequency_rad_s(k);
+        res.references.push_back("frequencies: Ritz values of a 14 x 11 polynomial basis, 1 m x 0.5 m x 2 mm "
+                                 "aluminium plate (nu = 0.3), first five: " +
+                                 num(ref[0] / (2 * Pi)) + ", " + num(ref[1] / (2 * Pi)) + ", " + num(ref[2] / (2 * Pi)) +
+                                 ", " + num(ref[3] / (2 * Pi)) + ", " + num(ref[4] / (2 * Pi)) + " Hz");
+        for (int nb : o.ritzFunctions) {
+            step("frequencies: Ritz " + std::to_string(nb));
+            CompareRow row;
+            const auto plate = timed(o.repeats, [&] { return frequencyPlate(nb); }, row.time_s);
+            std::vector<double> w(nf);
+            for (int k = 0; k < nf; ++k) w[k] = plate->getNaturalFrequency_rad_s(k);
+            row.scenario = "frequencies";
+            row.model = "Ritz";
+            row.resolution = std::to_string(nb) + "x" + std::to_string(std::max(1, nb * 4 / 5)) + " functions";
+            row.size = row.dof = plate->getNumModes();
+            row.peakError = std::abs(w[0] - ref[0]) / ref[0];
+            row.historyError = maxRelativeError(w, ref, nf);
+            row.note = "the modes FlexiblePlate and the direct model use";
+            res.rows.push_back(row);
+        }
+        const RigidSegmentGridPlate gp = RigidSegmentGridPlate::fromPlateModel(*refPlate);
+        for (int ny : o.gridStrips) {
+            const int nx = 2 * ny;
+            step("frequencies: segment grid " + std::to_string(nx) + " x " + std::to_string(ny));
+            CompareRow row;
+            const std::vector<double> w = timed(
+                o.repeats,
+                [&] {
+                    MultibodySystem sys;
+                    SimbodyMatterSubsystem matter(sys);
+                    GeneralForceSubsystem forces(sys);
+                    MobilizedBody ground = matter.Ground();
+                    const RigidSegmentGrid grid(forces, ground, gp, nx, ny);
+                    State s = sys.realizeTopology();
+                    sys.realize(s, Stage::Position);
+                    return grid.calcClampedFrequencies_rad_s(s);
+                },
+                row.time_s);
+            row.scenario = "frequencies";
+            row.model = "segment grid";
+            row.resolution = std::to_string(nx) + "x" + std::to_string(ny);
+            row.size = row.dof = nx * ny;
+            if (int(w.size()) >= nf) {
+                row.peakError = std::abs(w[0] - ref[0]) / ref[0];
+                row.historyError = maxRelativeError(w, ref, nf);
+            } else {
+                row.peakError = row.historyError = kNaN;
+                row.note = "fewer than five modes";
+            }
+            res.rows.push_back(row);
+        }
+        if (o.calculix && !o.calculixMeshes.empty() && !ccx)
+            res.messages.push_back("CalculiX column skipped: ccx not found" +
+                                   (o.calculixExecutable.empty() ? std::string(" on PATH (install calculix-ccx)")
+                                                                 : " at '" + o.calculixExecutable + "'"));
+        if (ccx) {
+            for (int ne : o.calculixMeshes) {
+                const int nc = std::max(2, ne / 2);
+                step("frequencies: CalculiX S8R " + std::to_string(ne) + " x " + std::to_string(nc));
+                CompareRow row;
+                int nodes = 0;
+                const std::vector<double> w = timed(
+                    o.repeats,
+                    [&] {
+                        return internal::calcCalculixOutOfPlaneFrequencies(refPlate->getPlanform(),
+                                                                           refPlate->getMaterial(), ne, nc, 12,
+                                                                           o.calculixExecutable, nodes);
+                    },
+                    row.time_s);
+                row.scenario = "frequencies";
+                row.model = "CalculiX S8R";
+                row.resolution = std::to_string(ne) + "x" + std::to_string(nc) + " elements";
+                row.size = ne * nc;
+                row.dof = nodes * 6;
+                if (int(w.size()) >= nf) {
+                    row.peakError = std::abs(w[0] - ref[0]) / ref[0];
+                    row.historyError = maxRelativeError(w, ref, nf);
+                } else {
+                    row.peakError = row.historyError = kNaN;
+                    row.note = "fewer than five out-of-plane modes";
+                }
+                row.note = row.note.empty() ? "wall time includes the ccx process" : row.note;
+                res.rows.push_back(row);
+            }
+        }
+        // Grid of equal accuracy against the cheapest Ritz basis: e and t
+        // fitted as powers of the strips.
+        std::vector<double> x, le, lt;
+        for (const CompareRow& r : res.rows)
+            if (r.scenario == "frequencies" && r.model == "segment grid" && std::isfinite(r.historyError) &&
+                r.time_s > 0) {
+                x.push_back(std::log(std::sqrt(r.size / 2.0)));
+                le.push_back(std::log(r.historyError));
+                lt.push_back(std::log(r.time_s));
+            }
+        if (x.size() >= 2) {
+            double ae, pe, at, pt;
+            fitLine(x, le, ae, pe);
+            fitLine(x, lt, at, pt);
+            for (const CompareRow& r : res.rows)
+                if (r.scenario == "frequencies" && r.model == "Ritz" && r.time_s > 0 && pe < 0) {
+                    const double e = std::max(r.historyError, o.targetError);
+                    const double lny = (std::log(e) - ae) / pe, t = std::exp(at + pt * lny);
+                    char detail[300];
+                    std::snprintf(detail, sizeof detail,
+                                  "a %.1f x %.1f grid reaches %.3g%% (error ~ n_y^%.2f, time ~ n_y^%.2f): %.4g s "
+                                  "against %.4g s for the Ritz basis (%.3g%%)",
+                                  2 * std::exp(lny), std::exp(lny), 100 * e, pe, pt, t, r.time_s,
+                                  100 * r.historyError);
+                    res.ratios.push_back({"frequencies: segment grid at " + num(100 * e) + "% / Ritz (" +
+                                              r.resolution + ")",
+                                          t / r.time_s, detail});
+                    break;
+                }
+        }
+    }
+    if (o.progress) o.progress("done", total, total);
+    return res;
+}
+
+// ---------------------------------------------------------------- output ----
+
+namespace {
+std::string csvField(const std::string& s) {
+    if (s.find_first_of(",\"\n") == std::string::npos) return s;
+    std::string q = "\"";
+    for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+    return q + "\"";
+}
+std::string csvNumber(double v) {
+    if (!std::isfinite(v)) return "";
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.8g", v);
+    return buf;
+}
+nlohmann::ordered_json jsonNumber(double v) {
+    return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
+}
+}  // namespace
+
+void writeCompareReferencesCsv(const CompareReferencesResult& r, const std::string& path) {
+    std::ostringstream os;
+    os << "scenario,model,resolution,size,dof,time_s,steps,peak_error,history_error,diverged,in_reference,note\n";
+    for (const CompareRow& row : r.rows)
+        os << row.scenario << ',' << csvField(row.model) << ',' << csvField(row.resolution) << ',' << row.size << ','
+           << row.dof << ',' << csvNumber(row.time_s) << ',' << row.steps << ',' << csvNumber(row.peakError) << ','
+           << csvNumber(row.historyError) << ',' << (row.diverged ? 1 : 0) << ',' << (row.inReference ? 1 : 0) << ','
+           << csvField(row.note) << '\n';
+    writeFileAtomically(path, os.str());
+}
+
+void writeCompareReferencesJson(const CompareReferencesResult& r, const CompareReferencesOptions& o,
+                                const std::string& path) {
+    nlohmann::ordered_json j;
+    j["options"] = {{"scenarios", o.scenarios},
+                    {"spinup_final_rate_rad_s", o.spinupFinalRate_rad_s},
+                    {"spinup_time_s", o.spinupTime_s},
+                    {"spinup_duration_s", o.spinupDuration_s},
+                    {"swing_torque_N_m", o.swingTorque_N_m},
+                    {"swing_frequency_Hz", o.swingFrequency_Hz},
+                    {"swing_duration_s", o.swingDuration_s},
+                    {"modes", o.modes},
+                    {"segments", o.segments},
+                    {"grid_strips", o.gridStrips},
+                    {"ritz_functions", o.ritzFunctions},
+                    {"calculix_meshes", o.calculixMeshes},
+                    {"calculix", o.calculix},
+                    {"accuracy", o.accuracy},
+                    {"report_interval_s", o.reportInterval_s},
+                    {"target_error", o.targetError},
+                    {"repeats", o.repeats}};
+    j["rows"] = nlohmann::ordered_json::array();
+    for (const CompareRow& row : r.rows)
+        j["rows"].push_back({{"scenario", row.scenario},
+                             {"model", row.model},
+                             {"resolution", row.resolution},
+                             {"size", row.size},
+                             {"dof", row.dof},
+                             {"time_s", jsonNumber(row.time_s)},
+                             {"steps", row.steps},
+                             {"peak_error", jsonNumber(row.peakError)},
+                             {"history_error", jsonNumber(row.historyError)},
+                             {"diverged", row.diverged},
+                             {"in_reference", row.inReference},
+                             {"note", row.note}});
+    j["ratios"] = nlohmann::ordered_json::array();
+    for (const CompareRatio& q : r.ratios)
+        j["ratios"].push_back({{"name", q.name}, {"value", jsonNumber(q.value)}, {"detail", q.detail}});
+    j["references"] = r.references;
+    j["messages"] = r.messages;
+    j["spinup_reference_peak_m"] = jsonNumber(r.referencePeak_m);
+    writeFileAtomically(path, j.dump(2) + "\n");
+}
+
+PlotOutcome plotCompareReferences(const CompareReferencesResult& r, const std::string& csvPath,
+                                  const std::string& pngPath) {
+    std::vector<std::string> scen;
+    for (const CompareRow& row : r.rows)
+        if (std::find(scen.begin(), scen.end(), row.scenario) == scen.end()) scen.push_back(row.scenario);
+    std::vector<std::string> models;
+    for (const CompareRow& row : r.rows)
+        if (std::find(models.begin(), models.end(), row.model) == models.end()) models.push_back(row.model);
+    std::ostringstream g;
+    g << "set datafile separator ','\nset logscale xy\nset grid\nset key top right font ',8' opaque box\n"
+      << "set multiplot layout 1," << scen.size() << " title 'flexfold compare-references: error against cost'\n";
+    for (const std::string& s : scen) {
+        g << "set title '" << s << (s == "frequencies" ? " (max error of the first five)" : " (error over the history)")
+          << "'\nset xlabel 'wall time of one run [s]'\nset ylabel 'relative error'\nplot ";
+        bool first = true;
+        int k = 0;
+        for (const std::string& m : models) {
+            ++k;
+            bool any = false;
+            for (const CompareRow& row : r.rows)
+                any = any || (row.scenario == s && row.model == m && row.time_s > 0 && std::isfinite(row.historyError));
+            if (!any) continue;
+            if (!first) g << ", ";
+            first = false;
+            // Column 1 is the scenario, 2 the model: select the rows by both.
+            g << internal::gnuplotQuote(csvPath) << " skip 1 using ((strcol(1) eq '" << s << "' && strcol(2) eq '" << m
+              << "') ? $6 : 1/0):9 with linespoints pt " << (k % 12) + 1 << " lc " << k << " title '" << m << "'";
+        }
+        if (first) g << "1/0 notitle";
+        g << "\n";
+    }
+    g << "unset multiplot";
+    const internal::GnuplotOutcome out =
+        internal::plotWithGnuplot(g.str(), pngPath, 560 * int(std::max<size_t>(1, scen.size())), 620);
+    PlotOutcome p;
+    p.written = out.written;
+    p.message = out.message;
+    return p;
+}
+
+// ------------------------------------------------------ foreshortening limits ----
+
+void ForeshorteningLimitsOptions::validate() const {
+    requireRange(finalRate_rad_s, 0, 1000, true, "the limits study's final rate Omega_s [rad/s]");
+    require(spinupTimes_s.size() >= 2, "compare-references: the limits study needs at least two spin-up times; " +
+                                           std::to_string(spinupTimes_s.size()) + " given");
+    for (double t : spinupTimes_s) requireRange(t, 0, 1e4, true, "a spin-up time of the limits study [s]");
+    requireInts(segments, 2, 512, 2, "limits segments");
+    require(segments.size() == 2, "compare-references: the limits study takes exactly two segment counts; " +
+                                      std::to_string(segments.size()) + " given");
+    require(numModes >= 3 && numModes <= 12, "compare-references: the limits study's modes = " +
+                                                 std::to_string(numModes) + " is outside the allowed range [3, 12]");
+    requireRange(accuracy, 0, 0.01, true, "the limits study's accuracy");
+    requireRange(durationFraction, 0, 2, true, "the limits study's duration fraction");
+}
+
+ForeshorteningLimitsResult runForeshorteningLimits(const ForeshorteningLimitsOptions& o) {
+    o.validate();
+    ForeshorteningLimitsResult res;
+    std::vector<int> segs = o.segments;
+    std::sort(segs.begin(), segs.end());
+    const int total = int(o.spinupTimes_s.size()) * 4;
+    int done = 0;
+    const KaneBeam beam;
+    double sxy_fp = 0, sxy_d = 0, sxx = 0;
+    for (double Ts : o.spinupTimes_s) {
+        SpinupOptions so;
+        so.profile.finalRate_rad_s = o.finalRate_rad_s;
+        so.profile.spinupTime_s = Ts;
+        so.duration_s = o.durationFraction * Ts;
+        so.accuracy = o.accuracy;
+        so.numModes = o.numModes;
+        auto progress = [&](const std::string& what) {
+            if (o.progress) o.progress("limits: T_s = " + num(Ts) + " s, " + what, done, total);
+            ++done;
+        };
+        progress(std::to_string(segs[0]) + " segments");
+        const double w1 = runRigidSegmentSpinup(so, segs[0]).minTipDeflection_m;
+        progress(std::to_string(segs[1]) + " segments");
+        const double w2 = runRigidSegmentSpinup(so, segs[1]).minTipDeflection_m;
+        progress("direct model");
+        const SpinupResult d = runDirectSpinup(so);
+        progress("FlexiblePlate");
+        const SpinupResult f = runSpinup(so);
+        ForeshorteningLimitsRow row;
+        const double a = double(segs[0]) * segs[0], b = double(segs[1]) * segs[1];
+        row.spinupTime_s = Ts;
+        row.peakAcceleration_rad_s2 = 2 * o.finalRate_rad_s / Ts;
+        row.reference_m = (b * w2 - a * w1) / (b - a);
+        row.correction_m = row.reference_m - w2;
+        row.deflectionOverSpan = std::abs(row.reference_m) / beam.length_m;
+        row.direct_m = d.diverged ? kNaN : d.minTipDeflection_m;
+        row.flexiblePlate_m = f.diverged ? kNaN : f.minTipDeflection_m;
+        row.directExcess = (std::abs(row.direct_m) - std::abs(row.reference_m)) / std::abs(row.reference_m);
+        row.flexiblePlateExcess = (std::abs(row.flexiblePlate_m) - std::abs(row.reference_m)) / std::abs(row.reference_m);
+        const double x2 = row.deflectionOverSpan * row.deflectionOverSpan;
+        if (std::isfinite(row.directExcess) && std::isfinite(row.flexiblePlateExcess)) {
+            sxx += x2 * x2;
+            sxy_fp += row.flexiblePlateExcess * x2;
+            sxy_d += row.directExcess * x2;
+        }
+        res.rows.push_back(row);
+    }
+    res.flexiblePlateCoefficient = sxx > 0 ? sxy_fp / sxx : kNaN;
+    res.directCoefficient = sxx > 0 ? sxy_d / sxx : kNaN;
+    for (double level : res.levels) {
+        auto at = [&](double c) {
+            const double x = c > 0 ? std::sqrt(level / c) : kNaN;
+            return x <= 1 ? x : kNaN;
+        };
+        res.flexiblePlateAt.push_back(at(res.flexiblePlateCoefficient));
+        res.directAt.push_back(at(res.directCoefficient));
+    }
+    if (o.progress) o.progress("limits: done", total, total);
+    return res;
+}
+
+void writeForeshorteningLimitsCsv(const ForeshorteningLimitsResult& r, const std::string& path) {
+    std::ostringstream os;
+    os << "spinup_time_s,peak_acceleration_rad_s2,reference_m,correction_m,deflection_over_span,direct_m,"
+          "flexibleplate_m,direct_excess,flexibleplate_excess\n";
+    for (const ForeshorteningLimitsRow& row : r.rows)
+        os << csvNumber(row.spinupTime_s) << ',' << csvNumber(row.peakAcceleration_rad_s2) << ','
+           << csvNumber(row.reference_m) << ',' << csvNumber(row.correction_m) << ','
+           << csvNumber(row.deflectionOverSpan) << ',' << csvNumber(row.direct_m) << ','
+           << csvNumber(row.flexiblePlate_m) << ',' << csvNumber(row.directExcess) << ','
+           << csvNumber(row.flexiblePlateExcess) << '\n';
+    writeFileAtomically(path, os.str());
+}
+
+void writeForeshorteningLimitsJson(const ForeshorteningLimitsResult& r, const std::string& path) {
+    nlohmann::ordered_json j;
+    j["rows"] = nlohmann::ordered_json::array();
+    for (const ForeshorteningLimitsRow& row : r.rows)
+        j["rows"].push_back({{"spinup_time_s", row.spinupTime_s},
+                             {"peak_acceleration_rad_s2", row.peakAcceleration_rad_s2},
+                             {"reference_m", row.reference_m},
+                             {"correction_m", row.correction_m},
+                             {"deflection_over_span", row.deflectionOverSpan},
+                             {"direct_m", jsonNumber(row.direct_m)},
+                             {"flexibleplate_m", jsonNumber(row.flexiblePlate_m)},
+                             {"direct_excess", jsonNumber(row.directExcess)},
+                             {"flexibleplate_excess", jsonNumber(row.flexiblePlateExcess)}});
+    j["excess_model"] = "excess = a (w/L)^2, least squares through the origin";
+    j["flexibleplate_coefficient"] = jsonNumber(r.flexiblePlateCoefficient);
+    j["direct_coefficient"] = jsonNumber(r.directCoefficient);
+    j["levels"] = r.levels;
+    nlohmann::ordered_json fp = nlohmann::ordered_json::array(), d = nlohmann::ordered_json::array();
+    for (size_t k = 0; k < r.levels.size(); ++k) {
+        fp.push_back(jsonNumber(r.flexiblePlateAt[k]));
+        d.push_back(jsonNumber(r.directAt[k]));
+    }
+    j["flexibleplate_deflection_over_span_at_levels"] = fp;
+    j["direct_deflection_over_span_at_levels"] = d;
+    writeFileAtomically(path, j.dump(2) + "\n");
+}
+
+}  // namespace flexfold

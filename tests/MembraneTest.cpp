@@ -10,7 +10,9 @@
 #include "flexfold/FlexiblePlate.h"
 #include "flexfold/Linearization.h"
 #include "flexfold/PlateModel.h"
+#include "flexfold/SpinStudies.h"
 #include "internal/Membrane.h"
+#include "internal/SpinupRun.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -545,6 +547,59 @@ TEST(Membrane, FlexiblePlateLinearisationGivesTheMembraneSlope) {
         EXPECT_NEAR(k, slope(md, mode, Axis::HingeLine), 0.01 * std::abs(slope(md, mode, Axis::HingeLine)) + 2e-4)
             << "mode " << mode + 1;
         EXPECT_NEAR(k, kReferences[0].k[mode], 0.10 * kReferences[0].k[mode]) << "mode " << mode + 1;
+    }
+}
+
+
+// The Kane-Ryan-Banerjee spin-up (issue 3's benchmark) with the membrane
+// model: for the beam-like plate (ν = 0, one chordwise function) the
+// membrane field is the fibre-wise one, so the spin-up must give the same tip
+// history as the fibre-wise run of runSpinup, with or without the quartic
+// membrane potential (a developable bending stores no membrane energy).
+TEST(Membrane, KaneSpinupIsUnchangedForTheBeamLikePlate) {
+    using namespace SimTK;
+    flexfold::SpinupOptions fibre;
+    fibre.profile.finalRate_rad_s = 6;
+    fibre.fidelity = flexfold::Fidelity::Nonlinear;
+    fibre.numModes = 4;
+    fibre.reportInterval_s = 0.05;
+    const flexfold::SpinupResult ref = flexfold::runSpinup(fibre);
+    ASSERT_FALSE(ref.diverged) << ref.stopReason;
+
+    const auto beamModel = fibre.beam.makePlateModel();
+    PlateModelOptions po = beamModel->getOptions();
+    po.foreshortening = ForeshorteningModel::Membrane;
+    po.inPlaneChordwiseFunctions = 2;
+    const auto model = std::make_shared<const PlateModel>(beamModel->getPlanform(), beamModel->getMaterial(), po);
+    for (bool quartic : {false, true}) {
+        MultibodySystem system;
+        SimbodyMatterSubsystem matter(system);
+        GeneralForceSubsystem forces(system);
+        const Rotation R(UnitVec3(0, -1, 0), ZAxis);  // hub axis -y_F, as runSpinup
+        MobilizedBody::Pin hub(matter.Ground(), Transform(R), Body::Rigid(MassProperties(0, Vec3(0), Inertia(0))),
+                               Transform(R));
+        flexfold::FlexiblePlateOptions o;
+        o.fidelity = flexfold::Fidelity::Nonlinear;
+        o.numModes = 4;
+        o.membraneEnergy = quartic;
+        flexfold::FlexiblePlate plate(forces, hub, model, o);
+        Motion::Custom(hub, new flexfold::internal::PrescribedSpinupMotion(fibre.profile));
+        State s = system.realizeTopology();
+        RungeKuttaMersonIntegrator integ(system);
+        integ.setAccuracy(fibre.accuracy);
+        integ.initialize(s);
+        const double L = fibre.beam.length_m, yTip = 0.5 * fibre.beam.chord_m;
+        double maxDiff = 0, minTip = 0;
+        for (const flexfold::SpinupSample& smp : ref.history) {
+            while (integ.getTime() < smp.t_s * (1 - 1e-14)) integ.stepTo(smp.t_s);
+            const double w = plate.calcDeflection(integ.getState(), L, yTip);
+            maxDiff = std::max(maxDiff, std::abs(w - smp.tipDeflection_m));
+            minTip = std::min(minTip, w);
+        }
+        std::printf("membrane spin-up (quartic %d): min tip %.6f m (fibre-wise %.6f m), max difference %.3g m\n", int(quartic),
+                    minTip, ref.minTipDeflection_m, maxDiff);
+        EXPECT_NEAR(minTip, ref.minTipDeflection_m, 1e-3 * std::abs(ref.minTipDeflection_m)) << "quartic " << quartic;
+        EXPECT_LT(maxDiff, 2e-3 * std::abs(ref.minTipDeflection_m)) << "quartic " << quartic;
     }
 }
 

@@ -46,6 +46,7 @@
  * Reference: G. Dhondt, CalculiX CrunchiX User's Manual 2.20 (keywords
  * *SHELL SECTION, *FREQUENCY, *STATIC, *DLOAD CENTRIF, *STEP PERTURBATION).
  */
+#include "flexfold/SpinAxis.h"
 #include "flexfold/PlateModel.h"
 
 #include <SimTKcommon.h>
@@ -79,12 +80,6 @@ struct FeMeshOptions {
     static FeMeshOptions graded(int spanwise, int chordwise, double grading = 0.99);
     /** Throws std::invalid_argument naming the bad value and the range. */
     void validate() const;
-};
-
-/** Axis of a steady spin, through F's origin (root leading edge). */
-enum class SpinAxis {
-    HingeLine,    ///< the y axis: the plate spins about its root edge line
-    PlateNormal   ///< the z axis: the plate spins in its own plane
 };
 
 /** How the driver finds and runs ccx. */

@@ -32,6 +32,7 @@
  */
 #include "flexfold/FlexiblePlate.h"
 #include "flexfold/PlateModel.h"
+#include "flexfold/SpinAxis.h"
 
 #include <functional>
 #include <memory>
@@ -39,9 +40,6 @@
 #include <vector>
 
 namespace flexfold {
-
-/** Hub axis of a spin study: F's hinge line (y) or the plate normal (z). */
-enum class SpinAxis { HingeLine, PlateNormal };
 
 /** "hinge" or "normal" (throws std::invalid_argument otherwise). */
 SpinAxis spinAxisFromString(const std::string& name);

@@ -6,7 +6,7 @@
 //
 //  - Spinup/<model>/<n>: the Kane spin-up (Ωs = 6 rad/s, Ts = 15 s), first
 //    8 s (past the peak lag at 6.8 s), accuracy 1e-6. Reference: Richardson
-//    extrapolation of the 32- and 64-segment chains' peak tip deflection.
+//    extrapolation of the 16- and 32-segment chains' peak tip deflection.
 //    error = |peak − reference| / |reference|.
 //  - Frequencies/<model>/<n>: the first five clamped frequencies of the
 //    1 m x 0.5 m aluminium plate. Reference: Ritz 14 x 11. error = the
@@ -39,9 +39,9 @@ flexfold::SpinupOptions spinupOptions() {
 double spinupReferencePeak() {
     static const double peak = [] {
         const flexfold::SpinupOptions o = spinupOptions();
-        const double a = flexfold::runRigidSegmentSpinup(o, 32).minTipDeflection_m;
-        const double b = flexfold::runRigidSegmentSpinup(o, 64).minTipDeflection_m;
-        return (64.0 * 64 * b - 32.0 * 32 * a) / (64.0 * 64 - 32.0 * 32);
+        const double a = flexfold::runRigidSegmentSpinup(o, 16).minTipDeflection_m;
+        const double b = flexfold::runRigidSegmentSpinup(o, 32).minTipDeflection_m;
+        return (32.0 * 32 * b - 16.0 * 16 * a) / (32.0 * 32 - 16.0 * 16);
     }();
     return peak;
 }
@@ -78,21 +78,9 @@ void BM_SpinupSegments(benchmark::State& state) {
 }
 BENCHMARK(BM_SpinupSegments)->Name("Spinup/RigidSegments")->Arg(4)->Arg(8)->Arg(12)->Arg(16)->Unit(benchmark::kMillisecond);
 
-std::shared_ptr<const flexfold::PlateModel> aluminiumPlate(int spanwise) {
-    flexfold::Material m;
-    m.youngsModulus_Pa = 70e9;
-    m.poissonRatio = 0.3;
-    m.thickness_m = 0.002;
-    m.density_kg_m3 = 2700;
-    flexfold::PlateModelOptions o;
-    o.spanwiseFunctions = spanwise;
-    o.chordwiseFunctions = std::max(1, spanwise * 4 / 5);
-    return std::make_shared<flexfold::PlateModel>(flexfold::Planform::rectangle(1.0, 0.5), m, o);
-}
-
 const std::vector<double>& ritzReference() {
     static const std::vector<double> ref = [] {
-        const auto p = aluminiumPlate(14);
+        const auto p = flexfold::makeCompareReferencesPlate(14);
         std::vector<double> w;
         for (int k = 0; k < 5; ++k) w.push_back(p->getNaturalFrequency_rad_s(k));
         return w;
@@ -110,7 +98,7 @@ void reportFrequencies(benchmark::State& state, const std::vector<double>& w) {
 void BM_FrequenciesRitz(benchmark::State& state) {
     std::vector<double> w(5);
     for (auto _ : state) {
-        const auto p = aluminiumPlate(int(state.range(0)));
+        const auto p = flexfold::makeCompareReferencesPlate(int(state.range(0)));
         for (int k = 0; k < 5; ++k) w[k] = p->getNaturalFrequency_rad_s(k);
     }
     reportFrequencies(state, w);
@@ -118,7 +106,7 @@ void BM_FrequenciesRitz(benchmark::State& state) {
 BENCHMARK(BM_FrequenciesRitz)->Name("Frequencies/Ritz")->Arg(6)->Arg(8)->Unit(benchmark::kMillisecond);
 
 void BM_FrequenciesGrid(benchmark::State& state) {
-    const auto plate = aluminiumPlate(6);
+    const auto plate = flexfold::makeCompareReferencesPlate(6);
     const flexfold::RigidSegmentGridPlate gp = flexfold::RigidSegmentGridPlate::fromPlateModel(*plate);
     const int ny = int(state.range(0));
     std::vector<double> w;

@@ -10,6 +10,7 @@
 #include "flexfold/Scenario.h"  // writeFileAtomically
 #include "internal/CalculixFrequencies.h"
 #include "internal/Gnuplot.h"
+#include "internal/Require.h"
 
 #include <nlohmann/json.hpp>
 
@@ -31,15 +32,8 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::string num(double v) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.6g", v);
-    return buf;
-}
-
-void require(bool ok, const std::string& message) {
-    if (!ok) throw std::invalid_argument(message);
-}
+using internal::num;
+using internal::require;
 
 void requireRange(double v, double lo, double hi, bool loOpen, const std::string& what) {
     const bool ok = std::isfinite(v) && (loOpen ? v > lo : v >= lo) && v <= hi;
@@ -340,7 +334,21 @@ void addRatios(CompareReferencesResult& res, const std::string& scenario, double
 
 // ----------------------------------------------------------- the plate ----
 
-std::shared_ptr<const PlateModel> frequencyPlate(int spanwise) {
+double maxRelativeError(const std::vector<double>& w, const std::vector<double>& ref, int n) {
+    double e = 0;
+    for (int k = 0; k < n; ++k) e = std::max(e, std::abs(w[k] - ref[k]) / ref[k]);
+    return e;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------- options ----
+
+std::shared_ptr<const PlateModel> makeCompareReferencesPlate(int spanwise) {
+    require(spanwise >= 3 && spanwise <= PlateModelOptions::kMaxFunctionsPerDirection,
+            "makeCompareReferencesPlate: spanwiseFunctions = " + std::to_string(spanwise) +
+                " is outside the allowed range [3, " + std::to_string(PlateModelOptions::kMaxFunctionsPerDirection) +
+                "]");
     Material m;
     m.youngsModulus_Pa = 70e9;
     m.poissonRatio = 0.3;
@@ -351,16 +359,6 @@ std::shared_ptr<const PlateModel> frequencyPlate(int spanwise) {
     o.chordwiseFunctions = std::max(1, spanwise * 4 / 5);
     return std::make_shared<PlateModel>(Planform::rectangle(1.0, 0.5), m, o);
 }
-
-double maxRelativeError(const std::vector<double>& w, const std::vector<double>& ref, int n) {
-    double e = 0;
-    for (int k = 0; k < n; ++k) e = std::max(e, std::abs(w[k] - ref[k]) / ref[k]);
-    return e;
-}
-
-}  // namespace
-
-// ---------------------------------------------------------------- options ----
 
 void CompareReferencesOptions::validate() const {
     requireRange(spinupFinalRate_rad_s, 0, 1000, true, "the spin-up's final rate Omega_s [rad/s]");
@@ -537,7 +535,7 @@ CompareReferencesResult runCompareReferences(const CompareReferencesOptions& o) 
     if (has("frequencies")) {
         const int nf = 5;
         step("frequencies: Ritz reference (14 x 11)");
-        const std::shared_ptr<const PlateModel> refPlate = frequencyPlate(14);
+        const std::shared_ptr<const PlateModel> refPlate = makeCompareReferencesPlate(14);
         std::vector<double> ref(nf);
         for (int k = 0; k < nf; ++k) ref[k] = refPlate->getNaturalFrequency_rad_s(k);
         res.references.push_back("frequencies: Ritz values of a 14 x 11 polynomial basis, 1 m x 0.5 m x 2 mm "
@@ -547,7 +545,7 @@ CompareReferencesResult runCompareReferences(const CompareReferencesOptions& o) 
         for (int nb : o.ritzFunctions) {
             step("frequencies: Ritz " + std::to_string(nb));
             CompareRow row;
-            const auto plate = timed(o.repeats, [&] { return frequencyPlate(nb); }, row.time_s);
+            const auto plate = timed(o.repeats, [&] { return makeCompareReferencesPlate(nb); }, row.time_s);
             std::vector<double> w(nf);
             for (int k = 0; k < nf; ++k) w[k] = plate->getNaturalFrequency_rad_s(k);
             row.scenario = "frequencies";

@@ -5,6 +5,7 @@
 #include "flexfold/DirectModel.h"
 
 #include "internal/SpinupRun.h"
+#include "internal/Require.h"
 
 #include <Eigen/Dense>
 
@@ -24,15 +25,8 @@ using VecN = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxN, 1>;
 using MatD = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxDof, kMaxDof>;
 using VecD = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxDof, 1>;
 
-std::string num(double v) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.6g", v);
-    return buf;
-}
-
-void require(bool ok, const std::string& message) {
-    if (!ok) throw std::invalid_argument(message);
-}
+using internal::num;
+using internal::require;
 
 bool finite(const SimTK::Vec3& v) { return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]); }
 

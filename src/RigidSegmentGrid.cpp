@@ -3,6 +3,8 @@
 // side and one Force::Custom for the chordwise, Poisson and twist energy.
 #include "flexfold/RigidSegmentGrid.h"
 
+#include "internal/Require.h"
+
 #include <Eigen/Dense>
 
 #include <algorithm>
@@ -17,15 +19,8 @@ using namespace SimTK;
 
 namespace {
 
-std::string num(double v) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.6g", v);
-    return buf;
-}
-
-void require(bool ok, const std::string& message) {
-    if (!ok) throw std::invalid_argument(message);
-}
+using internal::num;
+using internal::require;
 
 // k_t,j of the header (0-based segment j; 0 for a single strip).
 double twistStiffness(const RigidSegmentGridPlate& p, int nx, int ny, int j) {

@@ -4,6 +4,7 @@
 #include "flexfold/RigidSegmentPlate.h"
 
 #include "internal/SpinupRun.h"
+#include "internal/Require.h"
 
 #include <Eigen/Dense>
 
@@ -19,15 +20,8 @@ using namespace SimTK;
 
 namespace {
 
-std::string num(double v) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.6g", v);
-    return buf;
-}
-
-void require(bool ok, const std::string& message) {
-    if (!ok) throw std::invalid_argument(message);
-}
+using internal::num;
+using internal::require;
 
 // A thin strip lamina of length len along x (from the body origin) and chord c
 // along y from y0: its mass properties about the body origin.

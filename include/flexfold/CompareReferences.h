@@ -39,6 +39,7 @@
 #include "flexfold/SpinStudies.h"
 
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -113,6 +114,11 @@ struct CompareReferencesResult {
     std::vector<std::string> messages;    ///< e.g. why CalculiX was skipped
     double referencePeak_m = 0;           ///< spin-up reference peak tip deflection
 };
+
+/** The plate of the frequency scenario: 1 m × 0.5 m, 2 mm aluminium
+ * (E = 70 GPa, ν = 0.3, 2700 kg/m³), polynomial basis of spanwiseFunctions
+ * × max(1, 4/5 of it) functions (spanwiseFunctions in [3, 32]). */
+std::shared_ptr<const PlateModel> makeCompareReferencesPlate(int spanwiseFunctions);
 
 /** Runs every scenario and model of `options` (see the file comment). */
 CompareReferencesResult runCompareReferences(const CompareReferencesOptions& options);

@@ -1,5 +1,7 @@
 #include "internal/SpinupRun.h"
 
+#include "internal/Require.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -8,14 +10,6 @@
 
 namespace flexfold {
 namespace internal {
-
-namespace {
-std::string num(double v) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.6g", v);
-    return buf;
-}
-}  // namespace
 
 std::vector<double> makeSpinupReportTimes(const SpinupOptions& o) {
     std::vector<double> times;

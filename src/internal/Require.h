@@ -1,0 +1,25 @@
+#pragma once
+// The two helpers of every input check in the library: a number as it is
+// printed in messages (%.6g), and throwing std::invalid_argument with a
+// message when a condition fails. Internal to the library.
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+
+namespace flexfold {
+namespace internal {
+
+/** v as "%.6g". */
+inline std::string num(double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.6g", v);
+    return buf;
+}
+
+/** Throws std::invalid_argument(message) unless ok. */
+inline void require(bool ok, const std::string& message) {
+    if (!ok) throw std::invalid_argument(message);
+}
+
+}  // namespace internal
+}  // namespace flexfold

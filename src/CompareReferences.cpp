@@ -740,7 +740,7 @@ PlotOutcome plotCompareReferences(const CompareReferencesResult& r, const std::s
     for (const CompareRow& row : r.rows)
         if (std::find(models.begin(), models.end(), row.model) == models.end()) models.push_back(row.model);
     std::ostringstream g;
-    g << "set datafile separator ','\nset logscale xy\nset grid\nset key top right font ',8' opaque box\n"
+    g << "set datafile separator ','\nset logscale xy\nset format x '%g'\nset format y '%g'\nset grid\nset key top right font ',8' opaque box\n"
       << "set multiplot layout 1," << scen.size() << " title 'flexfold compare-references: error against cost'\n";
     for (const std::string& s : scen) {
         g << "set title '" << s << (s == "frequencies" ? " (max error of the first five)" : " (error over the history)")

@@ -148,6 +148,35 @@ void measure(const Track& h, const Track& ref, bool useGround, CompareRow& row) 
     row.peakError = useGround ? kNaN : std::abs(peakAbs(h.w) - peak) / peak;
 }
 
+// Runs the chains of `segments` (ascending) with run(n), adds their rows
+// (measured against the Richardson extrapolation of the two finest, which
+// it returns) to rows.
+template <class Step, class Run>
+Track runSegmentChains(const std::string& scenario, const std::vector<int>& segments, int repeats, bool useGround,
+                       int extraDof, Step step, Run run, std::vector<CompareRow>& rows) {
+    const int n = int(segments.size());
+    std::vector<Track> tracks;
+    std::vector<CompareRow> segRows;
+    for (int k : segments) {
+        step(scenario + ": rigid segments, " + std::to_string(k) + " segments");
+        CompareRow row;
+        tracks.push_back(timed(repeats, [&] { return run(k); }, row.time_s));
+        row.scenario = scenario;
+        row.model = "rigid segments";
+        row.resolution = std::to_string(k) + " segments";
+        row.size = k;
+        row.dof = k + extraDof;
+        segRows.push_back(row);
+    }
+    Track ref = richardson(tracks[n - 2], segments[n - 2], tracks[n - 1], segments[n - 1]);
+    for (int i = 0; i < n; ++i) {
+        measure(tracks[i], ref, useGround, segRows[i]);
+        segRows[i].inReference = i >= n - 2;
+        rows.push_back(segRows[i]);
+    }
+    return ref;
+}
+
 // ---------------------------------------------------------------- swing ----
 
 class HingeTorque : public Force::Custom::Implementation {
@@ -420,20 +449,9 @@ CompareReferencesResult runCompareReferences(const CompareReferencesOptions& o) 
         so.duration_s = o.spinupDuration_s;
         so.accuracy = o.accuracy;
         so.reportInterval_s = o.reportInterval_s;
-        std::vector<Track> segTracks;
-        std::vector<CompareRow> segRows;
-        for (int n : segs) {
-            step("spinup: rigid segments, " + std::to_string(n) + " segments");
-            CompareRow row;
-            const SpinupResult r = timed(o.repeats, [&] { return runRigidSegmentSpinup(so, n); }, row.time_s);
-            segTracks.push_back(fromSpinup(r));
-            row.scenario = "spinup";
-            row.model = "rigid segments";
-            row.resolution = std::to_string(n) + " segments";
-            row.size = row.dof = n;
-            segRows.push_back(row);
-        }
-        const Track ref = richardson(segTracks[nSeg - 2], segs[nSeg - 2], segTracks[nSeg - 1], segs[nSeg - 1]);
+        const Track ref = runSegmentChains("spinup", segs, o.repeats, false, 0, step, [&](int n) {
+            return fromSpinup(runRigidSegmentSpinup(so, n));
+        }, res.rows);
         double refMin = 0, tMin = 0;
         for (size_t k = 0; k < ref.t.size(); ++k)
             if (ref.w[k] < refMin) { refMin = ref.w[k]; tMin = ref.t[k]; }
@@ -442,11 +460,6 @@ CompareReferencesResult runCompareReferences(const CompareReferencesOptions& o) 
                                  std::to_string(segs[nSeg - 1]) + "-segment histories; peak " + num(refMin) +
                                  " m at t = " + num(tMin) + " s (|w|/L = " + num(std::abs(refMin) / beam.length_m) +
                                  ")");
-        for (int i = 0; i < nSeg; ++i) {
-            measure(segTracks[i], ref, false, segRows[i]);
-            segRows[i].inReference = i >= nSeg - 2;
-            res.rows.push_back(segRows[i]);
-        }
         {
             step("spinup: rigid plate");
             CompareRow row;
@@ -485,28 +498,11 @@ CompareReferencesResult runCompareReferences(const CompareReferencesOptions& o) 
     if (has("swing")) {
         const SwingSetup sw{beam, o.swingTorque_N_m, o.swingFrequency_Hz, o.swingDuration_s, o.reportInterval_s,
                             o.accuracy};
-        std::vector<Track> segTracks;
-        std::vector<CompareRow> segRows;
-        for (int n : segs) {
-            step("swing: rigid segments, " + std::to_string(n) + " segments");
-            CompareRow row;
-            segTracks.push_back(timed(o.repeats, [&] { return swingSegments(sw, n); }, row.time_s));
-            row.scenario = "swing";
-            row.model = "rigid segments";
-            row.resolution = std::to_string(n) + " segments";
-            row.size = n;
-            row.dof = n + 1;
-            segRows.push_back(row);
-        }
-        const Track ref = richardson(segTracks[nSeg - 2], segs[nSeg - 2], segTracks[nSeg - 1], segs[nSeg - 1]);
+        const Track ref = runSegmentChains("swing", segs, o.repeats, true, 1, step,
+                                           [&](int n) { return swingSegments(sw, n); }, res.rows);
         res.references.push_back("swing: Richardson extrapolation of the " + std::to_string(segs[nSeg - 2]) + "- and " +
                                  std::to_string(segs[nSeg - 1]) +
                                  "-segment tip locations in Ground; peak |w| in F " + num(peakAbs(ref.w)) + " m");
-        for (int i = 0; i < nSeg; ++i) {
-            measure(segTracks[i], ref, true, segRows[i]);
-            segRows[i].inReference = i >= nSeg - 2;
-            res.rows.push_back(segRows[i]);
-        }
         auto run = [&](Fidelity fid, int m, bool direct) {
             const std::string model =
                 fid == Fidelity::Rigid ? "rigid" : std::string(toString(fid)) + (direct ? " direct" : " FlexiblePlate");

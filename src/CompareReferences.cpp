@@ -3,8 +3,10 @@
 // timed, against converged references.
 #include "flexfold/CompareReferences.h"
 
+#include "flexfold/CalculixDriver.h"
 #include "flexfold/DirectModel.h"
 #include "flexfold/FlexiblePlate.h"
+#include "flexfold/FoldingWing.h"
 #include "flexfold/RigidSegmentGrid.h"
 #include "flexfold/RigidSegmentPlate.h"
 #include "flexfold/Scenario.h"  // writeFileAtomically
@@ -12,6 +14,7 @@
 #include "internal/Gnuplot.h"
 #include "internal/Require.h"
 
+#include <Eigen/Dense>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -293,6 +296,185 @@ Track swingDirect(const SwingSetup& w, const std::shared_ptr<const PlateModel>& 
     return h;
 }
 
+
+// ----------------------------------------------------------------- fold ----
+
+// The root hinge's schedule of the fold scenario, for the mechanisms that
+// have no AngleSchedule actuation of their own (the segment chain).
+class RootScheduleMotion : public Motion::Custom::Implementation {
+public:
+    explicit RootScheduleMotion(AngleSchedule s) : sched_(std::move(s)) {}
+    Implementation* clone() const override { return new RootScheduleMotion(*this); }
+    Motion::Level getLevel(const State&) const override { return Motion::Position; }
+    void calcPrescribedPosition(const State& s, int nq, Real* q) const override {
+        if (nq == 1) q[0] = sched_.getAngle(s.getTime());
+    }
+    void calcPrescribedPositionDot(const State& s, int nq, Real* qd) const override {
+        if (nq == 1) qd[0] = sched_.getRate(s.getTime());
+    }
+    void calcPrescribedPositionDotDot(const State& s, int nq, Real* qdd) const override {
+        if (nq == 1) qdd[0] = sched_.getAcceleration(s.getTime());
+    }
+
+private:
+    AngleSchedule sched_;
+};
+
+struct FoldSetup {
+    SwingSetup run;          // the Kane beam, τ0, f, duration, report interval, accuracy
+    RigidPanel inner;        // beam-like inner panel
+    AngleSchedule root;      // θ1(t)
+};
+
+FoldSetup makeFoldSetup(const CompareReferencesOptions& o, const KaneBeam& beam) {
+    FoldSetup f{{beam, o.foldTorque_N_m, o.foldFrequency_Hz, o.foldDuration_s, o.reportInterval_s, o.accuracy},
+                RigidPanel(), AngleSchedule()};
+    f.inner.planform = Planform::rectangle(o.foldInnerSpan_m, beam.chord_m);
+    f.inner.thickness_m = beam.thickness_m;
+    f.inner.density_kg_m3 = beam.massPerLength_kg_m / (beam.chord_m * beam.thickness_m);
+    const double T = o.foldDuration_s;
+    f.root = AngleSchedule({0, 0.5 * T, T}, {0, o.foldRootAngle_rad, 0});
+    return f;
+}
+
+Track foldWing(const FoldSetup& w, const std::shared_ptr<const PlateModel>& model, Fidelity fid, int modes) {
+    MultibodySystem system;
+    SimbodyMatterSubsystem matter(system);
+    GeneralForceSubsystem forces(system);
+    FoldingWingGeometry g;
+    g.innerPanels = {w.inner};
+    g.outerPlate = model;
+    FoldingWingOptions wo;
+    wo.plate.fidelity = fid;
+    wo.plate.numModes = fid == Fidelity::Rigid ? 1 : modes;
+    wo.decorate = false;
+    const double tau0 = w.run.tau0, f = w.run.f;
+    wo.hinges = {HingeActuation::prescribed(w.root),
+                 HingeActuation::free([tau0, f](double t) { return tau0 * std::sin(2 * Pi * f * t); })};
+    const FoldingWing wing(forces, matter.updGround(), Transform(), g, wo);
+    State s = system.realizeTopology();
+    wing.setInitialState(s);
+    return stepSystem(system, s, w.run, 1e-2 * w.run.accuracy, [&](const State& st, Track& h) {
+        h.t.push_back(st.getTime());
+        h.w.push_back(wing.calcTipDeflection(st));
+        h.p.push_back(wing.findTipLocationInGround(st));
+    });
+}
+
+Track foldSegments(const FoldSetup& w, int n) {
+    MultibodySystem system;
+    SimbodyMatterSubsystem matter(system);
+    GeneralForceSubsystem forces(system);
+    MobilizedBody::Pin inner(matter.Ground(), Transform(pinOnY()), Body::Rigid(w.inner.calcMassProperties()),
+                             Transform(pinOnY()));
+    Motion::Custom(inner, new RootScheduleMotion(w.root));
+    const double a1 = w.inner.planform.span_m;
+    MobilizedBody::Pin hub(inner, Transform(pinOnY(), Vec3(a1, 0, 0)),
+                           Body::Rigid(MassProperties(0, Vec3(0), Inertia(0))), Transform(pinOnY()));
+    Force::Custom(forces, new HingeTorque(hub, w.run.tau0, w.run.f));
+    const RigidSegmentPlate chain(forces, hub, RigidSegmentBeam::fromKaneBeam(w.run.beam), n);
+    State s = system.realizeTopology();
+    system.prescribe(s);
+    const double L = w.run.beam.length_m, yc = 0.5 * w.run.beam.chord_m;
+    return stepSystem(system, s, w.run, 0, [&](const State& st, Track& h) {
+        const Vec3 p_F = chain.findPointLocationInFrame(st, L, yc);
+        h.t.push_back(st.getTime());
+        h.w.push_back(p_F[2]);
+        h.p.push_back(hub.getBodyTransform(st) * p_F);
+    });
+}
+
+Track foldDirect(const FoldSetup& w, const std::shared_ptr<const PlateModel>& model, Fidelity fid, int modes) {
+    DirectModelOptions o;
+    o.fidelity = fid;
+    o.numModes = fid == Fidelity::Rigid ? 0 : modes;
+    const MassProperties mp = w.inner.calcMassProperties();
+    DirectInnerPanel in;
+    in.mass_kg = mp.getMass();
+    in.centerOfMass_m = mp.getMassCenter();
+    in.inertiaAboutHinge_kg_m2 = mp.getInertia().getMoments()[1];
+    in.foldHinge_m = Vec3(w.inner.planform.span_m, 0, 0);
+    const AngleSchedule root = w.root;
+    const double tau0 = w.run.tau0, f = w.run.f;
+    const DirectModel dm(model, in,
+                         DirectHinge::prescribed([root](double t) { return root.getAngle(t); },
+                                                 [root](double t) { return root.getRate(t); },
+                                                 [root](double t) { return root.getAcceleration(t); }),
+                         DirectHinge::freeWithTorque([tau0, f](double t) { return tau0 * std::sin(2 * Pi * f * t); }),
+                         o);
+    DirectState s = dm.makeState(0);
+    const double L = w.run.beam.length_m, yc = 0.5 * w.run.beam.chord_m;
+    Track h;
+    const DirectRunStats st = dm.simulate(s, w.run.duration, w.run.accuracy, w.run.dt, [&](const DirectState& ds) {
+        h.t.push_back(ds.time_s);
+        h.w.push_back(dm.calcDeflection(ds, L, yc));
+        h.p.push_back(dm.findPointLocationInGround(ds, L, yc));
+        return true;
+    });
+    h.steps = st.numSteps;
+    return h;
+}
+
+// ------------------------------------------------------ spin frequencies ----
+
+// Rotating-frame frequencies [rad/s], ascending (0 for a real root pair),
+// of the direct model about the steady spin Ω about the hinge line: central
+// differences of its accelerations in (η, η̇), eigenvalues of the first-order
+// system.
+std::vector<double> directSpinFrequencies(const std::shared_ptr<const PlateModel>& plate, Fidelity fid, int modes,
+                                          double omega) {
+    DirectModelOptions o;
+    o.fidelity = fid;
+    o.numModes = modes;
+    const DirectModel dm(plate, DirectHinge::steady(omega), o);
+    const DirectState s0 = dm.makeState(0);
+    const int n = dm.getNumCoordinates(), m = dm.getNumModes();
+    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * m, 2 * m);
+    A.topRightCorner(m, m).setIdentity();
+    std::vector<double> q, u, ap(n), am(n);
+    const double h = 1e-7;
+    for (int j = 0; j < 2 * m; ++j) {
+        for (int sign : {1, -1}) {
+            q = s0.q;
+            u = s0.u;
+            (j < m ? q[1 + j] : u[1 + j - m]) += sign * h;
+            dm.calcAccelerations(s0.time_s, q.data(), u.data(), sign > 0 ? ap.data() : am.data());
+        }
+        for (int i = 0; i < m; ++i) A(m + i, j) = (ap[1 + i] - am[1 + i]) / (2 * h);
+    }
+    const Eigen::EigenSolver<Eigen::MatrixXd> es(A, false);
+    std::vector<double> w;
+    int real = 0;
+    for (int k = 0; k < 2 * m; ++k) {
+        const double im = es.eigenvalues()[k].imag();
+        if (im > 1e-9 * std::max(1.0, std::abs(es.eigenvalues()[k].real()))) w.push_back(im);
+        else if (std::abs(im) <= 1e-9 * std::max(1.0, std::abs(es.eigenvalues()[k].real()))) ++real;
+    }
+    for (int k = 0; k < real / 2; ++k) w.push_back(0);
+    std::sort(w.begin(), w.end());
+    return w;
+}
+
+// Rotating-frame frequencies [rad/s] of FlexiblePlate (runCampbell) at the
+// spin rates omegas (evenly spaced from 0), per rate the first ones ascending.
+std::vector<std::vector<double>> flexiblePlateSpinFrequencies(const std::shared_ptr<const PlateModel>& plate,
+                                                              Fidelity fid, int modes,
+                                                              const std::vector<double>& omegas) {
+    CampbellOptions co;
+    co.axis = SpinAxis::HingeLine;
+    co.fidelities = {fid};
+    co.maxSpinRatio = omegas.back() / plate->getNaturalFrequency_rad_s(0);
+    co.numPoints = int(omegas.size());
+    co.numModes = modes;
+    const CampbellResult r = runCampbell(plate, co);
+    std::vector<std::vector<double>> w;
+    for (const std::vector<double>& f : r.curves.at(0).frequencies_Hz) {
+        w.emplace_back();
+        for (double v : f) w.back().push_back(2 * Pi * v);
+    }
+    return w;
+}
+
 // --------------------------------------------------------------- ratios ----
 
 // Segment chain of equal accuracy: e(n) = e0 (n0/n)² from the coarsest run,
@@ -373,7 +555,12 @@ double maxRelativeError(const std::vector<double>& w, const std::vector<double>&
 
 // ---------------------------------------------------------------- options ----
 
-std::shared_ptr<const PlateModel> makeCompareReferencesPlate(int spanwise) {
+const std::vector<std::string>& compareReferencesScenarios() {
+    static const std::vector<std::string> names = {"spinup", "swing", "frequencies", "spin-frequencies", "fold"};
+    return names;
+}
+
+std::shared_ptr<const PlateModel> makeCompareReferencesPlate(int spanwise, ForeshorteningModel foreshortening) {
     require(spanwise >= 3 && spanwise <= PlateModelOptions::kMaxFunctionsPerDirection,
             "makeCompareReferencesPlate: spanwiseFunctions = " + std::to_string(spanwise) +
                 " is outside the allowed range [3, " + std::to_string(PlateModelOptions::kMaxFunctionsPerDirection) +
@@ -386,6 +573,7 @@ std::shared_ptr<const PlateModel> makeCompareReferencesPlate(int spanwise) {
     PlateModelOptions o;
     o.spanwiseFunctions = spanwise;
     o.chordwiseFunctions = std::max(1, spanwise * 4 / 5);
+    o.foreshortening = foreshortening;
     return std::make_shared<PlateModel>(Planform::rectangle(1.0, 0.5), m, o);
 }
 
@@ -403,16 +591,35 @@ void CompareReferencesOptions::validate() const {
     requireInts(gridStrips, 1, 24, 0, "grid strips");
     requireInts(ritzFunctions, 3, 12, 0, "Ritz functions");
     requireInts(calculixMeshes, 2, 64, 0, "CalculiX meshes");
-    require(!scenarios.empty(), "compare-references: no scenario given; allowed: spinup, swing, frequencies");
-    for (const std::string& s : scenarios)
-        require(s == "spinup" || s == "swing" || s == "frequencies",
-                "compare-references: scenario '" + s + "' is not one of: spinup, swing, frequencies");
+    std::string allowed;
+    for (const std::string& n : compareReferencesScenarios()) allowed += (allowed.empty() ? "" : ", ") + n;
+    require(!scenarios.empty(), "compare-references: no scenario given; allowed: " + allowed);
+    std::set<std::string> seenScenarios;
+    for (const std::string& s : scenarios) {
+        const auto& all = compareReferencesScenarios();
+        require(std::find(all.begin(), all.end(), s) != all.end(),
+                "compare-references: scenario '" + s + "' is not one of: " + allowed);
+        require(seenScenarios.insert(s).second, "compare-references: scenario '" + s + "' is repeated");
+    }
+    requireRange(spinMaxRatio, 0, 2, true, "the largest spin ratio Omega/omega0");
+    require(spinPoints >= 2 && spinPoints <= 21, "compare-references: spin points = " + std::to_string(spinPoints) +
+                                                     " is outside the allowed range [2, 21]");
+    require(spinModes >= 5 && spinModes <= 12, "compare-references: spin modes = " + std::to_string(spinModes) +
+                                                   " is outside the allowed range [5, 12]");
+    require(std::isfinite(foldTorque_N_m) && foldTorque_N_m != 0 && std::abs(foldTorque_N_m) <= 1e6,
+            "compare-references: the fold torque = " + num(foldTorque_N_m) +
+                " N m must be finite, non-zero and at most 1e6 in magnitude");
+    requireRange(foldFrequency_Hz, 0, 100, true, "the fold torque's frequency [Hz]");
+    requireRange(foldDuration_s, 0, 1e4, true, "the fold duration [s]");
+    requireRange(foldRootAngle_rad, -Pi / 2, Pi / 2, false, "the fold scenario's root angle [rad]");
+    requireRange(foldInnerSpan_m, 0, 100, true, "the fold scenario's inner span [m]");
     requireRange(accuracy, 0, 0.01, true, "the integrator accuracy");
     requireRange(reportInterval_s, 0, 1, true, "the report interval [s]");
     requireRange(targetError, 0, 0.5, true, "the target error");
     require(repeats >= 1 && repeats <= 50, "compare-references: repeats = " + std::to_string(repeats) +
                                                " is outside the allowed range [1, 50]");
-    require(spinupDuration_s / reportInterval_s <= 1e6 && swingDuration_s / reportInterval_s <= 1e6,
+    require(spinupDuration_s / reportInterval_s <= 1e6 && swingDuration_s / reportInterval_s <= 1e6 &&
+                foldDuration_s / reportInterval_s <= 1e6,
             "compare-references: the report interval " + num(reportInterval_s) + " s gives more than 1e6 samples");
 }
 
@@ -426,13 +633,16 @@ CompareReferencesResult runCompareReferences(const CompareReferencesOptions& o) 
     std::sort(segs.begin(), segs.end());
     std::sort(modes.begin(), modes.end());
     const int nSeg = int(segs.size()), nMod = int(modes.size());
-    const bool ccx = o.calculix && !o.calculixMeshes.empty() && has("frequencies") &&
+    const bool ccx = o.calculix && !o.calculixMeshes.empty() && (has("frequencies") || has("spin-frequencies")) &&
                      internal::isCalculixFound(o.calculixExecutable);
     int total = 0, done = 0;
     if (has("spinup")) total += nSeg + 2 * nMod + 3;
     if (has("swing")) total += nSeg + 2 * nMod + 3;
     if (has("frequencies"))
         total += 1 + int(o.ritzFunctions.size()) + int(o.gridStrips.size()) + (ccx ? int(o.calculixMeshes.size()) : 0);
+    if (has("spin-frequencies"))
+        total += 3 * std::max<int>(1, int(o.ritzFunctions.size())) + 3 + (ccx ? int(o.calculixMeshes.size()) : 0);
+    if (has("fold")) total += nSeg + 2 * nMod + 3;
     auto step = [&](const std::string& what) {
         if (o.progress) o.progress(what, done, total);
         ++done;
@@ -649,6 +859,203 @@ CompareReferencesResult runCompareReferences(const CompareReferencesOptions& o) 
                 }
         }
     }
+
+    // ------------------------------------------------- spin frequencies --
+    if (has("spin-frequencies")) {
+        const int nf = 5;
+        const std::string S = "spin-frequencies";
+        step(S + ": Ritz reference at rest (14 x 11)");
+        const std::shared_ptr<const PlateModel> refPlate = makeCompareReferencesPlate(14);
+        const double w0 = refPlate->getNaturalFrequency_rad_s(0);
+        std::vector<double> omegas, rest(nf);
+        for (int k = 0; k < o.spinPoints; ++k) omegas.push_back(o.spinMaxRatio * w0 * k / (o.spinPoints - 1));
+        for (int i = 0; i < nf; ++i) rest[i] = refPlate->getNaturalFrequency_rad_s(i);
+        struct SpinRun {
+            CompareRow row;
+            std::vector<std::vector<double>> w;  // w[spin rate][mode] [rad/s]
+        };
+        std::vector<SpinRun> runs;
+        auto addRun = [&](const std::string& model, const std::string& resolution, int size, int dof, double time_s,
+                          std::vector<std::vector<double>> w, const std::string& note) {
+            SpinRun r;
+            r.row.scenario = S;
+            r.row.model = model;
+            r.row.resolution = resolution;
+            r.row.size = size;
+            r.row.dof = dof;
+            r.row.time_s = time_s;
+            r.row.note = note;
+            r.w = std::move(w);
+            runs.push_back(std::move(r));
+        };
+        std::vector<int> bases = o.ritzFunctions.empty() ? std::vector<int>{8} : o.ritzFunctions;
+        std::sort(bases.begin(), bases.end());
+        auto basisName = [](int nb) { return std::to_string(nb) + "x" + std::to_string(std::max(1, nb * 4 / 5)); };
+        auto runPlate = [&](int nb, Fidelity fid, ForeshorteningModel fs) {
+            const std::string model = std::string(toString(fid)) + " FlexiblePlate" +
+                                      (fs == ForeshorteningModel::Membrane ? " (membrane)" : "");
+            step(S + ": " + model + ", " + basisName(nb));
+            int m = 0;
+            double t = 0;
+            auto w = timed(o.repeats,
+                           [&] {
+                               const auto plate = makeCompareReferencesPlate(nb, fs);
+                               m = std::min(o.spinModes, plate->getNumModes());
+                               return flexiblePlateSpinFrequencies(plate, fid, m, omegas);
+                           },
+                           t);
+            addRun(model, std::to_string(m) + " modes of " + basisName(nb), m, m, t, std::move(w),
+                   "runCampbell (linearize); time includes the plate's precomputation");
+        };
+        auto runDirect = [&](int nb, Fidelity fid) {
+            const std::string model = std::string(toString(fid)) + " direct";
+            step(S + ": " + model + ", " + basisName(nb));
+            int m = 0;
+            double t = 0;
+            auto w = timed(o.repeats,
+                           [&] {
+                               const auto plate = makeCompareReferencesPlate(nb);
+                               m = std::min(o.spinModes, plate->getNumModes());
+                               std::vector<std::vector<double>> r;
+                               for (double om : omegas) r.push_back(directSpinFrequencies(plate, fid, m, om));
+                               return r;
+                           },
+                           t);
+            addRun(model, std::to_string(m) + " modes of " + basisName(nb), m, m, t, std::move(w),
+                   "central differences of the accelerations (fibre-wise foreshortening)");
+        };
+        for (int nb : bases) {
+            runPlate(nb, Fidelity::Nonlinear, ForeshorteningModel::FibreWise);
+            runPlate(nb, Fidelity::Nonlinear, ForeshorteningModel::Membrane);
+            runDirect(nb, Fidelity::Nonlinear);
+        }
+        runPlate(bases.back(), Fidelity::Linear, ForeshorteningModel::FibreWise);
+        runDirect(bases.back(), Fidelity::Linear);
+        if (o.calculix && !o.calculixMeshes.empty() && !ccx && !has("frequencies"))
+            res.messages.push_back("CalculiX column skipped: ccx not found" +
+                                   (o.calculixExecutable.empty() ? std::string(" on PATH (install calculix-ccx)")
+                                                                 : " at '" + o.calculixExecutable + "'"));
+        int refRun = -1;
+        if (ccx) {
+            std::vector<int> meshes = o.calculixMeshes;
+            std::sort(meshes.begin(), meshes.end());
+            CalculixOptions co;
+            co.executable = o.calculixExecutable;
+            for (int ne : meshes) {
+                const int nc = std::max(2, ne / 2);
+                step(S + ": CalculiX S8R graded " + std::to_string(ne) + " x " + std::to_string(nc) + ", " +
+                     std::to_string(omegas.size()) + " spin rates");
+                // Graded towards the clamped root and the free edges (the
+                // meshes of docs/calculix.md): the membrane prestress
+                // concentrates at the clamped corners.
+                const FeMeshOptions mesh = FeMeshOptions::graded(ne, nc);
+                int nodes = 0;
+                double t = 0;
+                auto w = timed(o.repeats,
+                               [&] {
+                                   std::vector<std::vector<double>> r;
+                                   for (double om : omegas) {
+                                       const FeFrequencyResult fe = CalculixDriver(co).calcFrequenciesUnderSpin(
+                                           refPlate->getPlanform(), refPlate->getMaterial(), 12, mesh,
+                                           SpinAxis::HingeLine, om);
+                                       r.emplace_back();
+                                       for (size_t k = 0; k < fe.omega_rad_s.size(); ++k)
+                                           if (fe.isOutOfPlane(int(k))) r.back().push_back(fe.omega_rad_s[k]);
+                                       nodes = int(fe.mesh.nodes.size());
+                                   }
+                                   return r;
+                               },
+                               t);
+                addRun("CalculiX S8R graded", std::to_string(ne) + "x" + std::to_string(nc) + " elements", ne * nc, 6 * nodes,
+                       t, std::move(w), "NLGEOM + CENTRIF, then PERTURBATION *FREQUENCY; wall time includes the ccx "
+                                        "processes");
+                refRun = int(runs.size()) - 1;
+            }
+        }
+        std::string refWhat;
+        if (refRun < 0) {
+            for (size_t k = 0; k < runs.size(); ++k)
+                if (runs[k].row.model == "nonlinear FlexiblePlate (membrane)") refRun = int(k);  // the largest basis
+            refWhat = "the membrane FlexiblePlate on the " + basisName(bases.back()) +
+                      " basis (no CalculiX: not an independent reference)";
+        } else {
+            refWhat = "the finest CalculiX mesh (" + runs[refRun].row.resolution + ")";
+        }
+        runs[refRun].row.inReference = true;
+        const std::vector<std::vector<double>>& src = runs[refRun].w;
+        std::vector<std::vector<double>> ref(omegas.size(), std::vector<double>(nf));
+        bool refOk = true;
+        for (const auto& v : src) refOk = refOk && int(v.size()) >= nf;
+        if (refOk)
+            for (size_t j = 0; j < omegas.size(); ++j)
+                for (int i = 0; i < nf; ++i)
+                    ref[j][i] = std::sqrt(std::max(0.0, rest[i] * rest[i] + src[j][i] * src[j][i] - src[0][i] * src[0][i]));
+        const size_t J = omegas.size() - 1;
+        const double k1ref = refOk ? (ref[J][0] * ref[J][0] - ref[0][0] * ref[0][0]) / (omegas[J] * omegas[J]) : kNaN;
+        for (SpinRun& r : runs) {
+            bool ok = refOk;
+            for (const auto& v : r.w) ok = ok && int(v.size()) >= nf;
+            if (!ok) {
+                r.row.peakError = r.row.historyError = kNaN;
+                r.row.note = "fewer than five frequencies";
+            } else {
+                double e = 0;
+                for (size_t j = 0; j < omegas.size(); ++j)
+                    for (int i = 0; i < nf; ++i) e = std::max(e, std::abs(r.w[j][i] - ref[j][i]) / ref[j][i]);
+                const double k1 = (r.w[J][0] * r.w[J][0] - r.w[0][0] * r.w[0][0]) / (omegas[J] * omegas[J]);
+                r.row.historyError = e;
+                r.row.peakError = std::abs(k1 - k1ref) / std::abs(k1ref);
+                char b[160];
+                std::snprintf(b, sizeof b, "; k1 = %.4f; f1 at Omega/omega0 = %g: %.5g Hz", k1, o.spinMaxRatio,
+                              r.w[J][0] / (2 * Pi));
+                r.row.note += b;
+            }
+            res.rows.push_back(r.row);
+        }
+        std::string desc = S + ": about the hinge line at Omega/omega0 = 0.." + num(o.spinMaxRatio) + " (" +
+                           std::to_string(o.spinPoints) + " rates, omega0 = " + num(w0) +
+                           " rad/s); omega_ref^2 = (Ritz 14 x 11 at rest)^2 + the spin shift of " + refWhat;
+        if (refOk) {
+            desc += "; k1 = " + num(k1ref) + "; first five at the largest rate: ";
+            for (int i = 0; i < nf; ++i) desc += num(ref[J][i] / (2 * Pi)) + (i + 1 < nf ? ", " : " Hz");
+        }
+        res.references.push_back(desc);
+    }
+
+    // ------------------------------------------------------------- fold --
+    if (has("fold")) {
+        const FoldSetup fw = makeFoldSetup(o, beam);
+        const Track ref = runSegmentChains("fold", segs, o.repeats, true, 1, step,
+                                           [&](int n) { return foldSegments(fw, n); }, res.rows);
+        res.references.push_back("fold: Richardson extrapolation of the " + std::to_string(segs[nSeg - 2]) + "- and " +
+                                 std::to_string(segs[nSeg - 1]) + "-segment tip locations in Ground (inner panel " +
+                                 num(o.foldInnerSpan_m) + " m, root angle 0 -> " + num(o.foldRootAngle_rad) +
+                                 " rad -> 0, fold torque " + num(o.foldTorque_N_m) + " sin(2 pi " +
+                                 num(o.foldFrequency_Hz) + " t) N m); peak |w| in F " + num(peakAbs(ref.w)) + " m");
+        auto run = [&](Fidelity fid, int m, bool direct) {
+            const std::string model =
+                fid == Fidelity::Rigid ? "rigid" : std::string(toString(fid)) + (direct ? " direct" : " FlexiblePlate");
+            step("fold: " + model + (fid == Fidelity::Rigid ? "" : ", " + std::to_string(m) + " modes"));
+            CompareRow row;
+            const Track h = timed(
+                o.repeats, [&] { return direct ? foldDirect(fw, kane, fid, m) : foldWing(fw, kane, fid, m); },
+                row.time_s);
+            row.scenario = "fold";
+            row.model = model;
+            row.resolution = fid == Fidelity::Rigid ? "-" : std::to_string(m) + " modes";
+            row.size = fid == Fidelity::Rigid ? 0 : m;
+            row.dof = row.size + 1;  // the free fold hinge (the root is prescribed)
+            measure(h, ref, true, row);
+            if (!direct) row.note = row.note.empty() ? "FoldingWing" : "FoldingWing; " + row.note;
+            res.rows.push_back(row);
+        };
+        run(Fidelity::Rigid, 0, false);
+        run(Fidelity::Linear, modes.back(), false);
+        for (int m : modes) run(Fidelity::Nonlinear, m, false);
+        run(Fidelity::Linear, modes.back(), true);
+        for (int m : modes) run(Fidelity::Nonlinear, m, true);
+        addRatios(res, "fold", o.targetError);
+    }
     if (o.progress) o.progress("done", total, total);
     return res;
 }
@@ -699,6 +1106,14 @@ void writeCompareReferencesJson(const CompareReferencesResult& r, const CompareR
                     {"grid_strips", o.gridStrips},
                     {"ritz_functions", o.ritzFunctions},
                     {"calculix_meshes", o.calculixMeshes},
+                    {"spin_max_ratio", o.spinMaxRatio},
+                    {"spin_points", o.spinPoints},
+                    {"spin_modes", o.spinModes},
+                    {"fold_torque_N_m", o.foldTorque_N_m},
+                    {"fold_frequency_Hz", o.foldFrequency_Hz},
+                    {"fold_duration_s", o.foldDuration_s},
+                    {"fold_root_angle_rad", o.foldRootAngle_rad},
+                    {"fold_inner_span_m", o.foldInnerSpan_m},
                     {"calculix", o.calculix},
                     {"accuracy", o.accuracy},
                     {"report_interval_s", o.reportInterval_s},
@@ -737,9 +1152,13 @@ PlotOutcome plotCompareReferences(const CompareReferencesResult& r, const std::s
         if (std::find(models.begin(), models.end(), row.model) == models.end()) models.push_back(row.model);
     std::ostringstream g;
     g << "set datafile separator ','\nset logscale xy\nset format x '%g'\nset format y '%g'\nset grid\nset key top right font ',8' opaque box\n"
-      << "set multiplot layout 1," << scen.size() << " title 'flexfold compare-references: error against cost'\n";
+      << "set multiplot layout " << (scen.size() + 2) / 3 << "," << std::min<size_t>(3, scen.size())
+      << " title 'flexfold compare-references: error against cost'\n";
     for (const std::string& s : scen) {
-        g << "set title '" << s << (s == "frequencies" ? " (max error of the first five)" : " (error over the history)")
+        g << "set title '" << s
+          << (s == "frequencies" ? " (max error of the first five)"
+              : s == "spin-frequencies" ? " (max error, five modes, all spin rates)"
+                                        : " (error over the history)")
           << "'\nset xlabel 'wall time of one run [s]'\nset ylabel 'relative error'\nplot ";
         bool first = true;
         int k = 0;
@@ -760,7 +1179,8 @@ PlotOutcome plotCompareReferences(const CompareReferencesResult& r, const std::s
     }
     g << "unset multiplot";
     const internal::GnuplotOutcome out =
-        internal::plotWithGnuplot(g.str(), pngPath, 560 * int(std::max<size_t>(1, scen.size())), 620);
+        internal::plotWithGnuplot(g.str(), pngPath, 560 * int(std::clamp<size_t>(scen.size(), 1, 3)),
+                                  620 * int((scen.size() + 2) / 3));
     PlotOutcome p;
     p.written = out.written;
     p.message = out.message;

@@ -5,6 +5,7 @@
 // models sit where the independent measurements of
 // docs/reference-models.md put them; the named ratios follow from the rows);
 // bad options are refused, in the library and on the command line.
+#include "flexfold/CalculixDriver.h"
 #include "flexfold/CompareReferences.h"
 
 #include "support/TestSupport.h"
@@ -47,6 +48,7 @@ const CompareRow* find(const CompareReferencesResult& r, const std::string& scen
 
 CompareReferencesOptions smallOptions() {
     CompareReferencesOptions o;
+    o.scenarios = {"spinup", "swing", "frequencies"};  // the new two have their own tests
     o.spinupDuration_s = 8;  // past the peak lag at 6.8 s
     o.swingDuration_s = 2;
     o.segments = {4, 6, 8};
@@ -176,7 +178,15 @@ TEST(CompareReferences, RefusesBadOptions) {
             "segments value 1 is outside the allowed range [2, 512]");
     refused([](CompareReferencesOptions& o) { o.modes = {2}; }, "modes value 2 is outside the allowed range [3, 12]");
     refused([](CompareReferencesOptions& o) { o.scenarios = {"spinup", "bogus"}; },
-            "scenario 'bogus' is not one of: spinup, swing, frequencies");
+            "scenario 'bogus' is not one of: spinup, swing, frequencies, spin-frequencies, fold");
+    refused([](CompareReferencesOptions& o) { o.scenarios = {"fold", "fold"}; }, "scenario 'fold' is repeated");
+    refused([](CompareReferencesOptions& o) { o.spinPoints = 1; }, "spin points = 1 is outside the allowed range [2, 21]");
+    refused([](CompareReferencesOptions& o) { o.spinModes = 4; }, "spin modes = 4 is outside the allowed range [5, 12]");
+    refused([](CompareReferencesOptions& o) { o.spinMaxRatio = 0; },
+            "the largest spin ratio Omega/omega0 = 0 is outside the allowed range (0, 2]");
+    refused([](CompareReferencesOptions& o) { o.foldTorque_N_m = 0; }, "the fold torque = 0 N m");
+    refused([](CompareReferencesOptions& o) { o.foldRootAngle_rad = 2; }, "the fold scenario's root angle [rad] = 2");
+    refused([](CompareReferencesOptions& o) { o.foldInnerSpan_m = -1; }, "the fold scenario's inner span [m] = -1");
     refused([](CompareReferencesOptions& o) { o.scenarios.clear(); }, "no scenario given");
     refused([](CompareReferencesOptions& o) { o.repeats = 0; }, "repeats = 0 is outside the allowed range [1, 50]");
     refused([](CompareReferencesOptions& o) { o.accuracy = 0; }, "the integrator accuracy = 0");
@@ -202,7 +212,7 @@ TEST(CompareReferencesCli, RefusesBadOptionsWithClearMessages) {
     EXPECT_FALSE(std::filesystem::exists(dir + "/o")) << "checked before anything is written";
     r = runCli("compare-references --scenarios spinup,bogus --out " + dir + "/o");
     EXPECT_EQ(r.exitCode, 2);
-    EXPECT_THAT(r.err, HasSubstr("scenario 'bogus' is not one of: spinup, swing, frequencies"));
+    EXPECT_THAT(r.err, HasSubstr("scenario 'bogus' is not one of: spinup, swing, frequencies, spin-frequencies, fold"));
     r = runCli("compare-references --limits-only --limits-times 5 --out " + dir + "/o");
     EXPECT_EQ(r.exitCode, 2);
     EXPECT_THAT(r.err, HasSubstr("at least two spin-up times; 1 given"));
@@ -223,6 +233,96 @@ TEST(CompareReferencesCli, FrequencyStudyWritesItsFiles) {
     EXPECT_EQ(j["rows"].size(), 4u);
     for (const auto& e : std::filesystem::directory_iterator(dir + "/o"))
         EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << "no temporary file left";
+    std::filesystem::remove_all(dir);
+}
+
+
+// Frequencies under steady spin about the hinge line: the nonlinear models'
+// first stiffening slope k1 = d(ω1²)/d(Ω²) against CalculiX's prestressed
+// perturbation frequencies (graded 8 x 4 S8R, about 1 s) within the 3 % that
+// tests/MembraneTest.cpp established for bending modes; FlexiblePlate and
+// the direct model are the same second-order equations (to the central
+// differences); the linear models lose stiffness as ω1² = ω0² − Ω² (k1 = −1).
+TEST(CompareReferences, SpinFrequenciesAgreeWithCalculixAndTheDirectModel) {
+    if (!flexfold::CalculixDriver::isAvailable()) GTEST_SKIP() << "ccx (Debian package calculix-ccx) not installed";
+    CompareReferencesOptions o;
+    o.scenarios = {"spin-frequencies"};
+    o.ritzFunctions = {6};
+    o.calculixMeshes = {8};
+    const CompareReferencesResult r = runCompareReferences(o);
+    ASSERT_EQ(r.rows.size(), 6u);
+    ASSERT_EQ(r.references.size(), 1u);
+    EXPECT_THAT(r.references[0], HasSubstr("the spin shift of the finest CalculiX mesh (8x4 elements)"));
+    const CompareRow* fp = find(r, "spin-frequencies", "nonlinear FlexiblePlate", 8);
+    const CompareRow* mem = find(r, "spin-frequencies", "nonlinear FlexiblePlate (membrane)", 8);
+    const CompareRow* dm = find(r, "spin-frequencies", "nonlinear direct", 8);
+    const CompareRow* lin = find(r, "spin-frequencies", "linear FlexiblePlate", 8);
+    const CompareRow* ld = find(r, "spin-frequencies", "linear direct", 8);
+    const CompareRow* fe = find(r, "spin-frequencies", "CalculiX S8R graded", 32);
+    ASSERT_TRUE(fp && mem && dm && lin && ld && fe);
+    EXPECT_TRUE(fe->inReference);
+    EXPECT_NEAR(fe->peakError, 0, 1e-9) << "the reference's own slope";
+    for (const CompareRow* row : {fp, mem, dm}) {
+        EXPECT_LT(row->peakError, 0.03) << row->model << ": k1 against CalculiX";
+        // Five frequencies at three rates: the 6 x 4 basis's error at rest
+        // (0.49 %, the frequency scenario) plus the slope's share.
+        EXPECT_LT(row->historyError, 0.01) << row->model;
+        EXPECT_GT(row->time_s, 0);
+    }
+    EXPECT_NEAR(fp->peakError, dm->peakError, 1e-3);
+    EXPECT_NEAR(fp->historyError, dm->historyError, 1e-4);
+    // k1 = −1 against CalculiX's ≈ 0.19: |−1 − k| / k ≈ 6.3.
+    EXPECT_NEAR(lin->peakError, 1 / 0.188 + 1, 0.3);
+    EXPECT_NEAR(lin->peakError, ld->peakError, 1e-3 * ld->peakError);
+    EXPECT_GT(lin->historyError, 0.5) << "ω1 nearly vanishes at Ω = ω0";
+}
+
+// The two-hinge fold (prescribed root, torque on the free fold hinge): the
+// rigid-segment chains converge at second order to their extrapolation; the
+// nonlinear FoldingWing and the two-hinge direct model both sit within
+// 0.3 % of that independent reference (so within 0.6 % of each other), and
+// the linear ones, the same equations, have the same error.
+TEST(CompareReferences, FoldFlexiblePlateAgreesWithTheDirectModelAndTheChains) {
+    CompareReferencesOptions o;
+    o.scenarios = {"fold"};
+    o.segments = {4, 6, 8};
+    o.modes = {3};
+    o.foldDuration_s = 2;
+    const CompareReferencesResult r = runCompareReferences(o);
+    ASSERT_EQ(r.rows.size(), 8u);
+    const CompareRow *c4 = find(r, "fold", "rigid segments", 4), *c6 = find(r, "fold", "rigid segments", 6),
+                     *c8 = find(r, "fold", "rigid segments", 8);
+    ASSERT_TRUE(c4 && c6 && c8);
+    EXPECT_NEAR(c4->historyError / c6->historyError, 2.25, 0.5);
+    const CompareRow* fp = find(r, "fold", "nonlinear FlexiblePlate", 3);
+    const CompareRow* dm = find(r, "fold", "nonlinear direct", 3);
+    const CompareRow* lin = find(r, "fold", "linear FlexiblePlate", 3);
+    const CompareRow* ld = find(r, "fold", "linear direct", 3);
+    const CompareRow* rigid = find(r, "fold", "rigid", 0);
+    ASSERT_TRUE(fp && dm && lin && ld && rigid);
+    EXPECT_LT(fp->historyError, 0.003);
+    EXPECT_LT(dm->historyError, 0.003);
+    EXPECT_NEAR(lin->historyError, ld->historyError, 1e-3 * ld->historyError);
+    EXPECT_GT(lin->historyError, fp->historyError) << "the linear model misses the foreshortening";
+    EXPECT_GT(rigid->historyError, 0.05);
+    EXPECT_EQ(fp->note, "FoldingWing");
+    bool sawRatio = false;
+    for (const auto& q : r.ratios) sawRatio = sawRatio || q.name == "fold: nonlinear FlexiblePlate / nonlinear direct (3 modes)";
+    EXPECT_TRUE(sawRatio);
+}
+
+TEST(CompareReferencesCli, NewScenariosWriteTheirRows) {
+    const std::string dir = tempDir("cli_new");
+    const flexfold::test::CliRun r =
+        runCli("compare-references --quick --scenarios spin-frequencies,fold --no-calculix --out " + dir + "/o");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_THAT(r.out, HasSubstr("| spin-frequencies | nonlinear FlexiblePlate (membrane) | 8 modes of 6x4 |"));
+    EXPECT_THAT(r.out, HasSubstr("| fold | nonlinear FlexiblePlate | 3 modes |"));
+    EXPECT_THAT(r.out, HasSubstr("(no CalculiX: not an independent reference)"));
+    const nlohmann::json j = nlohmann::json::parse(readAll(dir + "/o/compare-references.json"));
+    EXPECT_EQ(j["rows"].size(), 5u + 8u) << "spin: 2 nonlinear FP, direct, linear FP and direct; fold: 3 chains + 5";
+    EXPECT_EQ(j["options"]["scenarios"], nlohmann::json({"spin-frequencies", "fold"}));
+    EXPECT_NEAR(j["options"]["fold_root_angle_rad"].get<double>(), 0.3, 1e-12);
     std::filesystem::remove_all(dir);
 }
 

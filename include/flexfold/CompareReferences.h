@@ -18,6 +18,29 @@
  *    14 × 11 polynomial basis; models: smaller Ritz bases (what FlexiblePlate
  *    and the direct model use), rigid-segment grids (RigidSegmentGrid.h) and
  *    CalculiX S8R meshes when ccx is found (else skipped, with a message).
+ *  - "spin-frequencies": the first five frequencies of the same plate under
+ *    steady spin Ω about its hinge line (y), at Ω/ω0 = 0 … spinMaxRatio
+ *    (rotating frame; ω0 the first Ritz 14 × 11 frequency). Models: the
+ *    nonlinear FlexiblePlate with fibre-wise and with membrane
+ *    foreshortening and the linear one (runCampbell), the direct model
+ *    (central differences of its accelerations about the steady spin) and
+ *    CalculiX (NLGEOM + CENTRIF static step, then a PERTURBATION frequency
+ *    step). Reference: ω_ref,i(Ω)² = ω_i(0)² + Δ_i(Ω), the converged Ritz
+ *    14 × 11 value at rest plus the spin shift Δ_i = ω_i²(Ω) − ω_i²(0) of
+ *    the finest CalculiX mesh (the one model with the complete membrane
+ *    prestress, and independent of the assumed modes; its mesh error at
+ *    rest is removed by the Ritz value). Without ccx, Δ of the membrane
+ *    FlexiblePlate on the largest Ritz basis (not independent: said in
+ *    references). Peak column: the error of the first mode's stiffening
+ *    slope k1 = (ω1²(Ωmax) − ω1²(0))/Ωmax².
+ *  - "fold": the two-hinge wing: a rigid inner panel (beam-like, foldInnerSpan_m
+ *    long, the Kane beam's chord, thickness and density) on a root hinge
+ *    whose angle is prescribed, θ1(t) = quintic 0 → foldRootAngle_rad → 0
+ *    over the run, carrying the Kane beam on a free fold hinge driven by
+ *    τ(t) = τ0 sin(2π f t). Models: FoldingWing (rigid, linear, nonlinear
+ *    FlexiblePlate), the two-hinge DirectModel, and rigid-segment chains on
+ *    the fold hinge. Compared: the tip's location in Ground (as for the
+ *    swing). Reference: Richardson of the two finest chains.
  *
  * Errors are relative: of the peak tip deflection and the largest difference
  * over the history, both divided by the reference's peak |w| (swing: the
@@ -54,6 +77,20 @@ struct CompareReferencesOptions {
     double swingTorque_N_m = 120;       ///< τ0, finite, ≠ 0
     double swingFrequency_Hz = 0.25;    ///< f > 0
     double swingDuration_s = 5;         ///< (0, 1e4]
+    // --- spin frequencies
+    /** Largest Ω/ω0 of the spin-frequency scenario, (0, 2]. */
+    double spinMaxRatio = 1;
+    /** Spin rates Ω/ω0 = 0 … spinMaxRatio, evenly spaced; [2, 21]. */
+    int spinPoints = 3;
+    /** Ritz modes retained by FlexiblePlate and the direct model in the
+     * spin-frequency scenario, [5, 12] (five frequencies are compared). */
+    int spinModes = 8;
+    // --- two-hinge fold
+    double foldTorque_N_m = 120;        ///< τ0 on the fold hinge, finite, ≠ 0, |τ0| ≤ 1e6
+    double foldFrequency_Hz = 0.25;     ///< f, (0, 100]
+    double foldDuration_s = 4;          ///< (0, 1e4]
+    double foldRootAngle_rad = 0.3;     ///< peak of the prescribed root angle, [−π/2, π/2]
+    double foldInnerSpan_m = 2;         ///< span of the rigid inner panel, (0, 100]
     // --- models
     /** Modes of the assumed-mode models (FlexiblePlate, direct); each in
      * [3, 12]; not empty. */
@@ -73,7 +110,8 @@ struct CompareReferencesOptions {
     bool calculix = true;
     std::string calculixExecutable;     ///< empty: search PATH for ccx
     // --- common
-    std::vector<std::string> scenarios = {"spinup", "swing", "frequencies"};  ///< a non-empty subset
+    /** A non-empty subset of compareReferencesScenarios(). */
+    std::vector<std::string> scenarios = {"spinup", "swing", "frequencies", "spin-frequencies", "fold"};
     double accuracy = 1e-6;             ///< integrator accuracy, (0, 0.01]
     double reportInterval_s = 0.01;     ///< (0, 1]
     double targetError = 0.01;          ///< the matched accuracy, (0, 0.5]
@@ -86,7 +124,7 @@ struct CompareReferencesOptions {
 
 /** One model on one scenario. NaN where a value does not apply. */
 struct CompareRow {
-    std::string scenario;     ///< "spinup", "swing", "frequencies"
+    std::string scenario;     ///< one of compareReferencesScenarios()
     std::string model;        ///< "rigid", "linear FlexiblePlate", "nonlinear FlexiblePlate", "linear direct", "nonlinear direct", "rigid segments", "Ritz", "segment grid", "CalculiX S8R"
     std::string resolution;   ///< "4 modes", "16 segments", "12x6", "16x8 elements"
     int size = 0;             ///< modes, segments or grid cells or elements
@@ -115,10 +153,16 @@ struct CompareReferencesResult {
     double referencePeak_m = 0;           ///< spin-up reference peak tip deflection
 };
 
-/** The plate of the frequency scenario: 1 m × 0.5 m, 2 mm aluminium
+/** The scenario names, in the order they run: spinup, swing, frequencies,
+ * spin-frequencies, fold. */
+const std::vector<std::string>& compareReferencesScenarios();
+
+/** The plate of the frequency scenarios: 1 m × 0.5 m, 2 mm aluminium
  * (E = 70 GPa, ν = 0.3, 2700 kg/m³), polynomial basis of spanwiseFunctions
- * × max(1, 4/5 of it) functions (spanwiseFunctions in [3, 32]). */
-std::shared_ptr<const PlateModel> makeCompareReferencesPlate(int spanwiseFunctions);
+ * × max(1, 4/5 of it) functions (spanwiseFunctions in [3, 32]), with the
+ * given foreshortening model. */
+std::shared_ptr<const PlateModel> makeCompareReferencesPlate(
+    int spanwiseFunctions, ForeshorteningModel foreshortening = ForeshorteningModel::FibreWise);
 
 /** Runs every scenario and model of `options` (see the file comment). */
 CompareReferencesResult runCompareReferences(const CompareReferencesOptions& options);

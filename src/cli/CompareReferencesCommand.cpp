@@ -27,6 +27,7 @@ struct CompareArgs {
     bool limitsOnly = false;
     bool noCalculix = false;
     std::vector<double> limitsTimes;
+    double foldRootAngle_deg = 0.3 * 180 / M_PI;
 };
 
 std::string pct(double v) {
@@ -47,7 +48,9 @@ void runCompareCommand(CompareArgs a) {
         o.gridStrips = {2, 4};
         o.ritzFunctions = {6};
         o.calculixMeshes = {6};
+        o.foldDuration_s = std::min(o.foldDuration_s, 2.0);
     }
+    o.foldRootAngle_rad = a.foldRootAngle_deg * M_PI / 180;  // degrees only at the interface
     if (a.noCalculix) o.calculix = false;
     const auto start = std::chrono::steady_clock::now();
     auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
@@ -117,10 +120,15 @@ void addCompareReferencesCommand(CLI::App& app) {
     CLI::App* sub = app.add_subcommand(
         "compare-references",
         "Time every model (rigid, linear and nonlinear FlexiblePlate, direct model, rigid-segment chains and grids, "
-        "CalculiX) on the spin-up, the torque-driven swing and the plate frequencies; accuracy against cost");
+        "CalculiX) on the spin-up, the torque-driven swing, the plate frequencies at rest and under spin, and the "
+        "two-hinge fold; accuracy against cost");
     CompareReferencesOptions& o = a->o;
     sub->add_option("--out", a->outDir, "output folder (compare-references.csv/.json/.png)")->capture_default_str();
-    sub->add_option("--scenarios", o.scenarios, "spinup, swing, frequencies")->capture_default_str()->delimiter(',');
+    std::string names;
+    for (const std::string& n : compareReferencesScenarios()) names += (names.empty() ? "" : ", ") + n;
+    sub->add_option("--scenarios", o.scenarios, "a comma-separated subset of: " + names)
+        ->capture_default_str()
+        ->delimiter(',');
     sub->add_option("--modes", o.modes, "modes of the assumed-mode models (each 3..12)")
         ->capture_default_str()
         ->delimiter(',');
@@ -144,6 +152,18 @@ void addCompareReferencesCommand(CLI::App& app) {
     sub->add_option("--swing-torque", o.swingTorque_N_m, "swing torque amplitude [N m]")->capture_default_str();
     sub->add_option("--swing-frequency", o.swingFrequency_Hz, "swing torque frequency [Hz]")->capture_default_str();
     sub->add_option("--swing-duration", o.swingDuration_s, "simulated swing time [s]")->capture_default_str();
+    sub->add_option("--spin-max-ratio", o.spinMaxRatio, "spin-frequencies: largest Omega/omega0")->capture_default_str();
+    sub->add_option("--spin-points", o.spinPoints, "spin-frequencies: spin rates from 0 (evenly spaced)")
+        ->capture_default_str();
+    sub->add_option("--spin-modes", o.spinModes, "spin-frequencies: modes of FlexiblePlate and the direct model")
+        ->capture_default_str();
+    sub->add_option("--fold-torque", o.foldTorque_N_m, "fold: fold-hinge torque amplitude [N m]")->capture_default_str();
+    sub->add_option("--fold-frequency", o.foldFrequency_Hz, "fold: torque frequency [Hz]")->capture_default_str();
+    sub->add_option("--fold-duration", o.foldDuration_s, "fold: simulated time [s]")->capture_default_str();
+    sub->add_option("--fold-root-angle", a->foldRootAngle_deg, "fold: peak of the prescribed root angle [deg]")
+        ->capture_default_str();
+    sub->add_option("--fold-inner-span", o.foldInnerSpan_m, "fold: span of the rigid inner panel [m]")
+        ->capture_default_str();
     sub->add_option("--accuracy", o.accuracy, "integrator accuracy of every model")->capture_default_str();
     sub->add_option("--report-interval", o.reportInterval_s, "sample interval [s]")->capture_default_str();
     sub->add_option("--target-error", o.targetError, "matched accuracy of the ratios (0.01 = 1 %)")

@@ -124,10 +124,35 @@ void BM_FrequenciesGrid(benchmark::State& state) {
 }
 BENCHMARK(BM_FrequenciesGrid)->Name("Frequencies/SegmentGrid")->Arg(3)->Arg(6)->Arg(12)->Unit(benchmark::kMillisecond);
 
+// Rotating-frame frequencies under steady spin about the hinge line at
+// Omega/omega0 = 0, 0.5, 1 (the spin-frequencies scenario's FlexiblePlate
+// runs, precomputation included); counter k1 = d(omega1^2)/d(Omega^2), to
+// be read against CalculiX's 0.1859 (graded 32 x 16, docs/reference-models.md 5).
+void spinFrequencies(benchmark::State& state, flexfold::ForeshorteningModel fs) {
+    flexfold::CampbellResult r;
+    for (auto _ : state) {
+        const auto plate = flexfold::makeCompareReferencesPlate(int(state.range(0)), fs);
+        flexfold::CampbellOptions co;
+        co.axis = flexfold::SpinAxis::HingeLine;
+        co.maxSpinRatio = 1;
+        co.numPoints = 3;
+        co.numModes = 8;
+        r = flexfold::runCampbell(plate, co);
+    }
+    const double w0 = 2 * SimTK::Pi * r.curves[0].frequencies_Hz[0][0];
+    const double w1 = 2 * SimTK::Pi * r.curves[0].frequencies_Hz[2][0];
+    state.counters["k1"] = (w1 * w1 - w0 * w0) / (r.spinRate_rad_s[2] * r.spinRate_rad_s[2]);
+}
+void BM_SpinFrequenciesFibre(benchmark::State& state) { spinFrequencies(state, flexfold::ForeshorteningModel::FibreWise); }
+void BM_SpinFrequenciesMembrane(benchmark::State& state) { spinFrequencies(state, flexfold::ForeshorteningModel::Membrane); }
+BENCHMARK(BM_SpinFrequenciesFibre)->Name("SpinFrequencies/NonlinearFlexiblePlate")->Arg(6)->Arg(8)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SpinFrequenciesMembrane)->Name("SpinFrequencies/MembraneFlexiblePlate")->Arg(6)->Arg(8)->Unit(benchmark::kMillisecond);
+
 void BM_CompareReferencesQuick(benchmark::State& state) {
     flexfold::CompareReferencesOptions o;
     o.spinupDuration_s = 8;
     o.swingDuration_s = 2;
+    o.foldDuration_s = 2;
     o.segments = {4, 8, 16};
     o.modes = {3};
     o.gridStrips = {2, 4};

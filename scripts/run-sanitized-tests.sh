@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
-# Builds the whole project a second time with AddressSanitizer and
+# Builds the program and the tests a second time with AddressSanitizer and
 # UndefinedBehaviorSanitizer (gcc, -O1 -g, never -DNDEBUG) into build-asan/
-# and runs the full CTest suite under them. Any sanitizer report fails the
-# test that triggered it (abort_on_error / halt_on_error), so a green run is a
-# clean run. Leak false positives from the uninstrumented Debian Simbody are
+# and runs the CTest suite under them, all but the tests labelled "slow".
+# Any sanitizer report fails the test that triggered it (abort_on_error /
+# halt_on_error), so a green run is a clean run. Leak false positives from the uninstrumented Debian Simbody are
 # suppressed by tests/sanitizers/lsan.supp (each entry justified there).
 #   usage: scripts/run-sanitized-tests.sh      (after scripts/setup.sh)
 #   env:   FLEXFOLD_ASAN_BUILD_DIR (default build-asan), FLEXFOLD_JOBS,
-#          FLEXFOLD_CTEST_ARGS (extra ctest arguments, e.g. "-R PlateModel")
+#          FLEXFOLD_CTEST_ARGS (extra ctest arguments, e.g. "-R PlateModel"),
+#          FLEXFOLD_ASAN_ALL=1 (also the tests labelled slow: about an hour)
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 BUILD_DIR=${FLEXFOLD_ASAN_BUILD_DIR:-$here/build-asan}
@@ -27,7 +28,15 @@ cmake -S "$here" -B "$BUILD_DIR" \
   -DFLEXFOLD_SANITIZE=ON -DFLEXFOLD_BUILD_BENCH=OFF -DFLEXFOLD_BUILD_FUZZ=OFF \
   ${FLEXFOLD_ASAN_CMAKE_ARGS:-} >"$BUILD_DIR/configure.log" 2>&1 \
   || { cat "$BUILD_DIR/configure.log"; exit 1; }
-cmake --build "$BUILD_DIR" -j "$JOBS"
+# Only what the suite runs: the program and the test executables (no
+# examples, no benchmarks). The render tests are included (cheap, and the
+# renderer's C interface to OSMesa is worth checking).
+targets=(flexfold)
+for src in "$here"/tests/*Test.cpp; do targets+=("$(basename "$src" .cpp)"); done
+if grep -q '^FLEXFOLD_BUILD_RENDER:BOOL=ON' "$BUILD_DIR/CMakeCache.txt"; then
+  for src in "$here"/tests/render/*Test.cpp; do targets+=("$(basename "$src" .cpp)"); done
+fi
+cmake --build "$BUILD_DIR" -j "$JOBS" --target "${targets[@]}"
 built=$(date +%s)
 
 supp="$here/tests/sanitizers"
@@ -38,10 +47,13 @@ supp="$here/tests/sanitizers"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:verify_asan_link_order=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 export LSAN_OPTIONS="suppressions=$supp/lsan.supp:print_suppressions=0"
-# Tests labelled "slow" in tests/CMakeLists.txt are too slow for the CI
-# budget under ASan; they run in the normal build (see docs/robustness.md).
+# Tests labelled "slow" in tests/CMakeLists.txt (long physics runs, 8-10x
+# slower under ASan) are left out: they run in the normal build. Every other
+# test runs (see docs/robustness.md). FLEXFOLD_ASAN_ALL=1 runs them too.
+label_args=(-LE slow)
+[ "${FLEXFOLD_ASAN_ALL:-0}" = 1 ] && label_args=()
 set +e
-ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS" -LE slow ${FLEXFOLD_CTEST_ARGS:-}
+ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS" "${label_args[@]}" ${FLEXFOLD_CTEST_ARGS:-}
 rc=$?
 set -e
 end=$(date +%s)

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -306,11 +307,15 @@ ScenarioSpec readScenarioDocument(const toml::table& root, const std::string& fi
 
     {
         TableReader r = TableReader::optional(root, file, "integrator");
-        r.checkKeys({"method", "accuracy", "constraint_tolerance", "max_step_s"});
+        r.checkKeys({"method", "accuracy", "constraint_tolerance", "max_step_s", "max_energy_growth"});
         sp.integrator = r.getString("method", "rk-merson", {"rk-merson", "rk3", "rk-feldberg", "cpodes", "verlet"});
         sp.accuracy = r.getDouble("accuracy", 1e-6, Range{1e-14, 1.0, false, true}, "");
         sp.constraintTolerance = r.getDouble("constraint_tolerance", 0.0, Range{0.0, 1.0, false, true}, "");
         sp.maxStep_s = r.getDouble("max_step_s", 0.0, Range::nonNegative(), "s");
+        if (sp.maxStep_s > sp.duration_s)
+            r.fail("max_step_s", "longer than the run; allowed: 0 (unlimited) or <= duration_s = " +
+                                     num(sp.duration_s) + " s");
+        sp.maxEnergyGrowth = r.getDouble("max_energy_growth", 0.5, Range::closed(0.0, 1e6), "");
     }
     {
         TableReader r = TableReader::optional(root, file, "gravity");
@@ -531,6 +536,7 @@ struct RunData {
     const MultibodySystem* system = nullptr;
     const FoldingWing* wing = nullptr;
     int rowEvery = 1;          // a CSV row every rowEvery samples
+    double maxConstraintError = 0;  // [m]; 0: no check
     double sampleInterval = 0;
     std::vector<double> omega;  // Ritz ω of the retained modes
     // Run state.
@@ -581,9 +587,17 @@ struct RunData {
         rows = 0;
     }
 
+    void checkInterrupt(double t) const {
+        if (interrupt && *interrupt)
+            throw RunStopped(*interrupt == SIGINT    ? "interrupted by SIGINT"
+                             : *interrupt == SIGTERM ? "interrupted by SIGTERM"
+                                                     : "interrupted by a signal",
+                             t);
+    }
+
     void sample(const State& s, bool forceRow) {
         const double t = s.getTime();
-        if (interrupt && *interrupt) throw RunStopped("interrupted by a signal", t);
+        checkInterrupt(t);
         const Vector& q = s.getQ();
         const Vector& u = s.getU();
         for (int i = 0; i < q.size(); ++i)
@@ -627,6 +641,27 @@ struct RunData {
         maxStrain = std::max(maxStrain, strain);
         const double w = wing->calcTipDeflection(s);
         if (!std::isfinite(w) || !std::isfinite(E)) throw RunStopped("non-finite tip deflection or energy", t);
+        const double constraintError = plate.calcConstraintError(s);
+        if (!std::isfinite(constraintError)) throw RunStopped("non-finite constraint error", t);
+        if (maxConstraintError > 0 && constraintError > maxConstraintError)
+            throw RunStopped("the plate's foreshortening constraint cannot be satisfied: its error " +
+                                 num(constraintError) + " m exceeds " + num(maxConstraintError) +
+                                 " m (" + num(spec->maxConstraintErrorFactor) + " x the constraint tolerance x the span)",
+                             t);
+        if (spec->maxEnergyGrowth > 0 && samples >= 16 && samples % 2 == 0) {
+            // Energy created by the integration (the balance's residual), against
+            // the energy that moved; a floor keeps round-off of E0 from counting.
+            // Checked on completed Simpson pairs only, and not in the first 16
+            // samples, where the work integrals are not yet accurate.
+            const double created = E - E0 - Wact - Wload + Ddamp;
+            const double scale = std::max({std::abs(Wact) + std::abs(Wload), Ddamp, maxKE + maxStrain});
+            if (created > spec->maxEnergyGrowth * scale && created > 1e-9 * (1 + std::abs(E0)))
+                throw RunStopped("energy growing without bound: the energy balance E - E0 - W + D = " + num(created) +
+                                     " J exceeds max_energy_growth = " + num(spec->maxEnergyGrowth) +
+                                     " of the energy scale " + num(scale) +
+                                     " J (energy created by the integration; try a smaller accuracy or max_step_s)",
+                                 t);
+        }
         lastW = w;
         if (std::abs(w) > maxW) { maxW = std::abs(w); tMaxW = t; }
         const int nh = wing->getNumHinges();
@@ -652,7 +687,10 @@ struct RunData {
             row.push_back(Wload);
             row.push_back(Ddamp);
             row.push_back(E - E0 - Wact - Wload + Ddamp);
-            row.push_back(plate.calcConstraintError(s));
+            row.push_back(constraintError);
+            for (size_t i = 0; i < row.size(); ++i)
+                if (!std::isfinite(row[i]))
+                    throw RunStopped("non-finite value in CSV column " + (i < columns.size() ? columns[i] : std::to_string(i)), t);
             char b[32];
             for (size_t i = 0; i < row.size(); ++i) {
                 std::snprintf(b, sizeof b, "%.10g", row[i]);
@@ -738,6 +776,8 @@ ScenarioRun::ScenarioRun(const ScenarioSpec& spec) : impl_(std::make_unique<Impl
     r.rowEvery = std::max(1, int(std::ceil(spec.reportInterval_s / (T1 / 16) - 1e-9)));
     r.rowEvery = std::min(r.rowEvery + r.rowEvery % 2, 64);  // even: rows fall on completed Simpson pairs
     r.sampleInterval = spec.reportInterval_s / r.rowEvery;
+    const double ctol = spec.constraintTolerance > 0 ? spec.constraintTolerance : spec.accuracy;
+    r.maxConstraintError = spec.maxConstraintErrorFactor * ctol * spec.wing.outerPlate.planform.span_m;
     d.system.addEventReporter(new RunRecorder(d.data, r.sampleInterval));
 }
 
@@ -809,10 +849,24 @@ ScenarioResult ScenarioRun::run(const ScenarioRunOptions& options) {
     double tFail = 0;
     try {
         TimeStepper ts(d.system, *integ);
-        ts.initialize(s0);
-        ts.stepTo(sp.duration_s);
+        try {
+            ts.initialize(s0);
+        } catch (const std::exception& e) {
+            throw RunStopped(std::string("the initial state cannot be assembled (constraints that cannot be "
+                                         "satisfied?): ") + e.what(),
+                             s0.getTime());
+        }
+        // Return every few hundred internal steps (and at every report) so
+        // that an interrupt is seen even when the step size has collapsed and
+        // no report comes.
+        integ->setInternalStepLimit(200);
+        ts.setReportAllSignificantStates(true);
+        while (integ->getTime() < sp.duration_s * (1 - 1e-12) && !integ->isSimulationOver()) {
+            ts.stepTo(sp.duration_s);
+            if (r.interrupt && *r.interrupt) r.checkInterrupt(integ->getTime());
+        }
         if (integ->getTime() < sp.duration_s * (1 - 1e-12)) {
-            // TimeStepper returns early only on termination requests.
+            // The integrator ends a run early only on termination requests.
             const std::string why = integ->isSimulationOver()
                                         ? Integrator::getTerminationReasonString(integ->getTerminationReason())
                                         : std::string("unknown reason");

@@ -185,6 +185,7 @@ CampbellResult runCampbell(std::shared_ptr<const PlateModel> model, const Campbe
         CampbellCurve c;
         c.fidelity = fid;
         for (double Omega : r.spinRate_rad_s) {
+            if (options.interrupt && *options.interrupt) break;
             MultibodySystem system;
             SimbodyMatterSubsystem matter(system);
             GeneralForceSubsystem forces(system);
@@ -202,6 +203,20 @@ CampbellResult runCampbell(std::shared_ptr<const PlateModel> model, const Campbe
             if (options.progress) options.progress(++done, total);
         }
         r.curves.push_back(std::move(c));
+        if (options.interrupt && *options.interrupt) break;
+    }
+    if (done < total) {
+        // Interrupted: keep the spin rates done in every curve computed.
+        size_t n = r.spinRate_rad_s.size();
+        for (const CampbellCurve& c : r.curves) n = std::min(n, c.frequencies_Hz.size());
+        r.spinRate_rad_s.resize(n);
+        for (CampbellCurve& c : r.curves) {
+            c.frequencies_Hz.resize(n);
+            c.growthRate_1_s.resize(n);
+        }
+        r.complete = false;
+        r.stopReason = "interrupted by a signal after " + std::to_string(done) + " of " + std::to_string(total) +
+                       " linearisations";
     }
     return r;
 }
@@ -246,6 +261,7 @@ void writeCampbellCsv(const CampbellResult& r, const std::string& path) {
     const int nr = maxRoots(r);
     std::ostringstream os;
     os.precision(10);
+    if (!r.complete) os << "# partial: " << r.stopReason << "\n";
     os << "spin_rad_s,spin_ratio";
     for (const CampbellCurve& c : r.curves) {
         os << ',' << toString(c.fidelity) << "_max_growth_1_s";
@@ -425,6 +441,7 @@ SpinupResult runSpinup(const SpinupOptions& o) {
 void writeSpinupCsv(const SpinupResult& r, const std::string& path) {
     std::ostringstream os;
     os.precision(12);
+    if (r.interrupted) os << "# partial: " << r.stopReason << "\n";
     os << "t_s,tip_deflection_m,hub_angle_rad,hub_rate_rad_s\n";
     for (const SpinupSample& s : r.history)
         os << s.t_s << ',' << s.tipDeflection_m << ',' << s.hubAngle_rad << ',' << s.hubRate_rad_s << '\n';

@@ -19,9 +19,11 @@
  *
  * Run outputs (ScenarioRun::run, all written atomically: temporary name, then
  * rename): OUT/timeseries.csv and OUT/summary.json. A run that fails
- * (integrator failure, a non-finite state, an interrupt) writes what it has,
+ * (integrator failure, constraints that cannot be satisfied, a non-finite
+ * state, energy growing without bound, an interrupt) writes what it has,
  * marked: the CSV's first line is `# partial: <reason> at t = <t> s` and the
- * summary has "complete": false.
+ * summary has "complete": false and "failure": <reason>. No row holds a
+ * non-finite value (docs/robustness.md).
  */
 #include "flexfold/FoldingWing.h"
 #include "flexfold/ModelFile.h"
@@ -102,6 +104,15 @@ struct ScenarioSpec {
     double accuracy = 1e-6;
     double constraintTolerance = 0;        ///< 0: = accuracy
     double maxStep_s = 0;                  ///< 0: unlimited
+    /** The run stops ("energy growing without bound") when the energy the
+     * integration created, E − E0 − W_act − W_load + D_damp, exceeds this
+     * fraction of the energy scale (ScenarioResult::energyScale_J). Energy
+     * lost (stops, integrator dissipation) never stops a run. 0: no check. */
+    double maxEnergyGrowth = 0.5;
+    /** The run stops ("constraint cannot be satisfied") when the plate's
+     * foreshortening constraint error exceeds this many times the constraint
+     * tolerance times the outer plate's span. 0: no check. */
+    double maxConstraintErrorFactor = 1000;
     std::vector<ScenarioHinge> hinges;     ///< root first
     bool gravity = false;
     SimTK::Vec3 gravity_m_s2{0, 0, -9.81}; ///< in Ground

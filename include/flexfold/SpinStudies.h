@@ -34,6 +34,7 @@
 #include "flexfold/PlateModel.h"
 #include "flexfold/SpinAxis.h"
 
+#include <csignal>
 #include <functional>
 #include <memory>
 #include <string>
@@ -65,6 +66,9 @@ struct CampbellOptions {
     int numModes = 6;
     /** Called after each linearisation with (done, total); may be empty. */
     std::function<void(int done, int total)> progress;
+    /** Non-zero (a signal arrived): stop before the next linearisation and
+     * return the points done so far, marked incomplete. May be null. */
+    const volatile std::sig_atomic_t* interrupt = nullptr;
     /** Throws std::invalid_argument naming the bad value and its range. */
     void validate() const;
 };
@@ -83,6 +87,10 @@ struct CampbellResult {
     double omega0_rad_s = 0;              ///< the plate's first Ritz frequency
     std::vector<double> spinRate_rad_s;   ///< Ω at each point
     std::vector<CampbellCurve> curves;    ///< one per requested fidelity
+    /** false: interrupted; spinRate_rad_s and every curve then hold only the
+     * points done in all of them, and stopReason says where it stopped. */
+    bool complete = true;
+    std::string stopReason;
 };
 
 /** Linearises the spinning plate at each Ω (see the file comment). */
@@ -95,7 +103,8 @@ double calcStiffeningSlope(const CampbellResult& result, int curve, double maxRa
 
 /** CSV: spin_rad_s, spin_ratio, then per fidelity and root k
  * <fidelity>_f<k>_Hz and <fidelity>_growth<k>_1_s (empty field where a root
- * is missing). Written atomically. Throws std::runtime_error on I/O failure. */
+ * is missing); an incomplete result's first line is
+ * `# partial: <stopReason>`. Written atomically. Throws std::runtime_error on I/O failure. */
 void writeCampbellCsv(const CampbellResult& result, const std::string& path);
 
 /** Frequencies against Ω/ω0 (first `numRoots` roots of each fidelity) from
@@ -139,6 +148,9 @@ struct SpinupOptions {
     double reportInterval_s = 0.01;            ///< (0, duration]
     /** Called after each report with (t, duration); may be empty. */
     std::function<void(double t, double duration)> progress;
+    /** Non-zero (a signal arrived): stop at the next report; the result has
+     * interrupted = true. May be null. */
+    const volatile std::sig_atomic_t* interrupt = nullptr;
     /** Throws std::invalid_argument naming the bad value and its range. */
     void validate() const;
 };
@@ -160,6 +172,8 @@ struct SpinupResult {
      * turned non-finite, or the integrator failed. The divergence is a
      * result of the study, not an error. */
     bool diverged = false;
+    /** The run was stopped by a signal (options.interrupt) at endTime_s. */
+    bool interrupted = false;
     double endTime_s = 0;                ///< last time reached
     std::string stopReason;              ///< empty when the run completed
     int numSteps = 0;                    ///< integrator steps taken
@@ -170,7 +184,8 @@ struct SpinupResult {
 SpinupResult runSpinup(const SpinupOptions& options);
 
 /** CSV: t_s, tip_deflection_m, hub_angle_rad, hub_rate_rad_s; a diverged
- * run holds every sample up to the stop. Written atomically. */
+ * run holds every sample up to the stop; an interrupted one also, after a
+ * first line `# partial: <stopReason>`. Written atomically. */
 void writeSpinupCsv(const SpinupResult& result, const std::string& path);
 
 /** Tip deflection against time from the CSV at csvPath, with gnuplot. */

@@ -3,6 +3,7 @@
 // frequencies about a steady spin of its floating frame (a thin layer over
 // flexfold::runCampbell; see docs/spin-studies.md).
 #include "cli/Commands.h"
+#include "cli/Interrupt.h"
 
 #include "flexfold/ModelFile.h"
 #include "flexfold/SpinStudies.h"
@@ -47,6 +48,8 @@ void runCampbellCommand(const CampbellArgs& a) {
         std::fprintf(stderr, "\rcampbell: %d/%d linearisations", done, total);
         if (done == total) std::fputc('\n', stderr);
     };
+    InterruptGuard guard;  // SIGINT/SIGTERM: stop, write the points done, exit 130/143
+    o.interrupt = guard.getFlag();
     const CampbellResult r = runCampbell(model, o);
 
     std::filesystem::create_directories(a.outDir);
@@ -54,6 +57,10 @@ void runCampbellCommand(const CampbellArgs& a) {
     const std::string csv = (dir / "campbell.csv").string();
     const std::string png = (dir / "campbell.png").string();
     writeCampbellCsv(r, csv);
+    if (!r.complete) {
+        std::fputc('\n', stderr);
+        guard.throwIfInterrupted("campbell", r.stopReason + "; the points done are in " + csv + " (marked partial)");
+    }
     const PlotOutcome plot = plotCampbell(r, csv, png);
     std::fprintf(stderr, "campbell: wrote %s; %s\n", csv.c_str(), plot.message.c_str());
 

@@ -28,6 +28,7 @@ enum ExitCode : int {
     kExitOk = 0,
     kExitRuntimeFailure = 1,  ///< a run failed (integrator, solver, I/O)
     kExitBadInput = 2         ///< bad command line, model file or value
+    // 128 + N: stopped by signal N (130 SIGINT, 143 SIGTERM), see cli/Interrupt.h
 };
 
 /** A function that adds one subcommand to the app. */

@@ -6,6 +6,7 @@
 // The same code runs `flexfold render --scenario FILE --out DIR`
 // (src/cli/RenderCommand.cpp).
 #include "cli/Commands.h"
+#include "cli/Interrupt.h"
 #include "cli/ScenarioCommand.h"
 
 #include "flexfold/Scenario.h"
@@ -20,7 +21,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -31,29 +31,6 @@ namespace flexfold {
 namespace cli {
 
 namespace {
-
-volatile std::sig_atomic_t gInterrupted = 0;
-extern "C" void onSignal(int) { gInterrupted = 1; }
-
-/** Installs SIGINT/SIGTERM handlers for the duration of a run. */
-class SignalGuard {
-public:
-    SignalGuard() {
-        gInterrupted = 0;
-        oldInt_ = std::signal(SIGINT, onSignal);
-        oldTerm_ = std::signal(SIGTERM, onSignal);
-    }
-    ~SignalGuard() {
-        std::signal(SIGINT, oldInt_);
-        std::signal(SIGTERM, oldTerm_);
-    }
-    SignalGuard(const SignalGuard&) = delete;
-    SignalGuard& operator=(const SignalGuard&) = delete;
-
-private:
-    void (*oldInt_)(int) = SIG_DFL;
-    void (*oldTerm_)(int) = SIG_DFL;
-};
 
 #ifdef FLEXFOLD_HAVE_RENDER
 /** Screen text: the hinge angles and the tip deflection of the frame. */
@@ -152,13 +129,14 @@ void runScenarioCommand(const ScenarioCommandArgs& a) {
     }
 #endif
 
+    // SIGINT/SIGTERM stop the run at its next report (cli/Interrupt.h).
+    InterruptGuard guard;
     ScenarioResult res;
     {
-        SignalGuard guard;
         ScenarioRunOptions o;
         o.outDir = a.outDir;
         o.progress = &std::cerr;
-        o.interrupt = &gInterrupted;
+        o.interrupt = guard.getFlag();
         res = run.run(o);
     }
 
@@ -167,7 +145,7 @@ void runScenarioCommand(const ScenarioCommandArgs& a) {
     if (reporter) {
         extra["frames"] = reporter->getNumFrames();
         extra["frames_folder"] = framesDir;
-        if (res.complete && reporter->getNumFrames() > 0) {
+        if (res.complete && !guard.isInterrupted() && reporter->getNumFrames() > 0) {
             const std::string name = stemOf(a.scenarioFile);
             const std::string mp4 = a.outDir + "/" + name + ".mp4", gif = a.outDir + "/" + name + ".gif";
             std::cerr << "flexfold run: assembling " << reporter->getNumFrames() << " frames\n";
@@ -205,6 +183,8 @@ void runScenarioCommand(const ScenarioCommandArgs& a) {
     std::printf(" deg\n  energy: E0 = %.6g J, E = %.6g J, actuator work %.6g J, damping loss %.6g J, residual %.3g J\n",
                 res.initialEnergy_J, res.finalEnergy_J, res.actuatorWork_J, res.dampingLoss_J, res.energyResidual_J);
     std::printf("  outputs in %s\n", a.outDir.c_str());
+    const std::string where = "t = " + std::to_string(res.endTime_s) + " s; partial results in " + a.outDir;
+    guard.throwIfInterrupted("run", (res.complete ? "after the run, at " : "stopped at ") + where);
     if (!res.complete)
         throw std::runtime_error("the run stopped early: " + res.failure + " at t = " + std::to_string(res.endTime_s) +
                                  " s; partial results in " + a.outDir);

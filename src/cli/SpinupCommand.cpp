@@ -3,6 +3,7 @@
 // benchmark (a thin layer over flexfold::runSpinup; see docs/spin-studies.md).
 // A diverged run is a result of the study (exit code 0), reported as such.
 #include "cli/Commands.h"
+#include "cli/Interrupt.h"
 
 #include "flexfold/SpinStudies.h"
 
@@ -50,6 +51,8 @@ void runSpinupCommand(const SpinupArgs& a) {
         std::fprintf(stderr, "\rspinup: t = %6.2f / %g s", t, tEnd);
         if (t >= tEnd) std::fputc('\n', stderr);
     };
+    InterruptGuard guard;  // SIGINT/SIGTERM: stop, write the samples so far, exit 130/143
+    o.interrupt = guard.getFlag();
     const SpinupResult r = runSpinup(o);
     if (r.diverged) std::fprintf(stderr, "\nspinup: stopped: %s\n", r.stopReason.c_str());
 
@@ -58,6 +61,10 @@ void runSpinupCommand(const SpinupArgs& a) {
     const std::string csv = (dir / "spinup.csv").string();
     const std::string png = (dir / "spinup.png").string();
     writeSpinupCsv(r, csv);
+    if (r.interrupted) {
+        std::fputc('\n', stderr);
+        guard.throwIfInterrupted("spinup", r.stopReason + "; the samples so far are in " + csv + " (marked partial)");
+    }
     char title[160];
     std::snprintf(title, sizeof title, "Kane spin-up, Omega_s = %g rad/s, %s, %d modes", a.omegaS,
                   a.fidelity.c_str(), a.modes);

@@ -1,6 +1,7 @@
 // The flexfold command-line program: a thin layer that parses arguments and
 // hands them to the library (see Commands.h for how subcommands plug in).
 #include "cli/Commands.h"
+#include "cli/Interrupt.h"
 
 #include <algorithm>
 #include <exception>
@@ -56,6 +57,9 @@ int main(int argc, char** argv) {
     } catch (const std::invalid_argument& e) {
         std::cerr << "flexfold: error: " << e.what() << '\n';
         return cli::kExitBadInput;
+    } catch (const cli::Interrupted& e) {
+        std::cerr << "flexfold: " << e.what() << '\n';
+        return e.getExitCode();  // 130 (SIGINT), 143 (SIGTERM)
     } catch (const std::exception& e) {
         std::cerr << "flexfold: error: " << e.what() << '\n';
         return cli::kExitRuntimeFailure;

@@ -34,6 +34,11 @@ SpinupResult runSpinupLoop(const SpinupOptions& o, double firstFrequency_rad_s, 
     r.history.push_back(m.sample());
     r.minTipDeflection_m = r.maxTipDeflection_m = r.history[0].tipDeflection_m;
     for (double t : times) {
+        if (o.interrupt && *o.interrupt) {
+            r.interrupted = true;
+            r.stopReason = "interrupted by a signal at t = " + num(m.time()) + " s";
+            break;
+        }
         try {
             m.advanceTo(t);
         } catch (const std::exception& e) {

@@ -351,11 +351,31 @@ Json runFrequencyCase(const CaseContext& ctx, const StudyCase& c) {
             for (int i = 0; i < nEta; ++i) eta.push_back(v[size_t(i)]);
             for (size_t i = size_t(nEta); i < v.size(); ++i) hinges.push_back(v[i]);
             shapes.push_back({{"eta", eta}, {"hinge_rad", hinges}});
-            // Share of the kinetic energy in the hinge coordinates is not
-            // available here; report the largest hinge component instead.
-            double hmax = 0;
-            for (size_t i = size_t(nEta); i < v.size(); ++i) hmax = std::max(hmax, std::abs(v[i]));
-            hingeShare.push_back(hmax);
+            // How much of the mode is hinge rotation: tip displacement from the
+            // hinge angles (angle x span outboard of the hinge) against the
+            // plate's largest deflection (grid), in metres, 0..1.
+            const double a2 = wing.getOuterPlate().getPlateModel().getPlanform().span_m;
+            double a1 = 0;
+            for (const RigidPanel& pn : spec.base.wing.innerPanels) a1 += pn.planform.span_m;
+            std::vector<double> reach;  // the listed hinge coordinates: root (if servo), fold (if servo)
+            if (spec.rootHinge.mode == StudyHinge::Mode::Servo) reach.push_back(a1 + a2);
+            if (spec.foldHinge.mode == StudyHinge::Mode::Servo) reach.push_back(a2);
+            double hinge = 0;
+            for (size_t i = size_t(nEta), hk = 0; i < v.size(); ++i, ++hk)
+                hinge += std::abs(v[i]) * (hk < reach.size() ? reach[hk] : a2);
+            double plateMax = 0;
+            if (nEta > 0) {
+                const PlateModel& pmod = wing.getOuterPlate().getPlateModel();
+                for (int iu = 0; iu <= 10; ++iu)
+                    for (int iv = 0; iv <= 10; ++iv) {
+                        double x, y;
+                        pmod.getPlanform().mapToPlane(iu / 10.0, iv / 10.0, x, y);
+                        double w = 0;
+                        for (int i = 0; i < nEta; ++i) w += pmod.evalMode(i, x, y).w * v[size_t(i)];
+                        plateMax = std::max(plateMax, std::abs(w));
+                    }
+            }
+            hingeShare.push_back(hinge + plateMax > 0 ? hinge / (hinge + plateMax) : 0.0);
         }
         j["status"] = "complete";
         j["max_real_part_1_s"] = L.maxRealPart;
@@ -364,7 +384,7 @@ Json runFrequencyCase(const CaseContext& ctx, const StudyCase& c) {
     j["frequencies_Hz"] = freq;
     j["lambda"] = lambda;
     j["growth_rate_1_s"] = growth;
-    j["max_hinge_component"] = hingeShare;
+    j["hinge_displacement_share"] = hingeShare;
     j["hinge_coordinates"] = int(rigid.size());
     j["mode_shapes"] = shapes;
     j["outer_plate_ritz_frequencies_Hz"] = Json::array();
@@ -561,12 +581,12 @@ void writeStudyOutputs(const StudySpec& spec, const std::vector<StudyCase>& case
         csv << "case,fidelity,fold_angle_deg";
         for (int k = 1; k <= M; ++k) csv << ",f" << k << "_Hz";
         for (int k = 1; k <= M; ++k) csv << ",lambda" << k;
-        for (int k = 1; k <= M; ++k) csv << ",hinge" << k;
+        for (int k = 1; k <= M; ++k) csv << ",hinge_share" << k;
         csv << '\n';
         for (size_t i = 0; i < cases.size(); ++i) {
             const Json& j = cj[i];
             csv << cases[i].id << ',' << j["fidelity"].get<std::string>() << ',' << fmt(cases[i].foldAngle_rad / kDeg);
-            for (const char* key : {"frequencies_Hz", "lambda", "max_hinge_component"})
+            for (const char* key : {"frequencies_Hz", "lambda", "hinge_displacement_share"})
                 for (int k = 0; k < M; ++k)
                     csv << ',' << (k < int(j[key].size()) ? fmt(j[key][size_t(k)].get<double>()) : std::string());
             csv << '\n';

@@ -5,6 +5,8 @@
 // single-DOF steady state).
 #include "flexfold/Studies.h"
 
+#include "support/TestSupport.h"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -403,6 +405,43 @@ fold_hinge = "locked"
         EXPECT_LT(amp[1], 1e-3 * expected) << id;  // nothing along the chord
         EXPECT_NEAR(c.at("window_tip_dominant_frequency_Hz")[2].get<double>(), F, 0.2) << id;
     }
+}
+
+TEST_F(StudiesTest, CliRefusesAStudyOfAnotherKindAndRunsAFrequenciesStudy) {
+    writeText(dir_ + "/torque.toml", kTorque);
+    const flexfold::test::CliRun bad =
+        flexfold::test::runCli("compare '" + dir_ + "/torque.toml' --out '" + dir_ + "/x'");
+    EXPECT_EQ(bad.exitCode, 2);
+    EXPECT_THAT(bad.err, HasSubstr("study = \"torque-sweep\" cannot be run by `flexfold compare`"));
+    const flexfold::test::CliRun badShard =
+        flexfold::test::runCli("torque-sweep '" + dir_ + "/torque.toml' --out '" + dir_ + "/x' --shard 5/4");
+    EXPECT_EQ(badShard.exitCode, 2);
+    EXPECT_THAT(badShard.err, HasSubstr("--shard '5/4'"));
+    writeText(dir_ + "/freq.toml", R"(
+study = "frequencies"
+scenario = "base.toml"
+fidelities = ["linear"]
+[frequencies]
+fold_angles_deg = [0.0, 20.0]
+root_hinge = "locked"
+fold_hinge = "servo"
+fold_stiffness_N_m_rad = 5.0
+reported_modes = 2
+)");
+    const flexfold::test::CliRun ok =
+        flexfold::test::runCli("frequencies '" + dir_ + "/freq.toml' --out '" + dir_ + "/f' --no-render --threads 1");
+    EXPECT_EQ(ok.exitCode, 0) << ok.err;
+    EXPECT_THAT(ok.out, HasSubstr("frequencies: complete, 2 of 2 cases"));
+    EXPECT_THAT(ok.err, HasSubstr("done  [2/2 linear_fold20deg]"));
+    const nlohmann::json sum = nlohmann::json::parse(readText(dir_ + "/f/summary.json"));
+    EXPECT_TRUE(sum.at("complete").get<bool>());
+    const std::string csv = readText(dir_ + "/f/results.csv");
+    EXPECT_THAT(csv, HasSubstr("linear_fold0deg,linear,0,"));
+    EXPECT_THAT(readText(dir_ + "/f/table1_comparison.md"), HasSubstr("| 20 deg | 2 |"));
+    // Root locked, no gravity: the fold angle cannot change the frequencies.
+    const auto f0 = caseFrequencies(dir_ + "/f", "linear_fold0deg"), f20 = caseFrequencies(dir_ + "/f", "linear_fold20deg");
+    ASSERT_EQ(f0.size(), 2u);
+    for (int k = 0; k < 2; ++k) EXPECT_NEAR(f0[size_t(k)], f20[size_t(k)], 1e-6 * f0[size_t(k)]);
 }
 
 TEST(DominantFrequencyTest, FindsASineBetweenBins) {

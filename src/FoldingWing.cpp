@@ -1,5 +1,7 @@
 #include "flexfold/FoldingWing.h"
 
+#include "internal/Require.h"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -11,12 +13,7 @@ using namespace SimTK;
 
 namespace {
 
-std::string num(double v) {
-    std::ostringstream os;
-    os.precision(10);
-    os << v;
-    return os.str();
-}
+std::string num(double v) { return internal::formatNumber(v); }
 
 bool finite(double v) { return std::isfinite(v); }
 

@@ -1,6 +1,7 @@
 #include "flexfold/Scenario.h"
 
 #include "internal/PlateElements.h"
+#include "internal/Require.h"
 #include "internal/TomlRead.h"
 
 #include <algorithm>
@@ -26,73 +27,10 @@ namespace {
 
 const double kDeg = SimTK::Pi / 180.0;
 
-std::string num(double v) {
-    std::ostringstream os;
-    os.precision(10);
-    os << v;
-    return os.str();
-}
+std::string num(double v) { return internal::formatNumber(v); }
 
-// An array of numbers under [path] key: each in range, length in [minLen, maxLen].
-std::vector<double> getNumberArray(const toml::table& root, TableReader& r, const std::string& key,
-                                   const Range& range, const std::string& unit, size_t minLen, size_t maxLen) {
-    r.declare(key);
-    const std::string full = r.getPath().empty() ? key : r.getPath() + "." + key;
-    const toml::node* n = root.at_path(full).node();
-    const std::string expected = "an array of " +
-                                 (minLen == maxLen ? std::to_string(minLen)
-                                                   : std::to_string(minLen) + ".." + std::to_string(maxLen)) +
-                                 " numbers, each " + range.describe() + (unit.empty() ? "" : " [" + unit + "]");
-    if (!n) throw std::invalid_argument(r.getFileName() + ": [" + r.getPath() + "] missing required key '" + key +
-                                        "' (" + expected + ")");
-    const toml::array* a = n->as_array();
-    if (!a) r.fail(key, "wrong type; expected " + expected);
-    if (a->size() < minLen || a->size() > maxLen)
-        r.fail(key, std::to_string(a->size()) + " elements; expected " + expected);
-    std::vector<double> v;
-    for (size_t i = 0; i < a->size(); ++i) {
-        const toml::node& e = *a->get(i);
-        if (!e.is_number()) r.fail(key, "element " + std::to_string(i + 1) + " is not a number; expected " + expected);
-        const double x = *e.value<double>();
-        if (!range.contains(x))
-            r.fail(key, "element " + std::to_string(i + 1) + " = " + num(x) + " is out of range; expected " + expected);
-        v.push_back(x);
-    }
-    return v;
-}
-
-/** Angles are in degrees: a key NAME_rad (or NAME_radians) where NAME_deg is
- * known gets a message saying so (before the generic unknown-key check). */
-void checkAngleUnits(const toml::table& root, const TableReader& r, const std::vector<std::string>& known) {
-    const toml::node* tn = r.getPath().empty() ? &root : root.at_path(r.getPath()).node();
-    if (!tn || !tn->is_table()) return;
-    for (auto&& [k, v] : *tn->as_table()) {
-        (void)v;
-        const std::string key(k.str());
-        for (const char* suffix : {"_rad", "_radians", "_degrees"}) {
-            const std::string sfx(suffix);
-            if (key.size() > sfx.size() && key.compare(key.size() - sfx.size(), sfx.size(), sfx) == 0) {
-                const std::string stem = key.substr(0, key.size() - sfx.size());
-                const std::string deg = stem + "_deg";
-                if (std::find(known.begin(), known.end(), deg) != known.end())
-                    r.fail(key, "bad angle unit: angles in flexfold files are in degrees; write '" + deg + "'");
-            }
-        }
-        // Rates: NAME_rad_s where NAME_deg_s is known.
-        const std::string rs = "_rad_s";
-        if (key.size() > rs.size() && key.compare(key.size() - rs.size(), rs.size(), rs) == 0) {
-            const std::string deg = key.substr(0, key.size() - rs.size()) + "_deg_s";
-            if (std::find(known.begin(), known.end(), deg) != known.end())
-                r.fail(key, "bad angle unit: angular rates in flexfold files are in degrees per second; write '" +
-                                deg + "'");
-        }
-    }
-}
-
-void checkKeysWithUnits(const toml::table& root, TableReader& r, const std::vector<std::string>& known) {
-    checkAngleUnits(root, r, known);
-    r.checkKeys(known);
-}
+using internal::checkKeysAndAngleUnits;
+using internal::readNumberArray;
 
 std::string dirName(const std::string& path) {
     const std::filesystem::path p(path);
@@ -116,7 +54,7 @@ FoldingWingFileSpec readWingDocument(const toml::table& root, const std::string&
     const std::vector<std::string> keys = {"span_m",      "root_chord_m",  "leading_edge_sweep_deg",
                                            "trailing_edge_sweep_deg", "tip_chord_m", "thickness_m",
                                            "density_kg_m3"};
-    checkKeysWithUnits(root, r, keys);
+    checkKeysAndAngleUnits(root, r, keys);
     RigidPanel p;
     p.planform.span_m = r.getDouble("span_m", Range::positive(), "m");
     p.planform.rootChord_m = r.getDouble("root_chord_m", Range::positive(), "m");
@@ -157,7 +95,7 @@ TimeSignal readSignal(const toml::table& root, const std::string& file, const st
     TableReader r(root, file, path);
     std::vector<std::string> keys = {"kind", amplitudeKey, "frequency_Hz", "phase_deg", "start_s", "end_s"};
     keys.insert(keys.end(), otherKeys.begin(), otherKeys.end());
-    checkKeysWithUnits(root, r, keys);
+    checkKeysAndAngleUnits(root, r, keys);
     const std::string kind = r.getString("kind", {"none", "constant", "sine"});
     s.kind = kind == "none" ? TimeSignal::Kind::None : kind == "constant" ? TimeSignal::Kind::Constant
                                                                            : TimeSignal::Kind::Sine;
@@ -183,7 +121,7 @@ ScenarioHinge readHinge(const toml::table& root, const std::string& file, const 
     h.name = name;
     const std::string path = "hinges." + name;
     TableReader r = TableReader::optional(root, file, path);
-    checkKeysWithUnits(root, r,
+    checkKeysAndAngleUnits(root, r,
                        {"mode", "angle_deg", "rate_deg_s", "times_s", "angles_deg", "profile", "stiffness_N_m_rad",
                         "damping_N_m_s_rad", "torque", "stops"});
     HingeActuation& a = h.actuation;
@@ -212,8 +150,8 @@ ScenarioHinge readHinge(const toml::table& root, const std::string& file, const 
             profile == "quintic" ? AngleSchedule::Profile::Quintic : AngleSchedule::Profile::Cosine;
         if (r.has("times_s") || r.has("angles_deg")) {
             if (r.has("angle_deg")) r.fail("angle_deg", "give either angle_deg (a constant) or times_s + angles_deg");
-            const std::vector<double> t = getNumberArray(root, r, "times_s", Range::nonNegative(), "s", 1, 1000);
-            std::vector<double> q = getNumberArray(root, r, "angles_deg", angleRange, "deg", t.size(), t.size());
+            const std::vector<double> t = readNumberArray(root, r, "times_s", Range::nonNegative(), "s", 1, 1000);
+            std::vector<double> q = readNumberArray(root, r, "angles_deg", angleRange, "deg", t.size(), t.size());
             for (size_t k = 1; k < t.size(); ++k)
                 if (!(t[k] > t[k - 1])) r.fail("times_s", "times must increase strictly (element " +
                                                           std::to_string(k + 1) + ")");
@@ -237,7 +175,7 @@ ScenarioHinge readHinge(const toml::table& root, const std::string& file, const 
     if (r.has("torque")) h.torque = readSignal(root, file, path + ".torque", "amplitude_N_m", "N m");
     if (r.has("stops")) {
         TableReader s(root, file, path + ".stops");
-        checkKeysWithUnits(root, s, {"lower_deg", "upper_deg", "stiffness_N_m_rad", "dissipation_s_rad"});
+        checkKeysAndAngleUnits(root, s, {"lower_deg", "upper_deg", "stiffness_N_m_rad", "dissipation_s_rad"});
         a.hasStops = true;
         a.lowerStop_rad = s.getDouble("lower_deg", angleRange, "deg") * kDeg;
         a.upperStop_rad = s.getDouble("upper_deg", angleRange, "deg") * kDeg;
@@ -270,7 +208,7 @@ ScenarioSpec readScenarioDocument(const toml::table& root, const std::string& fi
     ScenarioSpec sp;
     sp.fileName = file;
     TableReader top(root, file, "");
-    checkKeysWithUnits(root, top,
+    checkKeysAndAngleUnits(root, top,
                        {"description", "model", "fidelity", "modes", "damping_ratio", "duration_s",
                         "report_interval_s", "initial_deflection", "integrator", "gravity", "hinges", "loads",
                         "output", "frames"});
@@ -322,7 +260,7 @@ ScenarioSpec readScenarioDocument(const toml::table& root, const std::string& fi
         r.checkKeys({"enabled", "acceleration_m_s2"});
         sp.gravity = r.getBool("enabled", false);
         if (r.has("acceleration_m_s2")) {
-            const std::vector<double> g = getNumberArray(root, r, "acceleration_m_s2", Range::any(), "m/s^2", 3, 3);
+            const std::vector<double> g = readNumberArray(root, r, "acceleration_m_s2", Range::any(), "m/s^2", 3, 3);
             sp.gravity_m_s2 = Vec3(g[0], g[1], g[2]);
             if (sp.gravity && !(sp.gravity_m_s2.norm() > 0))
                 r.fail("acceleration_m_s2", "zero; give a non-zero vector or set enabled = false");
@@ -341,7 +279,7 @@ ScenarioSpec readScenarioDocument(const toml::table& root, const std::string& fi
         l.checkKeys({"modal", "point"});
         if (l.has("modal")) {
             TableReader r(root, file, "loads.modal");
-            checkKeysWithUnits(root, r, {"mode", "kind", "amplitude", "frequency_Hz", "phase_deg", "start_s", "end_s"});
+            checkKeysAndAngleUnits(root, r, {"mode", "kind", "amplitude", "frequency_Hz", "phase_deg", "start_s", "end_s"});
             sp.hasModalLoad = true;
             sp.modalLoadMode = r.getInt("mode", 1, 1, sp.numModes) - 1;
             // The signal's keys are read by readSignal; this reader only checks them.
@@ -349,7 +287,7 @@ ScenarioSpec readScenarioDocument(const toml::table& root, const std::string& fi
         }
         if (l.has("point")) {
             TableReader r(root, file, "loads.point");
-            checkKeysWithUnits(root, r, {"x_m", "y_m", "direction", "frame", "kind", "amplitude_N", "frequency_Hz",
+            checkKeysAndAngleUnits(root, r, {"x_m", "y_m", "direction", "frame", "kind", "amplitude_N", "frequency_Hz",
                                          "phase_deg", "start_s", "end_s"});
             sp.hasPointLoad = true;
             const Planform pf = sp.wing.outerPlate.planform;
@@ -361,7 +299,7 @@ ScenarioSpec readScenarioDocument(const toml::table& root, const std::string& fi
                                   num(pf.trailingEdgeY(x)) + " m)");
             sp.pointLoadPoint_m = Vec2(x, y);
             const std::vector<double> d =
-                r.has("direction") ? getNumberArray(root, r, "direction", Range::any(), "", 3, 3)
+                r.has("direction") ? readNumberArray(root, r, "direction", Range::any(), "", 3, 3)
                                    : std::vector<double>{0, 0, 1};
             sp.pointLoadDirection = Vec3(d[0], d[1], d[2]);
             if (!(sp.pointLoadDirection.norm() > 0)) r.fail("direction", "zero; give a non-zero vector");

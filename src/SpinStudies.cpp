@@ -1,6 +1,9 @@
 #include "flexfold/SpinStudies.h"
 
 #include "flexfold/Linearization.h"
+#include "flexfold/Scenario.h"
+#include "internal/Gnuplot.h"
+#include "internal/Require.h"
 #include "internal/SpinupRun.h"
 
 #include <algorithm>
@@ -19,108 +22,16 @@ using namespace SimTK;
 
 namespace {
 
-std::string num(double v) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.6g", v);
-    return buf;
-}
+using internal::gnuplotQuote;
+using internal::num;
+using internal::require;
 
-void require(bool ok, const std::string& message) {
-    if (!ok) throw std::invalid_argument(message);
-}
-
-// Writes text to path whole: a temporary name in the same folder, then rename.
-void writeFileAtomically(const std::string& path, const std::string& text) {
-    const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-    std::FILE* fp = std::fopen(tmp.c_str(), "wb");
-    if (!fp) throw std::runtime_error("cannot open '" + tmp + "' for writing (" + std::strerror(errno) + ")");
-    const bool ok = std::fwrite(text.data(), 1, text.size(), fp) == text.size() && std::fflush(fp) == 0;
-    const bool closed = std::fclose(fp) == 0;
-    if (!ok || !closed) {
-        std::remove(tmp.c_str());
-        throw std::runtime_error("writing '" + tmp + "' failed");
-    }
-    if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-        const std::string why = std::strerror(errno);
-        std::remove(tmp.c_str());
-        throw std::runtime_error("cannot rename '" + tmp + "' to '" + path + "' (" + why + ")");
-    }
-}
-
-std::string shellQuote(const std::string& s) {
-    std::string q = "'";
-    for (char c : s) {
-        if (c == '\'') q += "'\\''";
-        else q += c;
-    }
-    return q + "'";
-}
-
-std::string gnuplotQuote(const std::string& s) {
-    std::string q = "'";
-    for (char c : s) {
-        if (c == '\'') q += "''";
-        else q += c;
-    }
-    return q + "'";
-}
-
-// The PNG terminal gnuplot offers ("pngcairo", else "png"), or "" when
-// gnuplot is not on PATH or has neither (message says which).
-std::string findGnuplotPngTerminal(std::string& message) {
-    std::FILE* p = ::popen("gnuplot -e 'set terminal' 2>&1", "r");
-    if (!p) {
-        message = "cannot start a shell to look for gnuplot";
-        return "";
-    }
-    std::string out;
-    char buf[512];
-    while (std::fgets(buf, sizeof buf, p)) out += buf;
-    const int status = ::pclose(p);
-    if (status != 0 && out.find("pngcairo") == std::string::npos && out.find(" png ") == std::string::npos) {
-        message = "gnuplot is not on PATH: no plot written (install gnuplot-nox)";
-        return "";
-    }
-    if (out.find("pngcairo") != std::string::npos) return "pngcairo";
-    if (out.find(" png ") != std::string::npos) return "png";
-    message = "gnuplot has neither the pngcairo nor the png terminal: no plot written";
-    return "";
-}
-
-// Runs a gnuplot script that writes into `tmpPng`; renames it to pngPath.
-PlotOutcome runGnuplot(const std::string& scriptBody, const std::string& pngPath, const std::string& terminal) {
+// A PlotOutcome from the shared gnuplot helper (internal/Gnuplot.h).
+PlotOutcome plotWith(const std::string& scriptBody, const std::string& pngPath) {
+    const internal::GnuplotOutcome g = internal::plotWithGnuplot(scriptBody, pngPath);
     PlotOutcome r;
-    const std::string tmpPng = pngPath + ".tmp." + std::to_string(::getpid());
-    const std::string script = "set terminal " + terminal + " size 1000,700\nset output " + gnuplotQuote(tmpPng) +
-                               "\n" + scriptBody + "\nset output\n";
-    const std::string scriptPath = pngPath.substr(0, pngPath.rfind('.')) + ".gp";
-    // The script is kept (with the PNG's final name) so that a user can re-plot.
-    std::string kept = script;
-    kept.replace(kept.find(gnuplotQuote(tmpPng)), gnuplotQuote(tmpPng).size(), gnuplotQuote(pngPath));
-    writeFileAtomically(scriptPath, kept);
-    const std::string runPath = scriptPath + ".run." + std::to_string(::getpid());
-    writeFileAtomically(runPath, script);
-    std::FILE* p = ::popen(("gnuplot " + shellQuote(runPath) + " 2>&1").c_str(), "r");
-    std::string out;
-    int status = -1;
-    if (p) {
-        char buf[512];
-        while (std::fgets(buf, sizeof buf, p)) out += buf;
-        status = ::pclose(p);
-    }
-    std::remove(runPath.c_str());
-    if (status != 0) {
-        std::remove(tmpPng.c_str());
-        r.message = "gnuplot failed (" + std::to_string(status) + "): " + out;
-        return r;
-    }
-    if (std::rename(tmpPng.c_str(), pngPath.c_str()) != 0) {
-        std::remove(tmpPng.c_str());
-        r.message = "gnuplot wrote no image for '" + pngPath + "'";
-        return r;
-    }
-    r.written = true;
-    r.message = "plot written to " + pngPath + " (gnuplot, " + terminal + "; script " + scriptPath + ")";
+    r.written = g.written;
+    r.message = g.message;
     return r;
 }
 
@@ -293,9 +204,6 @@ void writeCampbellCsv(const CampbellResult& r, const std::string& path) {
 
 PlotOutcome plotCampbell(const CampbellResult& r, const std::string& csvPath, const std::string& pngPath,
                          int numRoots) {
-    PlotOutcome out;
-    const std::string term = findGnuplotPngTerminal(out.message);
-    if (term.empty()) return out;
     const int nr = maxRoots(r);
     numRoots = std::max(1, std::min(numRoots, nr));
     std::ostringstream g;
@@ -325,7 +233,7 @@ PlotOutcome plotCampbell(const CampbellResult& r, const std::string& csvPath, co
           << " title '" << toString(r.curves[c].fidelity) << "'";
     }
     g << "\nunset multiplot";
-    return runGnuplot(g.str(), pngPath, term);
+    return plotWith(g.str(), pngPath);
 }
 
 // --------------------------------------------------------------- spin-up ----
@@ -450,9 +358,6 @@ void writeSpinupCsv(const SpinupResult& r, const std::string& path) {
 
 PlotOutcome plotSpinup(const SpinupResult& r, const std::string& csvPath, const std::string& pngPath,
                        const std::string& title) {
-    PlotOutcome out;
-    const std::string term = findGnuplotPngTerminal(out.message);
-    if (term.empty()) return out;
     std::string t = title;
     std::replace(t.begin(), t.end(), '\'', ' ');
     std::ostringstream g;
@@ -462,7 +367,7 @@ PlotOutcome plotSpinup(const SpinupResult& r, const std::string& csvPath, const 
       << "set y2tics\nset ytics nomirror\n"
       << "plot " << gnuplotQuote(csvPath) << " skip 1 using 1:2 with lines lw 2 title 'tip deflection', "
       << gnuplotQuote(csvPath) << " skip 1 using 1:4 axes x1y2 with lines dt 2 title 'hub rate'";
-    return runGnuplot(g.str(), pngPath, term);
+    return plotWith(g.str(), pngPath);
 }
 
 }  // namespace flexfold

@@ -3,6 +3,7 @@
 #include "flexfold/Studies.h"
 
 #include "internal/PlateElements.h"
+#include "internal/Require.h"
 #include "internal/TomlRead.h"
 
 #include <cmath>
@@ -22,12 +23,7 @@ namespace {
 
 const double kDeg = SimTK::Pi / 180.0;
 
-std::string num(double v) {
-    std::ostringstream os;
-    os.precision(10);
-    os << v;
-    return os.str();
-}
+std::string num(double v) { return internal::formatNumber(v); }
 
 std::string readWholeFile(const std::string& path) {
     std::ifstream in(path, std::ios::binary);

@@ -1,5 +1,7 @@
 #include "internal/TomlRead.h"
 
+#include "internal/Require.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -642,14 +644,6 @@ PlateModelSpec readPlateModelSpec(const toml::table& root, const std::string& fi
 
 // ------------------------------------------------ arrays and angle units --
 
-namespace {
-std::string formatNumber(double v) {
-    std::ostringstream os;
-    os.precision(10);
-    os << v;
-    return os.str();
-}
-}  // namespace
 
 // An array of numbers under [path] key: each in range, length in [minLen, maxLen].
 std::vector<double> readNumberArray(const toml::table& root, TableReader& r, const std::string& key,

@@ -28,15 +28,10 @@ cmake -S "$here" -B "$BUILD_DIR" \
   -DFLEXFOLD_SANITIZE=ON -DFLEXFOLD_BUILD_BENCH=OFF -DFLEXFOLD_BUILD_FUZZ=OFF \
   ${FLEXFOLD_ASAN_CMAKE_ARGS:-} >"$BUILD_DIR/configure.log" 2>&1 \
   || { cat "$BUILD_DIR/configure.log"; exit 1; }
-# Only what the suite runs: the program and the test executables (no
-# examples, no benchmarks). The render tests are included (cheap, and the
-# renderer's C interface to OSMesa is worth checking).
-targets=(flexfold)
-for src in "$here"/tests/*Test.cpp; do targets+=("$(basename "$src" .cpp)"); done
-if grep -q '^FLEXFOLD_BUILD_RENDER:BOOL=ON' "$BUILD_DIR/CMakeCache.txt"; then
-  for src in "$here"/tests/render/*Test.cpp; do targets+=("$(basename "$src" .cpp)"); done
-fi
-cmake --build "$BUILD_DIR" -j "$JOBS" --target "${targets[@]}"
+# Only what the suite runs: the program and the test executables (target
+# flexfold_tests; no examples, no benchmarks), the render tests included
+# (cheap, and the renderer's C interface to OSMesa is worth checking).
+cmake --build "$BUILD_DIR" -j "$JOBS" --target flexfold_tests
 built=$(date +%s)
 
 supp="$here/tests/sanitizers"

@@ -1,5 +1,10 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
+# flexfold_tests: every test program (and the CLI they run), in one target so
+# that `cmake --build --target flexfold_tests -j N` builds them in parallel
+# (the sanitizer run builds only this).
+add_custom_target(flexfold_tests)
+add_dependencies(flexfold_tests flexfold)
 # One test program per component: tests/<Name>Test.cpp.
 file(GLOB FLEXFOLD_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*Test.cpp)
 foreach(src ${FLEXFOLD_TEST_SOURCES})
@@ -11,6 +16,7 @@ foreach(src ${FLEXFOLD_TEST_SOURCES})
     FLEXFOLD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     FLEXFOLD_CLI="$<TARGET_FILE:flexfold>")
   add_dependencies(${name} flexfold)
+  add_dependencies(flexfold_tests ${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 endforeach()
 if(TARGET flexfold_render)
@@ -22,6 +28,7 @@ if(TARGET flexfold_render)
     target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
     add_dependencies(${name} flexfold)
     target_compile_definitions(${name} PRIVATE FLEXFOLD_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FLEXFOLD_CLI="$<TARGET_FILE:flexfold>")
+    add_dependencies(flexfold_tests ${name})
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
   endforeach()
 endif()

@@ -785,10 +785,14 @@ ScenarioResult ScenarioRun::run(const ScenarioRunOptions& options) {
         r.columns.push_back(c);
 
     double tFail = 0;
+    // Simbody asserts (its Debian build keeps assertions) when an integrator
+    // that never initialised is asked for its time or step count.
+    bool initialized = false;
     try {
         TimeStepper ts(d.system, *integ);
         try {
             ts.initialize(s0);
+            initialized = true;
         } catch (const std::exception& e) {
             throw RunStopped(std::string("the initial state cannot be assembled (constraints that cannot be "
                                          "satisfied?): ") + e.what(),
@@ -817,7 +821,7 @@ ScenarioResult ScenarioRun::run(const ScenarioRunOptions& options) {
         tFail = e.t;
     } catch (const std::exception& e) {
         res.failure = std::string("integration failed: ") + e.what();
-        tFail = integ->getTime();
+        tFail = initialized ? integ->getTime() : s0.getTime();
     }
     // Trim Simbody's multi-line messages to their first meaningful lines.
     if (res.failure.size() > 600) res.failure = res.failure.substr(0, 600) + "...";
@@ -825,7 +829,7 @@ ScenarioResult ScenarioRun::run(const ScenarioRunOptions& options) {
         if (c == '\n' || c == '\r') c = ' ';
 
     res.wallTime_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - r.wallStart).count();
-    res.steps = integ->getNumStepsTaken();
+    res.steps = initialized ? integ->getNumStepsTaken() : 0;
     res.rows = r.rows;
     res.endTime_s = std::max(r.lastT, 0.0);
     res.maxAbsTipDeflection_m = r.maxW;

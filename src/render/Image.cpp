@@ -85,8 +85,11 @@ PngReadResult readPngFile(std::FILE* fp, std::vector<std::uint8_t>& pixels) {
         return result;
     }
     // `rows` is a plain pointer array allocated with png_malloc so that a
-    // longjmp leaks nothing that a destructor would have freed.
-    png_bytepp rows = nullptr;
+    // longjmp leaks nothing that a destructor would have freed. It is set
+    // after setjmp and read in the longjmp branch, so it must be volatile
+    // (otherwise its value there is indeterminate: LeakSanitizer caught the
+    // branch freeing a stale null on a truncated file).
+    png_bytepp volatile rows = nullptr;
     png_uint_32 h = 0;
     if (setjmp(png_jmpbuf(png))) {
         if (rows) png_free(png, rows);

@@ -14,6 +14,7 @@
 #include <iostream>
 #include <sstream>
 #include <stdexcept>
+#include <system_error>
 
 #include <unistd.h>
 
@@ -220,8 +221,13 @@ ScenarioSpec readScenarioDocument(const toml::table& root, const std::string& fi
     if (model.empty()) top.fail("model", "empty; expected the path of a folding-wing model file");
     const std::filesystem::path mp(model);
     sp.modelFile = mp.is_absolute() ? model : (std::filesystem::path(baseDir) / mp).lexically_normal().string();
-    if (!std::filesystem::exists(sp.modelFile))
-        top.fail("model", "the model file '" + sp.modelFile + "' does not exist");
+    {
+        // error_code form: a path the OS refuses (too long, ...) is bad input, not a crash.
+        std::error_code ec;
+        const bool found = std::filesystem::exists(sp.modelFile, ec);
+        if (ec) top.fail("model", "the model file '" + sp.modelFile + "' cannot be used (" + ec.message() + ")");
+        if (!found) top.fail("model", "the model file '" + sp.modelFile + "' does not exist");
+    }
     sp.fidelity = fidelityFromString(top.getString("fidelity", "nonlinear", {"rigid", "linear", "nonlinear"}));
     sp.numModes = top.getInt("modes", 6, 1, internal::kMaxModes);
     sp.dampingRatio = top.getDouble("damping_ratio", 0.0, Range{0.0, 10.0, false, true}, "");

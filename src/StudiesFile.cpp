@@ -13,6 +13,7 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <system_error>
 
 namespace flexfold {
 
@@ -130,16 +131,24 @@ StudySpec parseStudyText(const std::string& text, const std::string& fileName, c
     const std::string scen = top.getFreeString("scenario", "");
     if (scen.empty()) top.fail("scenario", "empty; expected the path of a scenario file");
     const std::string scenPath = resolve(scen, baseDir);
-    if (!std::filesystem::is_regular_file(scenPath))
-        top.fail("scenario", "the scenario file '" + scenPath + "' does not exist");
+    {
+        std::error_code ec;  // a path the OS refuses (too long, ...) is bad input, not a crash
+        const bool found = std::filesystem::is_regular_file(scenPath, ec);
+        if (ec && ec != std::errc::no_such_file_or_directory && ec != std::errc::not_a_directory)
+            top.fail("scenario", "the scenario file '" + scenPath + "' cannot be used (" + ec.message() + ")");
+        if (!found) top.fail("scenario", "the scenario file '" + scenPath + "' does not exist");
+    }
     std::string fingerprintText = text + '\0' + readWholeFile(scenPath);
     sp.base = loadScenarioFile(scenPath);
     if (top.has("model")) {
         const std::string model = top.getFreeString("model", "");
         if (model.empty()) top.fail("model", "empty; expected the path of a folding-wing model file");
         const std::string modelPath = resolve(model, baseDir);
-        if (!std::filesystem::is_regular_file(modelPath))
-            top.fail("model", "the model file '" + modelPath + "' does not exist");
+        std::error_code ec;
+        const bool found = std::filesystem::is_regular_file(modelPath, ec);
+        if (ec && ec != std::errc::no_such_file_or_directory && ec != std::errc::not_a_directory)
+            top.fail("model", "the model file '" + modelPath + "' cannot be used (" + ec.message() + ")");
+        if (!found) top.fail("model", "the model file '" + modelPath + "' does not exist");
         sp.base.modelFile = modelPath;
         sp.base.wing = loadFoldingWingFile(modelPath);
     }
@@ -296,9 +305,12 @@ StudySpec parseStudyText(const std::string& text, const std::string& fileName, c
 }
 
 StudySpec loadStudyFile(const std::string& path) {
-    if (!std::filesystem::exists(path))
-        throw std::invalid_argument(path + ": the study file does not exist");
-    if (!std::filesystem::is_regular_file(path))
+    std::error_code ec;
+    const bool found = std::filesystem::exists(path, ec);
+    if (ec && ec != std::errc::no_such_file_or_directory && ec != std::errc::not_a_directory)
+        throw std::invalid_argument(path + ": the study file cannot be used (" + ec.message() + ")");
+    if (!found) throw std::invalid_argument(path + ": the study file does not exist");
+    if (!std::filesystem::is_regular_file(path, ec))
         throw std::invalid_argument(path + ": not a regular file (expected a study file, TOML)");
     const std::filesystem::path p(path);
     const std::string base = p.has_parent_path() ? p.parent_path().string() : std::string(".");

@@ -10,6 +10,7 @@
 #include "flexfold/RigidSegmentGrid.h"
 #include "flexfold/RigidSegmentPlate.h"
 #include "flexfold/Scenario.h"  // writeFileAtomically
+#include "internal/LineFit.h"
 #include "internal/CalculixFrequencies.h"
 #include "internal/Gnuplot.h"
 #include "internal/Require.h"
@@ -76,19 +77,7 @@ auto timed(int repeats, F f, double& time_s) {
     return r;
 }
 
-// Least squares y = a + p x.
-void fitLine(const std::vector<double>& x, const std::vector<double>& y, double& a, double& p) {
-    const double n = double(x.size());
-    double mx = 0, my = 0;
-    for (size_t i = 0; i < x.size(); ++i) { mx += x[i] / n; my += y[i] / n; }
-    double sxy = 0, sxx = 0;
-    for (size_t i = 0; i < x.size(); ++i) {
-        sxy += (x[i] - mx) * (y[i] - my);
-        sxx += (x[i] - mx) * (x[i] - mx);
-    }
-    p = sxx > 0 ? sxy / sxx : 0;
-    a = my - p * mx;
-}
+using internal::fitLine;
 
 // ------------------------------------------------------------- histories ----
 

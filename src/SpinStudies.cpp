@@ -3,6 +3,7 @@
 #include "flexfold/Linearization.h"
 #include "flexfold/Scenario.h"
 #include "internal/Gnuplot.h"
+#include "internal/LineFit.h"
 #include "internal/Require.h"
 #include "internal/SpinupRun.h"
 
@@ -148,15 +149,9 @@ double calcStiffeningSlope(const CampbellResult& r, int curve, double maxRatio) 
     }
     require(x.size() >= 2, "calcStiffeningSlope: fewer than two points with Omega <= " + num(maxRatio) +
                                " omega0");
-    const double n = double(x.size());
-    double mx = 0, my = 0;
-    for (size_t i = 0; i < x.size(); ++i) { mx += x[i] / n; my += y[i] / n; }
-    double sxy = 0, sxx = 0;
-    for (size_t i = 0; i < x.size(); ++i) {
-        sxy += (x[i] - mx) * (y[i] - my);
-        sxx += (x[i] - mx) * (x[i] - mx);
-    }
-    return sxy / sxx;
+    double a = 0, slope = 0;
+    internal::fitLine(x, y, a, slope);
+    return slope;
 }
 
 namespace {

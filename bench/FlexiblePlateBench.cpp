@@ -11,6 +11,16 @@
 // hinge angle instead, so every stage from Position on is recomputed.
 // Simulation: RungeKuttaMerson, accuracy 1e-6, from a 0.3 rad hinge angle.
 // Nonlinear fidelity needs at least 3 modes: it uses 3 where the others use 2.
+//
+// BM_SimbodyFloor_*: the lower bound Simbody 3.7 puts on any nonlinear
+// fidelity built from a holonomic constraint. The foreshortening needs six
+// equations (six moment forms); Simbody's realize(Acceleration) then builds
+// G M^-1 G^T column by column (six multiplyByPVATranspose / multiplyByMInv /
+// multiplyByPVA passes with heap temporaries), factors it with FactorQTZ and
+// runs the tree dynamics twice, whatever the constraint's own code costs.
+// The floors replace the plate's constraint by Simbody's own built-in
+// constraints with the same six equations (or add one built-in Weld to the
+// linear plate), so no project code is in the constraint path at all.
 #include "flexfold/FlexiblePlate.h"
 
 #include <benchmark/benchmark.h>
@@ -40,7 +50,17 @@ struct HingedPlate {
     MobilizedBody::Pin hinge;
     std::unique_ptr<flexfold::FlexiblePlate> plate;
     State state;
-    HingedPlate(flexfold::Fidelity fid, int modes) {
+    /** floor: 0 = the plate as it is; 1 / 2 = the nonlinear plate's
+     * foreshortening constraint disabled and its six equations replaced by
+     * Simbody's own built-in constraints on the same coordinates/bodies
+     * (1: ConstantCoordinate on the six in-plane q's; 2: PointInPlane on the
+     * three in-plane carriers, normals x and y of F). Same tree, same dofs,
+     * same number of holonomic equations: what Simbody's constrained
+     * dynamics costs with no custom code at all. 3 = the linear plate plus
+     * one extra body on a Free mobilizer held to F by a built-in
+     * Constraint::Weld: 13 dofs and 6 holonomic equations in Simbody's
+     * cheapest form (one constraint object). */
+    HingedPlate(flexfold::Fidelity fid, int modes, int floor = 0) {
         const Rotation R(UnitVec3(0, 1, 0), ZAxis);  // Pin z on F's y (the hinge line)
         hinge = MobilizedBody::Pin(matter.Ground(), Transform(R), Body::Rigid(MassProperties(0, Vec3(0), Inertia(0))),
                                    Transform(R));
@@ -49,7 +69,26 @@ struct HingedPlate {
         o.fidelity = fid;
         o.numModes = modes;
         plate = std::make_unique<flexfold::FlexiblePlate>(forces, hinge, section3Plate(), o);
+        if (floor == 3) {
+            MobilizedBody::Free extra(hinge, Transform(Vec3(0.1, 0.2, 0)),
+                                      Body::Rigid(MassProperties(0.01, Vec3(0), Inertia(1e-5))), Transform());
+            Constraint::Weld(hinge, Transform(Vec3(0.1, 0.2, 0)), extra, Transform());
+        } else if (floor != 0) {
+            for (MobilizedBodyIndex c : plate->getCarrierBodies()) {
+                MobilizedBody& mb = matter.updMobilizedBody(c);
+                if (!MobilizedBody::Translation::isInstanceOf(mb)) continue;
+                if (floor == 1) {
+                    Constraint::ConstantCoordinate(mb, MobilizerQIndex(0), 0);
+                    Constraint::ConstantCoordinate(mb, MobilizerQIndex(1), 0);
+                } else {
+                    const Vec3 p = mb.getDefaultInboardFrame().p();
+                    Constraint::PointInPlane(hinge, UnitVec3(1, 0, 0), p[0], mb, Vec3(0));
+                    Constraint::PointInPlane(hinge, UnitVec3(0, 1, 0), p[1], mb, Vec3(0));
+                }
+            }
+        }
         state = system.realizeTopology();
+        if (floor == 1 || floor == 2) matter.updConstraint(ConstraintIndex(0)).disable(state);
         system.realize(state, Stage::Model);
         hinge.setAngle(state, 0.3);
         hinge.setRate(state, 0.1);
@@ -61,10 +100,10 @@ flexfold::Fidelity fidelityOf(int code) {
     return code == 0 ? flexfold::Fidelity::Rigid : code == 1 ? flexfold::Fidelity::Linear : flexfold::Fidelity::Nonlinear;
 }
 
-void realize(benchmark::State& st, bool nudgeQ) {
+void realize(benchmark::State& st, bool nudgeQ, int floor = 0) {
     const flexfold::Fidelity fid = fidelityOf(int(st.range(0)));
     const int modes = fid == flexfold::Fidelity::Rigid ? 1 : int(st.range(1));
-    HingedPlate hp(fid, modes);
+    HingedPlate hp(fid, modes, floor);
     State& s = hp.state;
     const int iu = hp.hinge.getFirstUIndex(s), iq = hp.hinge.getFirstQIndex(s);
     double sign = 1;
@@ -82,6 +121,13 @@ void realize(benchmark::State& st, bool nudgeQ) {
 
 void BM_RealizeAcceleration(benchmark::State& st) { realize(st, false); }
 void BM_RealizeAcceleration_Q(benchmark::State& st) { realize(st, true); }
+// What Simbody's constrained dynamics costs by itself (see HingedPlate).
+void BM_SimbodyFloor_ConstantCoordinate(benchmark::State& st) { realize(st, false, 1); }
+void BM_SimbodyFloor_ConstantCoordinate_Q(benchmark::State& st) { realize(st, true, 1); }
+void BM_SimbodyFloor_PointInPlane(benchmark::State& st) { realize(st, false, 2); }
+void BM_SimbodyFloor_PointInPlane_Q(benchmark::State& st) { realize(st, true, 2); }
+void BM_SimbodyFloor_Weld(benchmark::State& st) { realize(st, false, 3); }
+void BM_SimbodyFloor_Weld_Q(benchmark::State& st) { realize(st, true, 3); }
 
 void BM_SimulateOneSecond(benchmark::State& st) {
     const flexfold::Fidelity fid = fidelityOf(int(st.range(0)));
@@ -109,6 +155,12 @@ void modeSweep(benchmark::internal::Benchmark* b) {
 
 BENCHMARK(BM_RealizeAcceleration)->Apply(modeSweep)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RealizeAcceleration_Q)->Apply(modeSweep)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SimbodyFloor_ConstantCoordinate)->Args({2, 6})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SimbodyFloor_ConstantCoordinate_Q)->Args({2, 6})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SimbodyFloor_PointInPlane)->Args({2, 6})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SimbodyFloor_PointInPlane_Q)->Args({2, 6})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SimbodyFloor_Weld)->Args({1, 6})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SimbodyFloor_Weld_Q)->Args({1, 6})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SimulateOneSecond)->Apply(modeSweep)->Unit(benchmark::kMillisecond);
 
 }  // namespace

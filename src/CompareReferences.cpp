@@ -14,6 +14,7 @@
 #include "internal/CalculixFrequencies.h"
 #include "internal/Gnuplot.h"
 #include "internal/Require.h"
+#include "internal/ScheduleMotion.h"
 
 #include <Eigen/Dense>
 #include <nlohmann/json.hpp>
@@ -243,15 +244,14 @@ Track swingFlexiblePlate(const SwingSetup& w, const std::shared_ptr<const PlateM
     });
 }
 
-Track swingSegments(const SwingSetup& w, int n) {
-    MultibodySystem system;
-    SimbodyMatterSubsystem matter(system);
-    GeneralForceSubsystem forces(system);
-    MobilizedBody::Pin hub(matter.Ground(), Transform(pinOnY()), Body::Rigid(MassProperties(0, Vec3(0), Inertia(0))),
-                           Transform(pinOnY()));
+// A Kane-beam segment chain of n segments on `hub`, driven by the swing's
+// hinge torque; records the tip point (L, chord/2) as the other mechanisms do.
+Track runSegmentChain(MultibodySystem& system, GeneralForceSubsystem& forces, MobilizedBody& hub,
+                      const SwingSetup& w, int n) {
     Force::Custom(forces, new HingeTorque(hub, w.tau0, w.f));
     const RigidSegmentPlate chain(forces, hub, RigidSegmentBeam::fromKaneBeam(w.beam), n);
     State s = system.realizeTopology();
+    system.prescribe(s);  // the fold's prescribed root hinge; nothing in the swing
     const double L = w.beam.length_m, yc = 0.5 * w.beam.chord_m;
     return stepSystem(system, s, w, 0, [&](const State& st, Track& h) {
         const Vec3 p_F = chain.findPointLocationInFrame(st, L, yc);
@@ -259,6 +259,15 @@ Track swingSegments(const SwingSetup& w, int n) {
         h.w.push_back(p_F[2]);
         h.p.push_back(hub.getBodyTransform(st) * p_F);
     });
+}
+
+Track swingSegments(const SwingSetup& w, int n) {
+    MultibodySystem system;
+    SimbodyMatterSubsystem matter(system);
+    GeneralForceSubsystem forces(system);
+    MobilizedBody::Pin hub(matter.Ground(), Transform(pinOnY()), Body::Rigid(MassProperties(0, Vec3(0), Inertia(0))),
+                           Transform(pinOnY()));
+    return runSegmentChain(system, forces, hub, w, n);
 }
 
 Track swingDirect(const SwingSetup& w, const std::shared_ptr<const PlateModel>& model, Fidelity fid, int modes) {
@@ -287,27 +296,6 @@ Track swingDirect(const SwingSetup& w, const std::shared_ptr<const PlateModel>& 
 
 
 // ----------------------------------------------------------------- fold ----
-
-// The root hinge's schedule of the fold scenario, for the mechanisms that
-// have no AngleSchedule actuation of their own (the segment chain).
-class RootScheduleMotion : public Motion::Custom::Implementation {
-public:
-    explicit RootScheduleMotion(AngleSchedule s) : sched_(std::move(s)) {}
-    Implementation* clone() const override { return new RootScheduleMotion(*this); }
-    Motion::Level getLevel(const State&) const override { return Motion::Position; }
-    void calcPrescribedPosition(const State& s, int nq, Real* q) const override {
-        if (nq == 1) q[0] = sched_.getAngle(s.getTime());
-    }
-    void calcPrescribedPositionDot(const State& s, int nq, Real* qd) const override {
-        if (nq == 1) qd[0] = sched_.getRate(s.getTime());
-    }
-    void calcPrescribedPositionDotDot(const State& s, int nq, Real* qdd) const override {
-        if (nq == 1) qdd[0] = sched_.getAcceleration(s.getTime());
-    }
-
-private:
-    AngleSchedule sched_;
-};
 
 struct FoldSetup {
     SwingSetup run;          // the Kane beam, τ0, f, duration, report interval, accuracy
@@ -356,21 +344,11 @@ Track foldSegments(const FoldSetup& w, int n) {
     GeneralForceSubsystem forces(system);
     MobilizedBody::Pin inner(matter.Ground(), Transform(pinOnY()), Body::Rigid(w.inner.calcMassProperties()),
                              Transform(pinOnY()));
-    Motion::Custom(inner, new RootScheduleMotion(w.root));
+    Motion::Custom(inner, new internal::ScheduleMotion(w.root));
     const double a1 = w.inner.planform.span_m;
     MobilizedBody::Pin hub(inner, Transform(pinOnY(), Vec3(a1, 0, 0)),
                            Body::Rigid(MassProperties(0, Vec3(0), Inertia(0))), Transform(pinOnY()));
-    Force::Custom(forces, new HingeTorque(hub, w.run.tau0, w.run.f));
-    const RigidSegmentPlate chain(forces, hub, RigidSegmentBeam::fromKaneBeam(w.run.beam), n);
-    State s = system.realizeTopology();
-    system.prescribe(s);
-    const double L = w.run.beam.length_m, yc = 0.5 * w.run.beam.chord_m;
-    return stepSystem(system, s, w.run, 0, [&](const State& st, Track& h) {
-        const Vec3 p_F = chain.findPointLocationInFrame(st, L, yc);
-        h.t.push_back(st.getTime());
-        h.w.push_back(p_F[2]);
-        h.p.push_back(hub.getBodyTransform(st) * p_F);
-    });
+    return runSegmentChain(system, forces, hub, w.run, n);
 }
 
 Track foldDirect(const FoldSetup& w, const std::shared_ptr<const PlateModel>& model, Fidelity fid, int modes) {

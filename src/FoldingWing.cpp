@@ -1,6 +1,7 @@
 #include "flexfold/FoldingWing.h"
 
 #include "internal/Require.h"
+#include "internal/ScheduleMotion.h"
 
 #include <algorithm>
 #include <cmath>
@@ -267,25 +268,6 @@ private:
     std::vector<HingeDrive> drives_;
 };
 
-class ScheduleMotion : public Motion::Custom::Implementation {
-public:
-    explicit ScheduleMotion(AngleSchedule s) : sched_(std::move(s)) {}
-    Implementation* clone() const override { return new ScheduleMotion(*this); }
-    Motion::Level getLevel(const State&) const override { return Motion::Position; }
-    void calcPrescribedPosition(const State& s, int nq, Real* q) const override {
-        if (nq == 1) q[0] = sched_.getAngle(s.getTime());
-    }
-    void calcPrescribedPositionDot(const State& s, int nq, Real* qd) const override {
-        if (nq == 1) qd[0] = sched_.getRate(s.getTime());
-    }
-    void calcPrescribedPositionDotDot(const State& s, int nq, Real* qdd) const override {
-        if (nq == 1) qdd[0] = sched_.getAcceleration(s.getTime());
-    }
-
-private:
-    AngleSchedule sched_;
-};
-
 // A slab of the planform, thickness h, centred on z = 0.
 PolygonalMesh slabMesh(const Planform& p, double h) {
     PolygonalMesh mesh;
@@ -366,7 +348,7 @@ FoldingWing::FoldingWing(GeneralForceSubsystem& forces, MobilizedBody& parent, c
             mob = MobilizedBody::Weld(inboard, X_IH * Transform(Rotation(a.lockedAngle_rad, ZAxis)), body, X_BM);
         } else {
             MobilizedBody::Pin pin(inboard, X_IH, body, X_BM);
-            if (a.mode == HingeActuation::Mode::Prescribed) Motion::Custom(pin, new ScheduleMotion(a.schedule));
+            if (a.mode == HingeActuation::Mode::Prescribed) Motion::Custom(pin, new internal::ScheduleMotion(a.schedule));
             if (a.mode == HingeActuation::Mode::Free || a.mode == HingeActuation::Mode::Servo) {
                 if (a.torque || a.mode == HingeActuation::Mode::Servo)
                     drives.push_back({a, pin.getMobilizedBodyIndex()});

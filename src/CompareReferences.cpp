@@ -223,6 +223,17 @@ Track stepSystem(const MultibodySystem& system, State& s, const SwingSetup& w, d
     return h;
 }
 
+// The FlexiblePlate and direct-model runs of every time-history scenario:
+// for each (FlexiblePlate, then the direct model), linear at the largest mode
+// count, then nonlinear at each mode count.
+template <class Run>
+void forEachModeRun(const std::vector<int>& modes, Run&& run) {
+    for (bool direct : {false, true}) {
+        run(Fidelity::Linear, modes.back(), direct);
+        for (int m : modes) run(Fidelity::Nonlinear, m, direct);
+    }
+}
+
 Track swingFlexiblePlate(const SwingSetup& w, const std::shared_ptr<const PlateModel>& model, Fidelity fid,
                          int modes) {
     MultibodySystem system;
@@ -664,10 +675,7 @@ CompareReferencesResult runCompareReferences(const CompareReferencesOptions& o) 
             measure(fromSpinup(r), ref, false, row);
             res.rows.push_back(row);
         };
-        runFp(Fidelity::Linear, modes.back(), false);
-        for (int m : modes) runFp(Fidelity::Nonlinear, m, false);
-        runFp(Fidelity::Linear, modes.back(), true);
-        for (int m : modes) runFp(Fidelity::Nonlinear, m, true);
+        forEachModeRun(modes, runFp);
         addRatios(res, "spinup", o.targetError);
     }
 
@@ -697,10 +705,7 @@ CompareReferencesResult runCompareReferences(const CompareReferencesOptions& o) 
             res.rows.push_back(row);
         };
         run(Fidelity::Rigid, 0, false);
-        run(Fidelity::Linear, modes.back(), false);
-        for (int m : modes) run(Fidelity::Nonlinear, m, false);
-        run(Fidelity::Linear, modes.back(), true);
-        for (int m : modes) run(Fidelity::Nonlinear, m, true);
+        forEachModeRun(modes, run);
         addRatios(res, "swing", o.targetError);
     }
 
@@ -1017,10 +1022,7 @@ CompareReferencesResult runCompareReferences(const CompareReferencesOptions& o) 
             res.rows.push_back(row);
         };
         run(Fidelity::Rigid, 0, false);
-        run(Fidelity::Linear, modes.back(), false);
-        for (int m : modes) run(Fidelity::Nonlinear, m, false);
-        run(Fidelity::Linear, modes.back(), true);
-        for (int m : modes) run(Fidelity::Nonlinear, m, true);
+        forEachModeRun(modes, run);
         addRatios(res, "fold", o.targetError);
     }
     if (o.progress) o.progress("done", total, total);

@@ -253,6 +253,10 @@ void FlexiblePlate::setModalRates(State& s, const Vector& etaDot) const {
     if (etaDot.size() != n)
         throw std::invalid_argument("FlexiblePlate::setModalRates: " + std::to_string(etaDot.size()) +
                                     " rates given; the plate has " + std::to_string(n) + " modes");
+    for (int i = 0; i < n; ++i)
+        if (!std::isfinite(etaDot[i]))
+            throw std::invalid_argument("FlexiblePlate::setModalRates: rate " + std::to_string(i) +
+                                        " is not finite");
     if (n == 0) return;
     const Eigen::Map<const Eigen::VectorXd> ed(&etaDot[0], n);
     const Eigen::VectorXd zd = d.mech.S * ed;

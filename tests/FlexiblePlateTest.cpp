@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 // The SimTK using-directive stays inside this namespace: at global scope
@@ -596,6 +597,20 @@ TEST(FlexiblePlate, BadUseIsRefusedClearly) {
     }
     EXPECT_THROW(plate.addModalForce(6, [](double) { return 1.0; }), std::invalid_argument);
     EXPECT_THROW(plate.setModalAmplitudes(s, Vector(2, 0.0)), std::invalid_argument);
+    Vector bad(plate.getNumModes(), 0.0);
+    bad[1] = std::numeric_limits<double>::quiet_NaN();
+    try {
+        plate.setModalRates(s, bad);
+        FAIL();
+    } catch (const std::invalid_argument& e) {
+        EXPECT_THAT(e.what(), HasSubstr("rate 1 is not finite"));
+    }
+    try {
+        plate.setModalAmplitudes(s, bad);
+        FAIL();
+    } catch (const std::invalid_argument& e) {
+        EXPECT_THAT(e.what(), HasSubstr("amplitude 1 is not finite"));
+    }
 }
 
 TEST(FlexiblePlate, FewModesInNonlinearFidelity) {

@@ -304,6 +304,10 @@ struct FoldingWing::Impl {
 FoldingWing::FoldingWing(GeneralForceSubsystem& forces, MobilizedBody& parent, const Transform& X_PW,
                          const FoldingWingGeometry& geometry, const FoldingWingOptions& options)
     : impl_(std::make_shared<Impl>()) {
+    if (!X_PW.p().isFinite() || !X_PW.R().asMat33().isFinite())
+        throw std::invalid_argument("FoldingWing: the root frame X_PW (origin " + num(X_PW.p()[0]) + ", " +
+                                    num(X_PW.p()[1]) + ", " + num(X_PW.p()[2]) +
+                                    " m) is not finite; allowed: a finite transform");
     geometry.validate();
     if (!parent.isInSubsystem())
         throw std::invalid_argument("FoldingWing: the parent MobilizedBody is not part of a matter subsystem");

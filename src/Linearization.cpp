@@ -1,5 +1,7 @@
 #include "flexfold/Linearization.h"
 
+#include "internal/Require.h"
+
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
@@ -92,12 +94,31 @@ LinearizationResult linearize(const MultibodySystem& system, const State& state,
     const int n = L.size();
     if (n == 0) throw std::invalid_argument("linearize: no coordinates to linearise (rigid plates only?)");
     if (!(relativeStep > 0 && relativeStep < 1e-2))
-        throw std::invalid_argument("linearize: relativeStep must be in (0, 0.01)");
+        throw std::invalid_argument("linearize: relativeStep = " + internal::num(relativeStep) +
+                                    " is outside the allowed range (0, 0.01)");
 
     // Reference coordinates.
     State s = state;
     system.prescribe(s);
     system.realize(s, Stage::Velocity);
+    // Each rigid coordinate a q and u of a body of this system (else an
+    // out-of-bounds read, or another body's coordinate).
+    for (size_t k = 0; k < rigid.size(); ++k) {
+        const SimbodyMatterSubsystem& matter = system.getMatterSubsystem();
+        const RigidCoordinate& r = rigid[k];
+        const std::string which = "linearize: rigid coordinate " + std::to_string(k) + ": ";
+        if (!r.body.isValid() || int(r.body) >= matter.getNumBodies())
+            throw std::invalid_argument(which + "body index " + std::to_string(int(r.body)) +
+                                        " is not a body of the system; allowed: [0, " +
+                                        std::to_string(matter.getNumBodies() - 1) + "]");
+        const MobilizedBody& mb = matter.getMobilizedBody(r.body);
+        const int nc = std::min(mb.getNumQ(s), mb.getNumU(s));
+        if (r.which < 0 || r.which >= nc)
+            throw std::invalid_argument(which + "which = " + std::to_string(r.which) + " of body " +
+                                        std::to_string(int(r.body)) + " is outside the allowed range [0, " +
+                                        std::to_string(nc - 1) + "] (the body's mobilizer has " +
+                                        std::to_string(nc) + " coordinates)");
+    }
     Eigen::VectorXd x0(n), v0(n);
     {
         int off = 0;

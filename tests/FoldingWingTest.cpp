@@ -6,6 +6,7 @@
 #include "support/TestSupport.h"
 #include "flexfold/FoldingWing.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -465,4 +466,20 @@ TEST(FoldingWing, BadInputIsRefusedClearly) {
     }
     EXPECT_THROW(AngleSchedule({0, 0}, {0, 1}), std::invalid_argument);
     EXPECT_THROW(AngleSchedule({0, 1}, {0}), std::invalid_argument);
+    EXPECT_THAT([&] { FoldingWing(forces, matter.updGround(), Transform(Vec3(0, NaN, 0)), g); },
+                testing::ThrowsMessage<std::invalid_argument>(testing::HasSubstr("FoldingWing: the root frame X_PW (origin 0, nan, 0 m) is not finite")));
+    // linearize: rigid coordinates that are not a q of the system.
+    const FoldingWing wing(forces, matter.updGround(), Transform(), g);
+    State s = sys.realizeTopology();
+    sys.realizeModel(s);
+    wing.setInitialState(s);
+    const std::vector<const FlexiblePlate*> plates = {&wing.getOuterPlate()};
+    EXPECT_THAT([&] { linearize(sys, s, plates, {{MobilizedBodyIndex(999), 0}}); },
+                testing::ThrowsMessage<std::invalid_argument>(testing::HasSubstr("rigid coordinate 0: body index 999 is not a body")));
+    EXPECT_THAT([&] { linearize(sys, s, plates, {{MobilizedBodyIndex(), 0}}); },
+                testing::ThrowsMessage<std::invalid_argument>(testing::HasSubstr("is not a body of the system")));
+    EXPECT_THAT([&] { linearize(sys, s, plates, {wing.getHingeCoordinates()[0], {wing.getHingeBody(0).getMobilizedBodyIndex(), 1}}); },
+                testing::ThrowsMessage<std::invalid_argument>(testing::HasSubstr("rigid coordinate 1: which = 1 of body")));
+    EXPECT_THAT([&] { linearize(sys, s, plates, {}, 0.5); },
+                testing::ThrowsMessage<std::invalid_argument>(testing::HasSubstr("relativeStep = 0.5 is outside")));
 }

@@ -137,6 +137,8 @@ double calcStiffeningSlope(const CampbellResult& r, int curve, double maxRatio) 
     require(curve >= 0 && curve < int(r.curves.size()),
             "calcStiffeningSlope: curve " + std::to_string(curve) + " is outside the allowed range [0, " +
                 std::to_string(int(r.curves.size()) - 1) + "]");
+    require(std::isfinite(maxRatio) && maxRatio > 0,
+            "calcStiffeningSlope: maxRatio = " + num(maxRatio) + " is outside the allowed range (0, inf)");
     const CampbellCurve& c = r.curves[curve];
     std::vector<double> x, y;
     for (size_t i = 0; i < r.spinRate_rad_s.size(); ++i) {
@@ -199,6 +201,8 @@ void writeCampbellCsv(const CampbellResult& r, const std::string& path) {
 
 PlotOutcome plotCampbell(const CampbellResult& r, const std::string& csvPath, const std::string& pngPath,
                          int numRoots) {
+    require(numRoots >= 1, "plotCampbell: numRoots = " + std::to_string(numRoots) +
+                               " is outside the allowed range [1, ...) (more than the result has draws them all)");
     const int nr = maxRoots(r);
     numRoots = std::max(1, std::min(numRoots, nr));
     std::ostringstream g;

@@ -181,6 +181,14 @@ TEST(SpinStudies, CampbellRefusesBadOptions) {
     EXPECT_THAT([&] { flexfold::runCampbell(model, o); },
                 testing::ThrowsMessage<std::invalid_argument>(HasSubstr("numModes = 99")));
     EXPECT_THROW(flexfold::spinAxisFromString("diagonal"), std::invalid_argument);
+    // A NaN ratio selected every point (every comparison false).
+    flexfold::CampbellResult r;
+    r.curves.resize(1);
+    for (double bad : {std::nan(""), 0.0, -0.3})
+        EXPECT_THAT([&] { flexfold::calcStiffeningSlope(r, 0, bad); },
+                    testing::ThrowsMessage<std::invalid_argument>(HasSubstr("calcStiffeningSlope: maxRatio = ")));
+    EXPECT_THAT([&] { flexfold::plotCampbell(r, "never.csv", "never.png", 0); },
+                testing::ThrowsMessage<std::invalid_argument>(HasSubstr("plotCampbell: numRoots = 0")));
 }
 
 // -------------------------------------------------------------- spin-up ----

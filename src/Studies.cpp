@@ -771,7 +771,8 @@ Json summaryHead(const StudySpec& spec, const StudyShard& shard) {
 // ---------------------------------------------------------------- public --
 
 double calcDominantFrequency(const std::vector<double>& x, double dt_s) {
-    if (!(dt_s > 0)) throw std::invalid_argument("calcDominantFrequency: dt = " + fmt(dt_s) + " s; allowed: > 0");
+    if (!(dt_s > 0) || !std::isfinite(dt_s))
+        throw std::invalid_argument("calcDominantFrequency: dt = " + fmt(dt_s) + " s; allowed: finite, > 0");
     const size_t n = x.size();
     if (n < 8) return 0;
     double mean = 0;
@@ -807,6 +808,12 @@ StudyRunResult runStudy(const StudySpec& spec, const StudyOptions& options) {
     if (options.threads < 0 || options.threads > 1024)
         throw std::invalid_argument("study: threads = " + std::to_string(options.threads) +
                                     " is outside the allowed range 0..1024 (0: all local cores)");
+    // As StudyShard::parse allows; a count of 0 would divide by zero in contains().
+    if (options.shard.count < 1 || options.shard.count > 100000 || options.shard.index < 1 ||
+        options.shard.index > options.shard.count)
+        throw std::invalid_argument("study: shard " + std::to_string(options.shard.index) + "/" +
+                                    std::to_string(options.shard.count) +
+                                    " is out of range; allowed: i/n with 1 <= i <= n <= 100000");
     const std::vector<StudyCase> cases = makeStudyCases(spec);
     std::vector<const StudyCase*> mine;
     for (const StudyCase& c : cases)

@@ -201,6 +201,17 @@ TEST(StudyShardTest, ParsesAndRefuses) {
             EXPECT_THAT(std::string(e.what()), HasSubstr("1 <= i <= n"));
         }
     }
+    // A shard built by hand is checked by runStudy (count 0 divided by zero).
+    for (const auto& [i, n] : {std::pair<int, int>{1, 0}, {3, 2}, {0, 4}}) {
+        flexfold::StudyOptions o;
+        o.outDir = "never-written";
+        o.shard.index = i;
+        o.shard.count = n;
+        EXPECT_THAT([&] { flexfold::runStudy(flexfold::StudySpec(), o); },
+                    ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr(
+                        "study: shard " + std::to_string(i) + "/" + std::to_string(n) + " is out of range")));
+    }
+    EXPECT_FALSE(fs::exists("never-written"));
 }
 
 // ----------------------------------------------------- shards and merge --
@@ -451,6 +462,8 @@ TEST(DominantFrequencyTest, FindsASineBetweenBins) {
     EXPECT_NEAR(flexfold::calcDominantFrequency(x, dt), f, 0.02);
     EXPECT_EQ(flexfold::calcDominantFrequency(std::vector<double>(100, 2.0), dt), 0.0);
     EXPECT_THROW(flexfold::calcDominantFrequency(x, 0.0), std::invalid_argument);
+    EXPECT_THAT([&] { flexfold::calcDominantFrequency(x, HUGE_VAL); },
+                ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("dt = inf s; allowed: finite, > 0")));
 }
 
 }  // namespace

@@ -216,6 +216,27 @@ struct DirectModel::Impl {
     }
 };
 
+namespace {
+// A state of this model (as makeState makes it): q and u of n entries each.
+// Without the check a state of another model would be read or written out
+// of bounds. No allocation unless it throws.
+void checkState(const DirectState& s, int n, const char* who) {
+    if (int(s.q.size()) != n || int(s.u.size()) != n)
+        throw std::invalid_argument(std::string("DirectModel::") + who + ": the state has " +
+                                    std::to_string(s.q.size()) + " coordinates and " + std::to_string(s.u.size()) +
+                                    " rates; the model has " + std::to_string(n) +
+                                    " of each (a state of another model? use makeState)");
+}
+
+// Every value finite; names the first one that is not.
+void checkFinite(const std::vector<double>& v, const char* who, const char* what) {
+    for (size_t i = 0; i < v.size(); ++i)
+        if (!std::isfinite(v[i]))
+            throw std::invalid_argument(std::string("DirectModel::") + who + ": " + what + "[" + std::to_string(i) +
+                                        "] = " + num(v[i]) + " is not finite; allowed: finite values");
+}
+}  // namespace
+
 // ------------------------------------------------------------ DirectModel ----
 
 std::unique_ptr<DirectModel::Impl> DirectModel::Impl::make(std::shared_ptr<const PlateModel> plate,
@@ -305,6 +326,7 @@ Fidelity DirectModel::getFidelity() const { return impl_->opt.fidelity; }
 const PlateModel& DirectModel::getPlateModel() const { return *impl_->plate; }
 
 DirectState DirectModel::makeState(double t0) const {
+    require(std::isfinite(t0), "DirectModel::makeState: the time " + num(t0) + " s is not finite");
     DirectState s;
     s.time_s = t0;
     s.q.assign(impl_->n(), 0.0);
@@ -314,6 +336,9 @@ DirectState DirectModel::makeState(double t0) const {
 }
 
 void DirectModel::prescribe(DirectState& s) const {
+    checkState(s, impl_->n(), "prescribe");
+    if (!std::isfinite(s.time_s))
+        throw std::invalid_argument("DirectModel::prescribe: the state's time " + num(s.time_s) + " s is not finite");
     for (int k = 0; k < impl_->nh(); ++k) {
         const DirectHinge& h = impl_->hinge[impl_->hasRoot ? k : 1];
         if (h.mode != DirectHinge::Mode::Prescribed) continue;
@@ -326,6 +351,8 @@ void DirectModel::setModalAmplitudes(DirectState& s, const std::vector<double>& 
     require(int(eta.size()) == impl_->N, "DirectModel::setModalAmplitudes: " + std::to_string(eta.size()) +
                                              " amplitudes given; the model has " + std::to_string(impl_->N) +
                                              " modes");
+    checkState(s, impl_->n(), "setModalAmplitudes");
+    checkFinite(eta, "setModalAmplitudes", "eta");
     std::copy(eta.begin(), eta.end(), s.q.begin() + impl_->nh());
 }
 
@@ -333,6 +360,8 @@ void DirectModel::setModalRates(DirectState& s, const std::vector<double>& etaDo
     require(int(etaDot.size()) == impl_->N, "DirectModel::setModalRates: " + std::to_string(etaDot.size()) +
                                                 " rates given; the model has " + std::to_string(impl_->N) +
                                                 " modes");
+    checkState(s, impl_->n(), "setModalRates");
+    checkFinite(etaDot, "setModalRates", "etaDot");
     std::copy(etaDot.begin(), etaDot.end(), s.u.begin() + impl_->nh());
 }
 
@@ -343,12 +372,17 @@ void DirectModel::setHinge(DirectState& s, int hinge, double angle_rad, double r
     const DirectHinge& h = impl_->hinge[impl_->hasRoot ? hinge : 1];
     require(h.mode == DirectHinge::Mode::Free,
             "DirectModel::setHinge: hinge " + std::to_string(hinge) + " is prescribed; only a free hinge can be set");
+    require(std::isfinite(angle_rad) && std::isfinite(rate_rad_s),
+            "DirectModel::setHinge: hinge " + std::to_string(hinge) + ": angle " + num(angle_rad) + " rad and rate " +
+                num(rate_rad_s) + " rad/s; allowed: finite values");
+    checkState(s, impl_->n(), "setHinge");
     s.q[hinge] = angle_rad;
     s.u[hinge] = rate_rad_s;
 }
 
 void DirectModel::calcMassMatrix(const DirectState& s, std::vector<double>& out) const {
     const Impl& m = *impl_;
+    checkState(s, m.n(), "calcMassMatrix");
     double qi[kMaxDof], ui[kMaxDof], qdd[2];
     bool pres[2];
     m.toInternal(s.time_s, s.q.data(), s.u.data(), qi, ui, qdd, pres);
@@ -396,6 +430,7 @@ void DirectModel::calcAccelerations(double t, const double* q, const double* u, 
 
 double DirectModel::calcKineticEnergy(const DirectState& s) const {
     const Impl& m = *impl_;
+    checkState(s, m.n(), "calcKineticEnergy");
     double qi[kMaxDof], ui[kMaxDof], qdd[2];
     bool pres[2];
     m.toInternal(s.time_s, s.q.data(), s.u.data(), qi, ui, qdd, pres);
@@ -408,6 +443,7 @@ double DirectModel::calcKineticEnergy(const DirectState& s) const {
 
 double DirectModel::calcPotentialEnergy(const DirectState& s) const {
     const Impl& m = *impl_;
+    checkState(s, m.n(), "calcPotentialEnergy");
     double qi[kMaxDof], ui[kMaxDof], qdd[2];
     bool pres[2];
     m.toInternal(s.time_s, s.q.data(), s.u.data(), qi, ui, qdd, pres);
@@ -428,6 +464,12 @@ double DirectModel::calcPotentialEnergy(const DirectState& s) const {
 
 double DirectModel::calcDeflection(const DirectState& s, double x_m, double y_m) const {
     const Impl& m = *impl_;
+    checkState(s, m.n(), "calcDeflection");
+    const Planform& pf = m.plate->getPlanform();
+    if (!std::isfinite(x_m) || !std::isfinite(y_m) || !pf.contains(x_m, y_m, 1e-9))
+        throw std::invalid_argument("DirectModel::calcDeflection: point (x, y) = (" + num(x_m) + ", " + num(y_m) +
+                                    ") m is outside the planform; allowed: 0 <= x <= " + num(pf.span_m) +
+                                    " m, y_LE(x) <= y <= y_TE(x), tolerance 1e-9 relative");
     if (m.N == 0) return 0;
     FieldValue f[kMaxN];
     m.plate->evalModes(m.N, x_m, y_m, f);
@@ -453,6 +495,7 @@ SimTK::Vec3 DirectModel::findPointLocationInFrame(const DirectState& s, double x
 
 SimTK::Vec3 DirectModel::findPointLocationInGround(const DirectState& s, double x_m, double y_m) const {
     const Impl& m = *impl_;
+    checkState(s, m.n(), "findPointLocationInGround");
     const SimTK::Vec3 p = findPointLocationInFrame(s, x_m, y_m);
     const double th1 = m.hasRoot ? s.q[0] : 0.0, phi = th1 + s.q[m.nh() - 1];
     // p_G = R_y(θ1) p_BH + R_y(θ1 + θ2) p_F, with R_y(α) (x, y, z) = (c x + s z, y, −s x + c z).
@@ -469,6 +512,7 @@ double DirectModel::calcHingeTorque(const DirectState& s, int hinge) const {
     require(hinge >= 0 && hinge < impl_->nh(), "DirectModel::calcHingeTorque: hinge " + std::to_string(hinge) +
                                                    " is outside the allowed range [0, " +
                                                    std::to_string(impl_->nh() - 1) + "]");
+    checkState(s, impl_->n(), "calcHingeTorque");
     return impl_->hingeTorque(impl_->hasRoot ? hinge : 1, s.time_s, s.q[hinge], s.u[hinge]);
 }
 
@@ -575,6 +619,11 @@ void DormandPrince45::setMaxStep(double h) {
 void DormandPrince45::integrate(double& t, std::vector<double>& y, double tEnd) {
     require(int(y.size()) == n_, "DormandPrince45: the state has " + std::to_string(y.size()) +
                                      " entries; expected " + std::to_string(n_));
+    // Not finite: an infinite end would never be reached, a NaN one would
+    // return at once without integrating.
+    if (!std::isfinite(t) || !std::isfinite(tEnd))
+        throw std::invalid_argument("DormandPrince45::integrate: times t = " + num(t) + " s, tEnd = " + num(tEnd) +
+                                    " s; allowed: finite values");
     if (tEnd <= t) return;
     const int n = n_;
     std::vector<double>&k1 = k_[0], &k2 = k_[1], &k3 = k_[2], &k4 = k_[3], &k5 = k_[4], &k6 = k_[5], &k7 = k_[6];

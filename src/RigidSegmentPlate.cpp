@@ -123,6 +123,10 @@ void RigidSegmentPlate::setJointAngles(State& state, const std::vector<double>& 
     require(int(beta.size()) == n_, "RigidSegmentPlate::setJointAngles: " + std::to_string(beta.size()) +
                                         " angles given; the chain has " + std::to_string(n_) + " joints");
     for (int j = 0; j < n_; ++j)
+        if (!std::isfinite(beta[j]))
+            throw std::invalid_argument("RigidSegmentPlate::setJointAngles: angle " + std::to_string(j) + " = " +
+                                        num(beta[j]) + " rad is not finite; allowed: finite values");
+    for (int j = 0; j < n_; ++j)
         matter_->getMobilizedBody(segments_[j]).setOneQ(state, MobilizerQIndex(0), beta[j]);
 }
 

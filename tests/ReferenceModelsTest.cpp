@@ -288,6 +288,11 @@ TEST(DormandPrince45, RefusesBadInput) {
     double t = 0;
     std::vector<double> y = {1, 2};
     EXPECT_THROW(ode.integrate(t, y, 1), std::invalid_argument);
+    std::vector<double> y1 = {1};
+    EXPECT_THAT([&] { ode.integrate(t, y1, Infinity); },
+                testing::ThrowsMessage<std::invalid_argument>(HasSubstr("tEnd = inf s; allowed: finite")));
+    EXPECT_THAT([&] { ode.integrate(t, y1, NaN); },
+                testing::ThrowsMessage<std::invalid_argument>(HasSubstr("tEnd = nan")));
     // Blow-up: y' = y² from 1 reaches infinity at t = 1.
     DormandPrince45 blow(1, [](double, const double* z, double* zd) { zd[0] = z[0] * z[0]; });
     double tb = 0;
@@ -498,6 +503,29 @@ TEST(DirectModel, RefusesBadInput) {
     EXPECT_THAT([&] { dm.simulate(s, -1, 1e-6, 0.1); },
                 testing::ThrowsMessage<std::invalid_argument>(HasSubstr("end time -1")));
     EXPECT_THROW(DirectHinge::spinup(flexfold::SpinupProfile(), 2), std::invalid_argument);
+    // Non-finite values, a state of another model, a point off the plate.
+    EXPECT_THAT([&] { dm.setModalAmplitudes(s, {0, NaN, 0}); },
+                testing::ThrowsMessage<std::invalid_argument>(HasSubstr("setModalAmplitudes: eta[1] = nan")));
+    EXPECT_THAT([&] { dm.setModalRates(s, {0, 0, Infinity}); },
+                testing::ThrowsMessage<std::invalid_argument>(HasSubstr("setModalRates: etaDot[2] = inf")));
+    EXPECT_THAT([&] { dm.makeState(NaN); },
+                testing::ThrowsMessage<std::invalid_argument>(HasSubstr("makeState: the time nan")));
+    const DirectModel chain(plate, innerStrip(), DirectHinge::free(), DirectHinge::free(), o);
+    DirectState cs = chain.makeState();
+    EXPECT_THAT([&] { chain.setHinge(cs, 1, NaN, 0); },
+                testing::ThrowsMessage<std::invalid_argument>(HasSubstr("setHinge: hinge 1: angle nan rad")));
+    EXPECT_THAT([&] { dm.calcKineticEnergy(cs); },
+                testing::ThrowsMessage<std::invalid_argument>(HasSubstr("the state has 5 coordinates and 5 rates")));
+    EXPECT_THAT([&] { chain.setModalAmplitudes(s, {0, 0, 0}); },
+                testing::ThrowsMessage<std::invalid_argument>(HasSubstr("the model has 5 of each")));
+    EXPECT_THAT([&] { chain.calcHingeTorque(DirectState(), 0); },
+                testing::ThrowsMessage<std::invalid_argument>(HasSubstr("calcHingeTorque: the state has 0")));
+    EXPECT_THAT([&] { dm.calcDeflection(s, 10.5, 0.05); },
+                testing::ThrowsMessage<std::invalid_argument>(HasSubstr("calcDeflection: point (x, y) = (10.5, 0.05)")));
+    o.fidelity = Fidelity::Rigid;
+    const DirectModel rigid(plate, DirectHinge::free(), o);
+    EXPECT_THAT([&] { rigid.findPointLocationInGround(rigid.makeState(), NaN, 0); },
+                testing::ThrowsMessage<std::invalid_argument>(HasSubstr("outside the planform")));
 }
 
 // --------------------------------------- DirectModel against FlexiblePlate ----
@@ -861,6 +889,8 @@ TEST(RigidSegmentPlate, RefusesBadInput) {
                 testing::ThrowsMessage<std::invalid_argument>(HasSubstr("outside the plate")));
     EXPECT_THAT([&] { seg.setJointAngles(s, {0.1}); },
                 testing::ThrowsMessage<std::invalid_argument>(HasSubstr("4 joints")));
+    EXPECT_THAT([&] { seg.setJointAngles(s, {0, 0, NaN, 0}); },
+                testing::ThrowsMessage<std::invalid_argument>(HasSubstr("setJointAngles: angle 2 = nan rad")));
     seg.setJointAngles(s, {0.1, 0, 0, 0});
     sys.realize(s, Stage::Position);
     EXPECT_THAT([&] { seg.calcClampedFrequencies_rad_s(s); },

@@ -7,6 +7,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -672,6 +673,70 @@ TEST(FlexiblePlate, PointForceDoesTheVirtualWorkOfThePlatePoint) {
         const double w = plate.calcDeflection(integ.getState(), 0.2, 0.2);
         EXPECT_NEAR(w / wExpect, 1.0, fid == Fidelity::Linear ? 1e-6 : 1e-3) << flexfold::toString(fid);
     }
+}
+
+
+TEST(FlexiblePlate, SeveralPlatesInOneSystemAreIndependent) {
+    // Two different nonlinear plates and a linear one in one system, each on
+    // a frame of its own (a weld, a weld elsewhere and turned, and a pin):
+    // each keeps its own coordinates, constraint and energy, and the
+    // system's small vibrations about rest are the union of the plates'
+    // Ritz frequencies.
+    auto modelA = makePlate(0.2, 0.4, 0.3, 5, 3);
+    auto modelB = makePlate(0.3, 0.25, 0.3, 5, 4, 20 * Pi / 180, 0);
+    auto modelC = makePlate(0.25, 0.3, 0.3, 4, 3);
+    MultibodySystem system;
+    SimbodyMatterSubsystem matter(system);
+    GeneralForceSubsystem forces(system);
+    const Body::Rigid frameBody(MassProperties(1, Vec3(0), Inertia(1)));
+    MobilizedBody::Weld fa(matter.Ground(), Transform(), frameBody, Transform());
+    MobilizedBody::Weld fb(matter.Ground(), Transform(Rotation(0.7, XAxis), Vec3(1, 0, 0)), frameBody, Transform());
+    MobilizedBody::Pin fc(matter.Ground(), Transform(Vec3(0, 2, 0)), frameBody, Transform());
+    FlexiblePlateOptions oa, ob, oc;
+    oa.numModes = 4;
+    ob.numModes = 5;
+    oc.numModes = 3;
+    oc.fidelity = Fidelity::Linear;
+    FlexiblePlate A(forces, fa, modelA, oa), B(forces, fb, modelB, ob), C(forces, fc, modelC, oc);
+    State s = system.realizeTopology();
+    system.realize(s, Stage::Model);
+    EXPECT_EQ(matter.getNumConstraints(), 2);  // one foreshortening constraint per nonlinear plate
+
+    // Setting one plate's state leaves the others alone.
+    Vector etaA(4), etaB(5);
+    for (int i = 0; i < 4; ++i) etaA[i] = 1e-3 * (i + 1);
+    for (int i = 0; i < 5; ++i) etaB[i] = -2e-3 / (i + 1);
+    A.setModalAmplitudes(s, etaA);
+    EXPECT_EQ(B.getModalAmplitudes(s).normInf(), 0.0);
+    EXPECT_EQ(C.getModalAmplitudes(s).normInf(), 0.0);
+    B.setModalAmplitudes(s, etaB);
+    EXPECT_LT((A.getModalAmplitudes(s) - etaA).normInf(), 1e-15);
+    EXPECT_LT((B.getModalAmplitudes(s) - etaB).normInf(), 1e-15);
+    system.realize(s, Stage::Dynamics);
+    EXPECT_LT(A.calcConstraintError(s), 1e-15);
+    EXPECT_LT(B.calcConstraintError(s), 1e-15);
+    // The system's potential energy is the sum of the plates' strain energies,
+    // and each is its own ½ ηᵀ K η.
+    const double VA = A.calcStrainEnergy(s), VB = B.calcStrainEnergy(s);
+    double VAref = 0, VBref = 0;
+    for (int i = 0; i < 4; ++i) VAref += 0.5 * std::pow(modelA->getNaturalFrequency_rad_s(i) * etaA[i], 2);
+    for (int i = 0; i < 5; ++i) VBref += 0.5 * std::pow(modelB->getNaturalFrequency_rad_s(i) * etaB[i], 2);
+    EXPECT_NEAR(VA / VAref, 1.0, 1e-12);
+    EXPECT_NEAR(VB / VBref, 1.0, 1e-12);
+    EXPECT_NEAR(system.calcPotentialEnergy(s) / (VA + VB), 1.0, 1e-12);
+
+    // About rest (C's pin locked out of the coordinate set: plates only).
+    State rest = system.realizeTopology();
+    system.realize(rest, Stage::Velocity);
+    const flexfold::LinearizationResult lin = flexfold::linearize(system, rest, {&A, &B, &C});
+    std::vector<double> expected;
+    for (int i = 0; i < 4; ++i) expected.push_back(modelA->getNaturalFrequency_Hz(i));
+    for (int i = 0; i < 5; ++i) expected.push_back(modelB->getNaturalFrequency_Hz(i));
+    for (int i = 0; i < 3; ++i) expected.push_back(modelC->getNaturalFrequency_Hz(i));
+    std::sort(expected.begin(), expected.end());
+    ASSERT_EQ(lin.frequencies_Hz.size(), expected.size());
+    for (size_t i = 0; i < expected.size(); ++i)
+        EXPECT_NEAR(lin.frequencies_Hz[i] / expected[i], 1.0, 1e-8) << "root " << i;
 }
 
 }  // namespace flexfold_test

@@ -617,8 +617,9 @@ void DormandPrince45::setMaxStep(double h) {
 }
 
 void DormandPrince45::integrate(double& t, std::vector<double>& y, double tEnd) {
-    require(int(y.size()) == n_, "DormandPrince45: the state has " + std::to_string(y.size()) +
-                                     " entries; expected " + std::to_string(n_));
+    if (int(y.size()) != n_)  // message built only on failure: integrate is called per output sample
+        throw std::invalid_argument("DormandPrince45: the state has " + std::to_string(y.size()) +
+                                    " entries; expected " + std::to_string(n_));
     // Not finite: an infinite end would never be reached, a NaN one would
     // return at once without integrating.
     if (!std::isfinite(t) || !std::isfinite(tEnd))

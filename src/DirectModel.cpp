@@ -92,6 +92,9 @@ DirectHinge DirectHinge::spinup(const SpinupProfile& p, double sign) {
 }
 
 void DirectModelOptions::validate() const {
+    require(fidelity == Fidelity::Rigid || fidelity == Fidelity::Linear || fidelity == Fidelity::Nonlinear,
+            "DirectModel: fidelity = " + std::to_string(int(fidelity)) +
+                " is not one of Fidelity::Rigid, Linear, Nonlinear");
     require(fidelity == Fidelity::Rigid || (numModes >= 1 && numModes <= DirectModel::kMaxModes),
             "DirectModel: numModes = " + std::to_string(numModes) + " is outside the allowed range [1, " +
                 std::to_string(DirectModel::kMaxModes) + "]");

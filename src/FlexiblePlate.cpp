@@ -51,6 +51,10 @@ FlexiblePlate::FlexiblePlate(GeneralForceSubsystem& forces, MobilizedBody& frame
     if (&matter.getSystem() != static_cast<const System*>(&forces.getMultibodySystem()))
         throw std::invalid_argument(
             "FlexiblePlate: the frame body belongs to another System than the force subsystem");
+    if (options.fidelity != Fidelity::Rigid && options.fidelity != Fidelity::Linear &&
+        options.fidelity != Fidelity::Nonlinear)
+        throw std::invalid_argument("FlexiblePlate: fidelity = " + std::to_string(int(options.fidelity)) +
+                                    " is not one of Fidelity::Rigid, Linear, Nonlinear");
     const int maxModes = std::min(model->getNumModes(), internal::kMaxModes);
     if (options.numModes < 1 || options.numModes > maxModes)
         throw std::invalid_argument("FlexiblePlate: numModes = " + std::to_string(options.numModes) +

@@ -598,6 +598,16 @@ TEST(FlexiblePlate, BadUseIsRefusedClearly) {
     }
     EXPECT_THROW(plate.addModalForce(6, [](double) { return 1.0; }), std::invalid_argument);
     EXPECT_THROW(plate.setModalAmplitudes(s, Vector(2, 0.0)), std::invalid_argument);
+    {
+        FlexiblePlateOptions garbage;
+        garbage.fidelity = static_cast<Fidelity>(7);
+        try {
+            FlexiblePlate p2(forcesA, pinA, model, garbage);
+            FAIL();
+        } catch (const std::invalid_argument& e) {
+            EXPECT_THAT(e.what(), HasSubstr("fidelity = 7"));
+        }
+    }
     Vector bad(plate.getNumModes(), 0.0);
     bad[1] = std::numeric_limits<double>::quiet_NaN();
     try {

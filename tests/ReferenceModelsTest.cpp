@@ -475,6 +475,10 @@ TEST(DirectModel, RefusesBadInput) {
     EXPECT_THAT([&] { DirectModel(plate, DirectHinge::free(), o); },
                 testing::ThrowsMessage<std::invalid_argument>(HasSubstr("[0, 10)")));
     o.dampingRatio.clear();
+    o.fidelity = static_cast<Fidelity>(-1);
+    EXPECT_THAT([&] { DirectModel(plate, DirectHinge::free(), o); },
+                testing::ThrowsMessage<std::invalid_argument>(HasSubstr("fidelity = -1")));
+    o.fidelity = Fidelity::Nonlinear;
     EXPECT_THAT([&] { DirectModel(nullptr, DirectHinge::free(), o); },
                 testing::ThrowsMessage<std::invalid_argument>(HasSubstr("null")));
     DirectHinge broken;

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -50,7 +51,14 @@ void runCompareCommand(CompareArgs a) {
         o.calculixMeshes = {6};
         o.foldDuration_s = std::min(o.foldDuration_s, 2.0);
     }
-    o.foldRootAngle_rad = a.foldRootAngle_deg * M_PI / 180;  // degrees only at the interface
+    // Degrees only at the interface: refuse a bad value in the unit it was given.
+    if (!(std::isfinite(a.foldRootAngle_deg) && std::abs(a.foldRootAngle_deg) <= 90)) {
+        char b[160];
+        std::snprintf(b, sizeof b, "compare-references: --fold-root-angle = %g deg is outside the allowed range [-90, 90] deg",
+                      a.foldRootAngle_deg);
+        throw std::invalid_argument(b);
+    }
+    o.foldRootAngle_rad = a.foldRootAngle_deg * M_PI / 180;
     if (a.noCalculix) o.calculix = false;
     const auto start = std::chrono::steady_clock::now();
     auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };

@@ -460,6 +460,13 @@ std::vector<std::vector<double>> flexiblePlateSpinFrequencies(const std::shared_
 struct SegmentCostModel {
     bool ok = false;
     double n0 = 0, e0 = 0, a = 0, p = 0;
+    int nMax = 0;  // the finest chain run
+    // Says when n lies outside the runs the fits are made of.
+    std::string range(double n) const {
+        if (n < n0) return " (extrapolated below the coarsest chain)";
+        if (n > nMax) return " (extrapolated beyond the finest chain, " + std::to_string(nMax) + " segments)";
+        return "";
+    }
     double segmentsFor(double e) const { return n0 * std::sqrt(e0 / e); }
     double costFor(double e) const { return std::exp(a + p * std::log(segmentsFor(e))); }
 };
@@ -473,6 +480,7 @@ SegmentCostModel fitSegments(const std::vector<CompareRow>& rows, const std::str
             x.push_back(std::log(double(r.size)));
             y.push_back(std::log(r.time_s));
             if (!coarsest || r.size < coarsest->size) coarsest = &r;
+            m.nMax = std::max(m.nMax, r.size);
         }
     if (x.size() < 2 || !coarsest || !std::isfinite(coarsest->historyError) || coarsest->historyError <= 0) return m;
     fitLine(x, y, m.a, m.p);
@@ -491,10 +499,10 @@ void addRatios(CompareReferencesResult& res, const std::string& scenario, double
         if (r.model != "nonlinear FlexiblePlate" && r.model != "nonlinear direct") continue;
         const double nEq = seg.segmentsFor(r.historyError), tEq = seg.costFor(r.historyError);
         std::snprintf(detail, sizeof detail,
-                      "%s (%s) has error %.3g%% in %.4g s; the segment chain needs %.1f segments for it "
+                      "%s (%s) has error %.3g%% in %.4g s; the segment chain needs %.1f segments%s for it "
                       "(e = %.3g%% (%g/n)^2), %.4g s (t ~ n^%.2f)",
-                      r.model.c_str(), r.resolution.c_str(), 100 * r.historyError, r.time_s, nEq, 100 * seg.e0,
-                      seg.n0, tEq, seg.p);
+                      r.model.c_str(), r.resolution.c_str(), 100 * r.historyError, r.time_s, nEq,
+                      seg.range(nEq).c_str(), 100 * seg.e0, seg.n0, tEq, seg.p);
         res.ratios.push_back({scenario + ": rigid segments of equal accuracy / " + r.model + " (" + r.resolution + ")",
                               tEq / r.time_s, detail});
         if (r.historyError <= target) {
@@ -502,8 +510,8 @@ void addRatios(CompareReferencesResult& res, const std::string& scenario, double
             std::snprintf(detail, sizeof detail,
                           "at the target error %.3g%%: %.1f segments%s, %.4g s, against %.4g s for %s (%s), whose "
                           "error is %.3g%%",
-                          100 * target, nT, nT < seg.n0 ? " (extrapolated below the coarsest chain)" : "", tT, r.time_s, r.model.c_str(), r.resolution.c_str(),
-                          100 * r.historyError);
+                          100 * target, nT, seg.range(nT).c_str(), tT, r.time_s, r.model.c_str(),
+                          r.resolution.c_str(), 100 * r.historyError);
             res.ratios.push_back({scenario + ": rigid segments at " + num(100 * target) + "% / " + r.model + " (" +
                                       r.resolution + ")",
                                   tT / r.time_s, detail});
@@ -810,25 +818,37 @@ CompareReferencesResult runCompareReferences(const CompareReferencesOptions& o) 
                 le.push_back(std::log(r.historyError));
                 lt.push_back(std::log(r.time_s));
             }
-        if (x.size() >= 2) {
+        // The cheapest Ritz basis: the smallest, whatever the order of the options.
+        const CompareRow* ritz = nullptr;
+        for (const CompareRow& r : res.rows)
+            if (r.scenario == "frequencies" && r.model == "Ritz" && r.time_s > 0 && (!ritz || r.size < ritz->size))
+                ritz = &r;
+        if (x.size() >= 2 && ritz) {
             double ae, pe, at, pt;
             fitLine(x, le, ae, pe);
             fitLine(x, lt, at, pt);
-            for (const CompareRow& r : res.rows)
-                if (r.scenario == "frequencies" && r.model == "Ritz" && r.time_s > 0 && pe < 0) {
-                    const double e = std::max(r.historyError, o.targetError);
-                    const double lny = (std::log(e) - ae) / pe, t = std::exp(at + pt * lny);
-                    char detail[300];
-                    std::snprintf(detail, sizeof detail,
-                                  "a %.1f x %.1f grid reaches %.3g%% (error ~ n_y^%.2f, time ~ n_y^%.2f): %.4g s "
-                                  "against %.4g s for the Ritz basis (%.3g%%)",
-                                  2 * std::exp(lny), std::exp(lny), 100 * e, pe, pt, t, r.time_s,
-                                  100 * r.historyError);
-                    res.ratios.push_back({"frequencies: segment grid at " + num(100 * e) + "% / Ritz (" +
-                                              r.resolution + ")",
-                                          t / r.time_s, detail});
-                    break;
-                }
+            if (pe < 0) {
+                const CompareRow& r = *ritz;
+                const double e = std::max(r.historyError, o.targetError);
+                const double lny = (std::log(e) - ae) / pe, t = std::exp(at + pt * lny);
+                const double nyMin = std::exp(*std::min_element(x.begin(), x.end()));
+                const double nyMax = std::exp(*std::max_element(x.begin(), x.end()));
+                const std::string range =
+                    std::exp(lny) > nyMax * (1 + 1e-9)
+                        ? " (extrapolated beyond the finest grid, " + num(2 * nyMax) + " x " + num(nyMax) + ")"
+                    : std::exp(lny) < nyMin * (1 - 1e-9)
+                        ? " (extrapolated below the coarsest grid, " + num(2 * nyMin) + " x " + num(nyMin) + ")"
+                        : std::string();
+                char detail[400];
+                std::snprintf(detail, sizeof detail,
+                              "a %.1f x %.1f grid%s reaches %.3g%% (error ~ n_y^%.2f, time ~ n_y^%.2f): %.4g s "
+                              "against %.4g s for the Ritz basis (%.3g%%)",
+                              2 * std::exp(lny), std::exp(lny), range.c_str(), 100 * e, pe, pt, t, r.time_s,
+                              100 * r.historyError);
+                res.ratios.push_back({"frequencies: segment grid at " + num(100 * e) + "% / Ritz (" + r.resolution +
+                                          ")",
+                                      t / r.time_s, detail});
+            }
         }
     }
 

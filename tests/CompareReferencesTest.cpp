@@ -142,6 +142,18 @@ TEST(CompareReferences, SmallStudyIsCompleteAndSelfConsistent) {
         }
     }
     EXPECT_TRUE(sawEqual);
+    // The direct model (0.12 %) needs about 28 segments: beyond the finest
+    // chain run (8), so the fit is extrapolated, and the detail says so.
+    bool sawDirect = false;
+    for (const auto& q : r.ratios)
+        if (q.name == "spinup: rigid segments of equal accuracy / nonlinear direct (3 modes)") {
+            sawDirect = true;
+            EXPECT_THAT(q.detail, HasSubstr("(extrapolated beyond the finest chain, 8 segments)"));
+        } else if (q.name == "spinup: rigid segments at 1% / nonlinear direct (3 modes)") {
+            // 4 √(e4/1 %) ≈ 10 segments: beyond 8 as well.
+            EXPECT_THAT(q.detail, HasSubstr("extrapolated beyond the finest chain"));
+        }
+    EXPECT_TRUE(sawDirect);
 
     // Files: CSV and JSON hold the same rows.
     const std::string dir = tempDir("small");
@@ -164,6 +176,26 @@ TEST(CompareReferences, SmallStudyIsCompleteAndSelfConsistent) {
     EXPECT_EQ(j["ratios"].size(), r.ratios.size());
     EXPECT_EQ(j["options"]["segments"], nlohmann::json({4, 6, 8}));
     std::filesystem::remove_all(dir);
+}
+
+// The grid-of-equal-accuracy ratio is against the cheapest Ritz basis
+// whatever the order of the options, and says when the grid it needs lies
+// beyond the grids run (none of 4x2 .. 8x4 reaches 1 %).
+TEST(CompareReferences, GridRatioIsAgainstTheCheapestRitzBasisAndSaysWhenExtrapolated) {
+    CompareReferencesOptions o;
+    o.scenarios = {"frequencies"};
+    o.gridStrips = {2, 3, 4};
+    o.ritzFunctions = {8, 6};
+    o.calculix = false;
+    const CompareReferencesResult r = runCompareReferences(o);
+    int grids = 0;
+    for (const auto& q : r.ratios)
+        if (q.name.rfind("frequencies: segment grid at", 0) == 0) {
+            ++grids;
+            EXPECT_EQ(q.name, "frequencies: segment grid at 1% / Ritz (6x4 functions)");
+            EXPECT_THAT(q.detail, HasSubstr("(extrapolated beyond the finest grid, 8 x 4)"));
+        }
+    EXPECT_EQ(grids, 1);
 }
 
 TEST(CompareReferences, RefusesBadOptions) {
@@ -215,6 +247,11 @@ TEST(CompareReferencesCli, RefusesBadOptionsWithClearMessages) {
     r = runCli("compare-references --scenarios spinup,bogus --out " + dir + "/o");
     EXPECT_EQ(r.exitCode, 2);
     EXPECT_THAT(r.err, HasSubstr("scenario 'bogus' is not one of: spinup, swing, frequencies, spin-frequencies, fold"));
+    // Degrees at the interface: the message names the value as given.
+    r = runCli("compare-references --scenarios fold --fold-root-angle 100 --out " + dir + "/o");
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_THAT(r.err, HasSubstr("--fold-root-angle = 100 deg is outside the allowed range [-90, 90] deg"));
+    EXPECT_FALSE(std::filesystem::exists(dir + "/o"));
     r = runCli("compare-references --limits-only --limits-times 5 --out " + dir + "/o");
     EXPECT_EQ(r.exitCode, 2);
     EXPECT_THAT(r.err, HasSubstr("at least two spin-up times; 1 given"));

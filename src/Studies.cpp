@@ -395,11 +395,12 @@ Json runFrequencyCase(const CaseContext& ctx, const StudyCase& c) {
     return j;
 }
 
-void runCase(const CaseContext& ctx, const StudyCase& c) {
+/** Runs a case and writes its files; false if it was not started (interrupt). */
+bool runCase(const CaseContext& ctx, const StudyCase& c) {
     const std::string label = "[" + std::to_string(c.index + 1) + "/" + std::to_string(ctx.total) + " " + c.id + "]";
     ctx.progress->line(std::string(toString(ctx.spec->kind)) + ": start " + label);
     Json j;
-    if (ctx.interrupt && *ctx.interrupt) return;  // not started: no files
+    if (ctx.interrupt && *ctx.interrupt) return false;  // not started: no files
     if (ctx.spec->kind == StudyKind::Frequencies) {
         fs::create_directories(ctx.outDir + "/cases/" + c.id);
         j = runFrequencyCase(ctx, c);
@@ -420,6 +421,7 @@ void runCase(const CaseContext& ctx, const StudyCase& c) {
     }
     line += " (wall " + fmt(j.value("wall_time_s", 0.0), "%.1f") + " s)";
     ctx.progress->line(line);
+    return true;
 }
 
 // ------------------------------------------------------- study outputs --
@@ -837,12 +839,15 @@ StudyRunResult runStudy(const StudySpec& spec, const StudyOptions& options) {
     std::mutex errMutex;
     std::exception_ptr firstError;
     std::atomic<bool> stop{false};
+    // The cases this run started (each slot written by one worker only): a
+    // case.json left in the folder by an earlier run is not this run's result.
+    std::vector<char> ran(mine.size(), 0);
     auto worker = [&] {
         for (;;) {
             const size_t k = next++;
             if (k >= mine.size() || stop) return;
             try {
-                runCase(ctx, *mine[k]);
+                ran[k] = runCase(ctx, *mine[k]) ? 1 : 0;
             } catch (...) {
                 std::lock_guard<std::mutex> lock(errMutex);
                 if (!firstError) firstError = std::current_exception();
@@ -862,10 +867,11 @@ StudyRunResult runStudy(const StudySpec& spec, const StudyOptions& options) {
     Json summary = summaryHead(spec, options.shard);
     Json done = Json::array(), missing = Json::array();
     bool allComplete = true;
-    for (const StudyCase* c : mine) {
+    for (size_t k = 0; k < mine.size(); ++k) {
+        const StudyCase* c = mine[k];
         const std::string p = options.outDir + "/cases/" + c->id + "/case.json";
         bool ok = false;
-        if (fs::is_regular_file(p)) {
+        if (ran[k] && fs::is_regular_file(p)) {
             r.caseIds.push_back(c->id);
             ++r.casesRun;
             try {

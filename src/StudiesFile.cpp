@@ -398,6 +398,23 @@ std::vector<StudyCase> makeStudyCases(const StudySpec& spec) {
             }
             break;
     }
+    // Two cases with one id would share (and race on) one cases/<id> folder:
+    // a repeated value, or values equal to the id's 6 significant digits.
+    for (size_t i = 0; i < cases.size(); ++i)
+        for (size_t k = 0; k < i; ++k)
+            if (cases[i].id == cases[k].id) {
+                std::string what;
+                if (spec.kind == StudyKind::TorqueSweep)
+                    what = cases[i].frequency_Hz != cases[k].frequency_Hz
+                               ? "[torque] frequencies_Hz " + num(cases[k].frequency_Hz) + " and " + num(cases[i].frequency_Hz)
+                               : "[torque] amplitudes_N_m " + num(cases[k].amplitude_N_m) + " and " + num(cases[i].amplitude_N_m);
+                else
+                    what = std::string("[") + toString(spec.kind) + "] fold_angles_deg " + num(cases[k].foldAngle_rad / kDeg) +
+                           " and " + num(cases[i].foldAngle_rad / kDeg);
+                throw std::invalid_argument(spec.fileName + ": " + what + " give the same case '" + cases[i].id +
+                                            "' (cases " + std::to_string(k + 1) + " and " + std::to_string(i + 1) +
+                                            "); allowed: distinct values (to 6 significant digits)");
+            }
     return cases;
 }
 

@@ -261,6 +261,28 @@ TEST_F(StudiesTest, ShardsMergedEqualTheUnshardedRun) {
     }
 }
 
+TEST_F(StudiesTest, CasesWithTheSameIdAreRefusedNamingTheValues) {
+    // A repeated value, or one equal to the id's 6 digits, would make two cases
+    // share (and race on) one cases/<id> folder.
+    const std::string dupFreq = "study = \"torque-sweep\"\nscenario = \"base.toml\"\n[torque]\n"
+                                "frequencies_Hz = [0.5, 2.0, 0.5000001]\nend_s = 0.1\nwindow_start_s = 0.05\n";
+    EXPECT_THAT([&] { flexfold::makeStudyCases(parse(dupFreq)); },
+                ::testing::ThrowsMessage<std::invalid_argument>(::testing::AllOf(
+                    HasSubstr("frequencies_Hz 0.5 and 0.5000001"), HasSubstr("'linear_f0.5Hz_A0.04Nm'"))));
+    const std::string dupAmp = "study = \"torque-sweep\"\nscenario = \"base.toml\"\n[torque]\n"
+                               "frequencies_Hz = [0.5]\namplitudes_N_m = [0.04, 0.04]\nend_s = 0.1\n";
+    EXPECT_THAT([&] { flexfold::makeStudyCases(parse(dupAmp)); },
+                ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("amplitudes_N_m 0.04 and 0.04")));
+    const std::string dupAngle = "study = \"frequencies\"\nscenario = \"base.toml\"\n[frequencies]\n"
+                                 "fold_angles_deg = [20.0, 20.0]\nroot_hinge = \"locked\"\nfold_hinge = \"locked\"\n";
+    EXPECT_THAT([&] { flexfold::makeStudyCases(parse(dupAngle)); },
+                ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("fold_angles_deg 20 and 20")));
+    flexfold::StudyOptions o;
+    o.outDir = dir_ + "/dup";
+    EXPECT_THROW(flexfold::runStudy(parse(dupFreq), o), std::invalid_argument);
+    EXPECT_EQ(flexfold::makeStudyCases(parse(kTorque)).size(), 4u);  // distinct values still run
+}
+
 // ----------------------------------------------------------- interrupt --
 
 void expectNothingLooksComplete(const std::string& out) {
@@ -314,6 +336,26 @@ TEST_F(StudiesTest, InterruptDuringACaseMarksItPartial) {
     timer.join();
     EXPECT_FALSE(r.complete);
     expectNothingLooksComplete(o.outDir);
+}
+
+TEST_F(StudiesTest, InterruptedRunDoesNotCountAnotherStudysCasesAsDone) {
+    // A complete run of one study, then another study (same case ids) into the
+    // same folder, interrupted before any case starts: the old case.json files
+    // are not this run's cases.
+    flexfold::StudyOptions o;
+    o.outDir = dir_ + "/out";
+    o.threads = 1;
+    ASSERT_TRUE(flexfold::runStudy(parse("duration_s = 0.12\n" + std::string(kTorque)), o).complete);
+    volatile std::sig_atomic_t flag = SIGINT;
+    o.interrupt = &flag;
+    const flexfold::StudySpec other = parse("duration_s = 0.13\n" + std::string(kTorque));
+    const flexfold::StudyRunResult r = flexfold::runStudy(other, o);
+    EXPECT_FALSE(r.complete);
+    EXPECT_EQ(r.casesRun, 0);
+    EXPECT_TRUE(r.caseIds.empty());
+    const nlohmann::json s = nlohmann::json::parse(readText(o.outDir + "/summary.json"));
+    EXPECT_TRUE(s.at("cases_complete").empty()) << s.at("cases_complete").dump();
+    EXPECT_EQ(s.at("cases_incomplete_or_not_run").size(), 4u);
 }
 
 // ------------------------------------------------------------- physics --

@@ -213,6 +213,12 @@ StudySpec parseStudyText(const std::string& text, const std::string& fileName, c
             if (sp.driveEnd_s > T)
                 r.fail("end_s", "after the end of the run; allowed: 0 < end_s <= duration_s = " + num(T) + " s");
             sp.windowStart_s = r.getDouble("window_start_s", sp.driveEnd_s, Range::nonNegative(), "s");
+            if (!(sp.windowStart_s < T) && !r.has("window_start_s"))  // the default: no value in the file to name
+                throw std::invalid_argument(
+                    fileName + ": [torque] window_start_s is not set and its default, end_s = " + num(sp.driveEnd_s) +
+                    " s" + (r.has("end_s") ? "" : " (min(30 s, duration_s))") +
+                    ", is not before the end of the run; set window_start_s (allowed: 0 <= window_start_s < duration_s = " +
+                    num(T) + " s) or end_s < duration_s");
             if (!(sp.windowStart_s < T))
                 r.fail("window_start_s", "not before the end of the run; allowed: 0 <= window_start_s < duration_s = " +
                                              num(T) + " s");

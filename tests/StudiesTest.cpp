@@ -261,6 +261,16 @@ TEST_F(StudiesTest, ShardsMergedEqualTheUnshardedRun) {
     }
 }
 
+TEST_F(StudiesTest, DefaultWindowAfterTheRunNamesItsValue) {
+    // duration 0.3 s, no end_s: the drive ends at 0.3 s and the window would start there.
+    const std::string e = errorOf("study = \"torque-sweep\"\nscenario = \"base.toml\"\n[torque]\nfrequencies_Hz = [1.0]\n");
+    EXPECT_THAT(e, HasSubstr("window_start_s is not set and its default, end_s = 0.3 s"));
+    EXPECT_THAT(e, HasSubstr("duration_s = 0.3 s"));
+    EXPECT_THAT(errorOf("study = \"torque-sweep\"\nscenario = \"base.toml\"\n[torque]\nfrequencies_Hz = [1.0]\n"
+                        "window_start_s = 0.4\n"),
+                HasSubstr("window_start_s = 0.4"));
+}
+
 TEST_F(StudiesTest, CasesWithTheSameIdAreRefusedNamingTheValues) {
     // A repeated value, or one equal to the id's 6 digits, would make two cases
     // share (and race on) one cases/<id> folder.

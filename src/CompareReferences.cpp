@@ -204,7 +204,9 @@ Track stepSystem(const MultibodySystem& system, State& s, const SwingSetup& w, d
     if (constraintTol > 0) integ.setConstraintTolerance(constraintTol);
     integ.initialize(s);
     Track h;
-    const long n = std::lround(w.duration / w.dt);
+    // Reports at k dt and at the end (as DirectModel::simulate): a last
+    // partial interval is run, not dropped.
+    const long n = std::max(1L, long(std::ceil(w.duration / w.dt - 1e-9)));
     h.t.reserve(n + 1);
     h.w.reserve(n + 1);
     h.p.reserve(n + 1);
@@ -604,6 +606,12 @@ void CompareReferencesOptions::validate() const {
     requireRange(targetError, 0, 0.5, true, "the target error");
     require(repeats >= 1 && repeats <= 50, "compare-references: repeats = " + std::to_string(repeats) +
                                                " is outside the allowed range [1, 50]");
+    const std::pair<const char*, double> runs[] = {
+        {"spinup", spinupDuration_s}, {"swing", swingDuration_s}, {"fold", foldDuration_s}};
+    for (const auto& [name, duration] : runs)
+        require(std::find(scenarios.begin(), scenarios.end(), name) == scenarios.end() || reportInterval_s <= duration,
+                "compare-references: the report interval " + num(reportInterval_s) + " s is longer than the " + name +
+                    " duration " + num(duration) + " s");
     require(spinupDuration_s / reportInterval_s <= 1e6 && swingDuration_s / reportInterval_s <= 1e6 &&
                 foldDuration_s / reportInterval_s <= 1e6,
             "compare-references: the report interval " + num(reportInterval_s) + " s gives more than 1e6 samples");

@@ -198,6 +198,28 @@ TEST(CompareReferences, GridRatioIsAgainstTheCheapestRitzBasisAndSaysWhenExtrapo
     EXPECT_EQ(grids, 1);
 }
 
+// A duration that is not a multiple of the report interval: the Simbody runs
+// (chains, FlexiblePlate) report at the end too, as the direct model does,
+// instead of stopping at the last whole interval (0.2 s for 0.24 s before).
+TEST(CompareReferences, RunsToTheEndOfALastPartialReportInterval) {
+    auto peakOf = [](double duration) {
+        CompareReferencesOptions o;
+        o.scenarios = {"swing"};
+        o.segments = {2, 3, 4};
+        o.modes = {3};
+        o.reportInterval_s = 0.1;
+        o.swingDuration_s = duration;
+        const CompareReferencesResult r = runCompareReferences(o);
+        EXPECT_EQ(r.references.size(), 1u);
+        const std::string& ref = r.references.at(0);
+        const size_t at = ref.find("peak |w| in F ");
+        EXPECT_NE(at, std::string::npos) << ref;
+        return std::stod(ref.substr(at + 14));
+    };
+    const double w20 = peakOf(0.2), w24 = peakOf(0.24);
+    EXPECT_GT(w24, w20 * 1.05) << "the reference's peak |w| grows from 0.2 s to 0.24 s";
+}
+
 TEST(CompareReferences, RefusesBadOptions) {
     auto refused = [](auto change, const std::string& message) {
         CompareReferencesOptions o = smallOptions();
@@ -227,6 +249,12 @@ TEST(CompareReferences, RefusesBadOptions) {
     refused([](CompareReferencesOptions& o) { o.targetError = 0.9; }, "the target error = 0.9");
     refused([](CompareReferencesOptions& o) { o.swingTorque_N_m = 0; }, "the swing torque = 0 N m");
     refused([](CompareReferencesOptions& o) { o.spinupDuration_s = -1; }, "the spin-up duration [s] = -1");
+    // A report interval longer than a run (before: the swing gave one sample
+    // and NaN errors, the spin-up failed after the first chain had run).
+    refused([](CompareReferencesOptions& o) { o.swingDuration_s = 0.5; o.reportInterval_s = 1; },
+            "the report interval 1 s is longer than the swing duration 0.5 s");
+    refused([](CompareReferencesOptions& o) { o.spinupDuration_s = 0.5; o.reportInterval_s = 0.75; },
+            "the report interval 0.75 s is longer than the spinup duration 0.5 s");
 
     flexfold::ForeshorteningLimitsOptions lo;
     lo.segments = {16, 32, 64};

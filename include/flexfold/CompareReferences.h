@@ -113,7 +113,7 @@ struct CompareReferencesOptions {
     /** A non-empty subset of compareReferencesScenarios(). */
     std::vector<std::string> scenarios = {"spinup", "swing", "frequencies", "spin-frequencies", "fold"};
     double accuracy = 1e-6;             ///< integrator accuracy, (0, 0.01]
-    double reportInterval_s = 0.01;     ///< (0, 1]
+    double reportInterval_s = 0.01;     ///< (0, 1], and at most the duration of each selected run
     double targetError = 0.01;          ///< the matched accuracy, (0, 0.5]
     int repeats = 1;                    ///< timed runs per model (median), [1, 50]
     /** Called before each model run: (what, index, total). May be empty. */

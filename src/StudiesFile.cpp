@@ -385,6 +385,7 @@ std::vector<StudyCase> makeStudyCases(const StudySpec& spec) {
                     if (spec.kind == StudyKind::Excitation) {
                         c.scenario.hasModalLoad = true;
                         c.scenario.modalLoadMode = spec.excitationMode;
+                        c.scenario.modalLoad = TimeSignal();  // p sin(2 pi F t): no phase of the base's modal load
                         c.scenario.modalLoad.kind = TimeSignal::Kind::Sine;
                         c.scenario.modalLoad.amplitude = spec.excitationAmplitude;
                         c.scenario.modalLoad.frequency_Hz = spec.excitationFrequency_Hz;

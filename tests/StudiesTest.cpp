@@ -271,6 +271,32 @@ TEST_F(StudiesTest, DefaultWindowAfterTheRunNamesItsValue) {
                 HasSubstr("window_start_s = 0.4"));
 }
 
+TEST_F(StudiesTest, ExcitationIsASineWhateverTheBasesModalLoad) {
+    // A base scenario with its own modal load (a phase): the excitation study's
+    // load is p sin(2 pi F t) on the study's mode.
+    writeText(dir_ + "/loaded.toml", std::string(kScenario) +
+                                         "[loads.modal]\nmode = 2\nkind = \"sine\"\namplitude = 3.0\n"
+                                         "frequency_Hz = 7.0\nphase_deg = 90.0\nstart_s = 0.1\n");
+    const flexfold::StudySpec spec = parse(R"(
+study = "excitation"
+scenario = "loaded.toml"
+[excitation]
+fold_angles_deg = [0.0]
+root_hinge = "locked"
+fold_hinge = "locked"
+amplitude = 0.5
+frequency_Hz = 10.0
+)");
+    const auto cases = flexfold::makeStudyCases(spec);
+    ASSERT_EQ(cases.size(), 2u);
+    for (const auto& c : cases) {
+        EXPECT_EQ(c.scenario.modalLoadMode, 0);
+        EXPECT_EQ(c.scenario.modalLoad.phase_rad, 0.0) << c.id;
+        EXPECT_EQ(c.scenario.modalLoad.start_s, 0.0);
+        EXPECT_DOUBLE_EQ(c.scenario.modalLoad(0.01), 0.5 * std::sin(2 * M_PI * 10.0 * 0.01)) << c.id;
+    }
+}
+
 TEST_F(StudiesTest, CasesWithTheSameIdAreRefusedNamingTheValues) {
     // A repeated value, or one equal to the id's 6 digits, would make two cases
     // share (and race on) one cases/<id> folder.

@@ -398,9 +398,9 @@ Json runFrequencyCase(const CaseContext& ctx, const StudyCase& c) {
 /** Runs a case and writes its files; false if it was not started (interrupt). */
 bool runCase(const CaseContext& ctx, const StudyCase& c) {
     const std::string label = "[" + std::to_string(c.index + 1) + "/" + std::to_string(ctx.total) + " " + c.id + "]";
+    if (ctx.interrupt && *ctx.interrupt) return false;  // not started: no files, no "start" line
     ctx.progress->line(std::string(toString(ctx.spec->kind)) + ": start " + label);
     Json j;
-    if (ctx.interrupt && *ctx.interrupt) return false;  // not started: no files
     if (ctx.spec->kind == StudyKind::Frequencies) {
         fs::create_directories(ctx.outDir + "/cases/" + c.id);
         j = runFrequencyCase(ctx, c);

@@ -344,9 +344,12 @@ TEST_F(StudiesTest, InterruptedStudyLeavesNoPartialFileThatLooksComplete) {
     o.outDir = dir_ + "/out";
     o.threads = 2;
     o.interrupt = &flag;
+    std::ostringstream progress;
+    o.progress = &progress;
     const flexfold::StudyRunResult r = flexfold::runStudy(spec, o);
     EXPECT_FALSE(r.complete);
     EXPECT_TRUE(r.interrupted);
+    EXPECT_EQ(progress.str().find(": start "), std::string::npos) << "no case started: " << progress.str();
     expectNothingLooksComplete(o.outDir);
     try {
         flexfold::mergeStudyShards(spec, {o.outDir}, dir_ + "/merged");

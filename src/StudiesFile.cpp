@@ -63,7 +63,7 @@ StudyHinge readStudyHinge(const toml::table& root, TableReader& r, const std::st
         h.stiffness_N_m_rad = r.getDouble(prefix + "_stiffness_N_m_rad", Range::positive(), "N m/rad");
         h.damping_N_m_s_rad = r.getDouble(prefix + "_damping_N_m_s_rad", 0.0, Range::nonNegative(), "N m s/rad");
     } else {
-        for (const std::string k : {prefix + "_stiffness_N_m_rad", prefix + "_damping_N_m_s_rad"})
+        for (const std::string& k : {prefix + "_stiffness_N_m_rad", prefix + "_damping_N_m_s_rad"})
             if (r.has(k)) r.fail(k, "only for " + prefix + "_hinge = \"servo\"");
     }
     (void)root;

@@ -5,17 +5,20 @@ project(flexfold VERSION 0.1.0 LANGUAGES CXX)
 # Debian's Simbody 3.7 was built WITHOUT NDEBUG and its headers change class
 # layouts under NDEBUG (StateImpl.h). Compiling our code with -DNDEBUG gives a
 # binary that segfaults inside realizeTopology. So every build type here uses
-# optimisation flags WITHOUT -DNDEBUG. tests/BuildFlagsTest.cpp guards this.
+# optimisation flags WITHOUT -DNDEBUG, and NDEBUG is stripped from wherever
+# else it could come from (CXXFLAGS, -DCMAKE_CXX_FLAGS..., compile
+# definitions): cmake/flexfoldNoNDEBUG.cmake, also run by the installed
+# package config for consumers. Guarded by tests/BuildFlagsTest.cpp, the
+# BuildFlags.ConfigureStripsNDEBUG test and InstalledPackageConsumer.
 # ---------------------------------------------------------------------------
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
 endif()
-foreach(cfg RELEASE RELWITHDEBINFO MINSIZEREL DEBUG)
-  string(REPLACE "-DNDEBUG" "" CMAKE_CXX_FLAGS_${cfg} "${CMAKE_CXX_FLAGS_${cfg}}")
-endforeach()
 set(CMAKE_CXX_FLAGS_RELEASE "-O2" CACHE STRING "" FORCE)
 set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g" CACHE STRING "" FORCE)
 set(CMAKE_CXX_FLAGS_MINSIZEREL "-Os" CACHE STRING "" FORCE)
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/flexfoldNoNDEBUG.cmake)
+flexfold_strip_ndebug()
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -51,6 +54,10 @@ target_include_directories(flexfold_core PUBLIC
   $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(flexfold_core SYSTEM PUBLIC ${Simbody_INCLUDE_DIR})
+# Usage requirement, last on every compile line of flexfold and of whatever
+# links it (installed consumers too): NDEBUG undefined, wherever a -DNDEBUG
+# came from (see flexfoldNoNDEBUG.cmake).
+target_compile_options(flexfold_core PUBLIC -UNDEBUG)
 target_link_libraries(flexfold_core PUBLIC ${Simbody_LIBRARIES} Eigen3::Eigen
   PRIVATE tomlplusplus::tomlplusplus)
 target_compile_options(flexfold_core PRIVATE ${FLEXFOLD_WARNINGS})
@@ -118,6 +125,7 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/flexfoldConfigVersi
   COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/flexfoldConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/flexfoldConfigVersion.cmake
+  cmake/flexfoldNoNDEBUG.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/flexfold)
 
 # --------------------------------------------------------------- tests ----

@@ -55,6 +55,14 @@ endforeach()
 file(WRITE "${slow_file}" "${slow_text}")
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${slow_file}")
 
+# NDEBUG cannot get in: a Release configure with -DNDEBUG in CMAKE_CXX_FLAGS
+# compiles everything with -O2 and without NDEBUG.
+add_test(NAME BuildFlags.ConfigureStripsNDEBUG
+  COMMAND ${CMAKE_COMMAND}
+    -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+    -DWORK_DIR=${PROJECT_BINARY_DIR}/configure-flags
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/ConfigureFlags.cmake)
+
 # The install works: install into a scratch prefix and build a consumer
 # project with find_package(flexfold) against it.
 add_test(NAME InstalledPackageConsumer

@@ -9,6 +9,12 @@
 #include <exception>
 
 int main() {
+#ifdef NDEBUG
+    // flexfold's package keeps NDEBUG out of its consumers (Debian's Simbody
+    // 3.7 changes class layouts under NDEBUG and crashes).
+    std::fprintf(stderr, "error: compiled with NDEBUG defined\n");
+    return 1;
+#endif
     try {
         flexfold::Planform planform = flexfold::Planform::rectangle(0.2, 0.4);
         flexfold::Material material;  // 2 mm, 1600 kg/m^3, 10 GPa, nu 0.3

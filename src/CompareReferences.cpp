@@ -457,6 +457,15 @@ std::vector<std::vector<double>> flexiblePlateSpinFrequencies(const std::shared_
 
 // --------------------------------------------------------------- ratios ----
 
+// Says when a fitted resolution n lies outside the runs [lo, hi] the fit is
+// made of (what: "chain" or "grid"; coarsest / finest: those runs' names).
+std::string extrapolationNote(double n, double lo, double hi, const char* what, const std::string& coarsest,
+                              const std::string& finest) {
+    if (n < lo * (1 - 1e-9)) return std::string(" (extrapolated below the coarsest ") + what + ", " + coarsest + ")";
+    if (n > hi * (1 + 1e-9)) return std::string(" (extrapolated beyond the finest ") + what + ", " + finest + ")";
+    return "";
+}
+
 // Segment chain of equal accuracy: e(n) = e0 (n0/n)² from the coarsest run,
 // t(n) = A n^p fitted over all runs.
 struct SegmentCostModel {
@@ -465,9 +474,7 @@ struct SegmentCostModel {
     int nMax = 0;  // the finest chain run
     // Says when n lies outside the runs the fits are made of.
     std::string range(double n) const {
-        if (n < n0) return " (extrapolated below the coarsest chain)";
-        if (n > nMax) return " (extrapolated beyond the finest chain, " + std::to_string(nMax) + " segments)";
-        return "";
+        return extrapolationNote(n, n0, nMax, "chain", num(n0) + " segments", std::to_string(nMax) + " segments");
     }
     double segmentsFor(double e) const { return n0 * std::sqrt(e0 / e); }
     double costFor(double e) const { return std::exp(a + p * std::log(segmentsFor(e))); }
@@ -842,11 +849,8 @@ CompareReferencesResult runCompareReferences(const CompareReferencesOptions& o) 
                 const double nyMin = std::exp(*std::min_element(x.begin(), x.end()));
                 const double nyMax = std::exp(*std::max_element(x.begin(), x.end()));
                 const std::string range =
-                    std::exp(lny) > nyMax * (1 + 1e-9)
-                        ? " (extrapolated beyond the finest grid, " + num(2 * nyMax) + " x " + num(nyMax) + ")"
-                    : std::exp(lny) < nyMin * (1 - 1e-9)
-                        ? " (extrapolated below the coarsest grid, " + num(2 * nyMin) + " x " + num(nyMin) + ")"
-                        : std::string();
+                    extrapolationNote(std::exp(lny), nyMin, nyMax, "grid", num(2 * nyMin) + " x " + num(nyMin),
+                                      num(2 * nyMax) + " x " + num(nyMax));
                 char detail[400];
                 std::snprintf(detail, sizeof detail,
                               "a %.1f x %.1f grid%s reaches %.3g%% (error ~ n_y^%.2f, time ~ n_y^%.2f): %.4g s "

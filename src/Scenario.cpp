@@ -221,13 +221,8 @@ ScenarioSpec readScenarioDocument(const toml::table& root, const std::string& fi
     if (model.empty()) top.fail("model", "empty; expected the path of a folding-wing model file");
     const std::filesystem::path mp(model);
     sp.modelFile = mp.is_absolute() ? model : (std::filesystem::path(baseDir) / mp).lexically_normal().string();
-    {
-        // error_code form: a path the OS refuses (too long, ...) is bad input, not a crash.
-        std::error_code ec;
-        const bool found = std::filesystem::exists(sp.modelFile, ec);
-        if (ec) top.fail("model", "the model file '" + sp.modelFile + "' cannot be used (" + ec.message() + ")");
-        if (!found) top.fail("model", "the model file '" + sp.modelFile + "' does not exist");
-    }
+    if (const std::string why = internal::inputFileProblem(sp.modelFile); !why.empty())
+        top.fail("model", "the model file '" + sp.modelFile + "' " + why);
     sp.fidelity = fidelityFromString(top.getString("fidelity", "nonlinear", {"rigid", "linear", "nonlinear"}));
     sp.numModes = top.getInt("modes", 6, 1, internal::kMaxModes);
     sp.dampingRatio = top.getDouble("damping_ratio", 0.0, Range{0.0, 10.0, false, true}, "");

@@ -13,7 +13,7 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
-#include <system_error>
+#include <unordered_map>
 
 namespace flexfold {
 
@@ -131,24 +131,16 @@ StudySpec parseStudyText(const std::string& text, const std::string& fileName, c
     const std::string scen = top.getFreeString("scenario", "");
     if (scen.empty()) top.fail("scenario", "empty; expected the path of a scenario file");
     const std::string scenPath = resolve(scen, baseDir);
-    {
-        std::error_code ec;  // a path the OS refuses (too long, ...) is bad input, not a crash
-        const bool found = std::filesystem::is_regular_file(scenPath, ec);
-        if (ec && ec != std::errc::no_such_file_or_directory && ec != std::errc::not_a_directory)
-            top.fail("scenario", "the scenario file '" + scenPath + "' cannot be used (" + ec.message() + ")");
-        if (!found) top.fail("scenario", "the scenario file '" + scenPath + "' does not exist");
-    }
+    if (const std::string why = internal::inputFileProblem(scenPath); !why.empty())
+        top.fail("scenario", "the scenario file '" + scenPath + "' " + why);
     std::string fingerprintText = text + '\0' + readWholeFile(scenPath);
     sp.base = loadScenarioFile(scenPath);
     if (top.has("model")) {
         const std::string model = top.getFreeString("model", "");
         if (model.empty()) top.fail("model", "empty; expected the path of a folding-wing model file");
         const std::string modelPath = resolve(model, baseDir);
-        std::error_code ec;
-        const bool found = std::filesystem::is_regular_file(modelPath, ec);
-        if (ec && ec != std::errc::no_such_file_or_directory && ec != std::errc::not_a_directory)
-            top.fail("model", "the model file '" + modelPath + "' cannot be used (" + ec.message() + ")");
-        if (!found) top.fail("model", "the model file '" + modelPath + "' does not exist");
+        if (const std::string why = internal::inputFileProblem(modelPath); !why.empty())
+            top.fail("model", "the model file '" + modelPath + "' " + why);
         sp.base.modelFile = modelPath;
         sp.base.wing = loadFoldingWingFile(modelPath);
     }
@@ -311,13 +303,8 @@ StudySpec parseStudyText(const std::string& text, const std::string& fileName, c
 }
 
 StudySpec loadStudyFile(const std::string& path) {
-    std::error_code ec;
-    const bool found = std::filesystem::exists(path, ec);
-    if (ec && ec != std::errc::no_such_file_or_directory && ec != std::errc::not_a_directory)
-        throw std::invalid_argument(path + ": the study file cannot be used (" + ec.message() + ")");
-    if (!found) throw std::invalid_argument(path + ": the study file does not exist");
-    if (!std::filesystem::is_regular_file(path, ec))
-        throw std::invalid_argument(path + ": not a regular file (expected a study file, TOML)");
+    if (const std::string why = internal::inputFileProblem(path); !why.empty())
+        throw std::invalid_argument(path + ": the study file " + why);
     const std::filesystem::path p(path);
     const std::string base = p.has_parent_path() ? p.parent_path().string() : std::string(".");
     return parseStudyText(readWholeFile(path), path, base);
@@ -407,21 +394,25 @@ std::vector<StudyCase> makeStudyCases(const StudySpec& spec) {
     }
     // Two cases with one id would share (and race on) one cases/<id> folder:
     // a repeated value, or values equal to the id's 6 significant digits.
-    for (size_t i = 0; i < cases.size(); ++i)
-        for (size_t k = 0; k < i; ++k)
-            if (cases[i].id == cases[k].id) {
-                std::string what;
-                if (spec.kind == StudyKind::TorqueSweep)
-                    what = cases[i].frequency_Hz != cases[k].frequency_Hz
-                               ? "[torque] frequencies_Hz " + num(cases[k].frequency_Hz) + " and " + num(cases[i].frequency_Hz)
-                               : "[torque] amplitudes_N_m " + num(cases[k].amplitude_N_m) + " and " + num(cases[i].amplitude_N_m);
-                else
-                    what = std::string("[") + toString(spec.kind) + "] fold_angles_deg " + num(cases[k].foldAngle_rad / kDeg) +
-                           " and " + num(cases[i].foldAngle_rad / kDeg);
-                throw std::invalid_argument(spec.fileName + ": " + what + " give the same case '" + cases[i].id +
-                                            "' (cases " + std::to_string(k + 1) + " and " + std::to_string(i + 1) +
-                                            "); allowed: distinct values (to 6 significant digits)");
-            }
+    // One pass with a map (a sweep may have many cases).
+    std::unordered_map<std::string, size_t> firstWithId;
+    for (size_t i = 0; i < cases.size(); ++i) {
+        const auto [it, fresh] = firstWithId.emplace(cases[i].id, i);
+        if (!fresh) {
+            const size_t k = it->second;
+            std::string what;
+            if (spec.kind == StudyKind::TorqueSweep)
+                what = cases[i].frequency_Hz != cases[k].frequency_Hz
+                           ? "[torque] frequencies_Hz " + num(cases[k].frequency_Hz) + " and " + num(cases[i].frequency_Hz)
+                           : "[torque] amplitudes_N_m " + num(cases[k].amplitude_N_m) + " and " + num(cases[i].amplitude_N_m);
+            else
+                what = std::string("[") + toString(spec.kind) + "] fold_angles_deg " + num(cases[k].foldAngle_rad / kDeg) +
+                       " and " + num(cases[i].foldAngle_rad / kDeg);
+            throw std::invalid_argument(spec.fileName + ": " + what + " give the same case '" + cases[i].id +
+                                        "' (cases " + std::to_string(k + 1) + " and " + std::to_string(i + 1) +
+                                        "); allowed: distinct values (to 6 significant digits)");
+        }
+    }
     return cases;
 }
 

@@ -353,6 +353,16 @@ toml::table parseTomlString(const std::string& text, const std::string& fileName
     }
 }
 
+std::string inputFileProblem(const std::string& path) {
+    std::error_code ec;
+    const std::filesystem::file_status st = std::filesystem::status(path, ec);
+    if (ec && ec != std::errc::no_such_file_or_directory && ec != std::errc::not_a_directory)
+        return "cannot be used (" + ec.message() + ")";
+    if (!std::filesystem::exists(st)) return "does not exist";
+    if (!std::filesystem::is_regular_file(st)) return "is not a regular file (a directory, device or pipe)";
+    return "";
+}
+
 toml::table parseTomlFile(const std::string& path) {
     // Only regular files of a sane size: a path naming a directory, a device
     // (/dev/zero, /dev/stdin) or a pipe would otherwise read nothing, forever,

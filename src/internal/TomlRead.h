@@ -59,6 +59,12 @@ std::string nearestKey(const std::string& key, const std::vector<std::string>& k
  * std::invalid_argument "FILE:LINE:COLUMN: ...". */
 toml::table parseTomlFile(const std::string& path);
 
+/** What is wrong with an input file named by a file or a key: "" when path
+ * is a regular file, else "does not exist", "is not a regular file (a
+ * directory, device or pipe)" or "cannot be used (<the OS's reason>)" (a path
+ * the OS refuses, e.g. a name too long, is bad input, not a crash). */
+std::string inputFileProblem(const std::string& path);
+
 /** Parses TOML text; fileName is used in messages only. */
 toml::table parseTomlString(const std::string& text, const std::string& fileName);
 

@@ -44,47 +44,67 @@ find_package(nlohmann_json 3 REQUIRED)
 
 set(FLEXFOLD_WARNINGS -Wall -Wextra -Wpedantic -Wshadow=local -Wnon-virtual-dtor)
 
-# ---------------------------------------------------------------- core ----
-file(GLOB FLEXFOLD_CORE_SOURCES CONFIGURE_DEPENDS src/*.cpp src/internal/*.cpp)
-add_library(flexfold_core SHARED ${FLEXFOLD_CORE_SOURCES})
-add_library(flexfold::core ALIAS flexfold_core)
-set_target_properties(flexfold_core PROPERTIES OUTPUT_NAME flexfold_core EXPORT_NAME core)
-target_include_directories(flexfold_core PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:include>
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_include_directories(flexfold_core SYSTEM PUBLIC ${Simbody_INCLUDE_DIR})
+# -------------------------------------------------------------- layers ----
+# One shared library per layer (docs/architecture.md), bottom to top; each
+# links only the layers below it, so a user of the element links neither GL,
+# CalculiX nor the study runner. tests/build/CheckLayering.cmake checks that
+# no source includes a header of a layer above its own.
+#
+#   util  <  element  <  io  <  wing  <  studies  <  references
+#                 \________ render (util, element only)
+function(flexfold_add_layer layer)
+  cmake_parse_arguments(L "" "" "PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS src/${layer}/*.cpp src/${layer}/internal/*.cpp)
+  add_library(flexfold_${layer} SHARED ${sources})
+  add_library(flexfold::${layer} ALIAS flexfold_${layer})
+  set_target_properties(flexfold_${layer} PROPERTIES OUTPUT_NAME flexfold_${layer} EXPORT_NAME ${layer})
+  target_include_directories(flexfold_${layer} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+    PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(flexfold_${layer} PUBLIC ${L_PUBLIC_DEPS} PRIVATE ${L_PRIVATE_DEPS})
+  target_compile_options(flexfold_${layer} PRIVATE ${FLEXFOLD_WARNINGS})
+  # Shared libraries must not leave symbols to be found later: a layer that
+  # used one above it would otherwise link and fail only in a program.
+  target_link_options(flexfold_${layer} PRIVATE -Wl,--no-undefined)
+  set_property(GLOBAL APPEND PROPERTY FLEXFOLD_LAYERS flexfold_${layer})
+endfunction()
+include(GNUInstallDirs)
+# Installed programs and libraries find their libraries relative to
+# themselves, from any prefix (set before any target is made: a target takes
+# its INSTALL_RPATH when it is created).
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+
+flexfold_add_layer(util)
+target_include_directories(flexfold_util SYSTEM PUBLIC ${Simbody_INCLUDE_DIR})
 # Usage requirement, last on every compile line of flexfold and of whatever
 # links it (installed consumers too): NDEBUG undefined, wherever a -DNDEBUG
 # came from (see flexfoldNoNDEBUG.cmake).
-target_compile_options(flexfold_core PUBLIC -UNDEBUG)
-target_link_libraries(flexfold_core PUBLIC ${Simbody_LIBRARIES} Eigen3::Eigen
-  PRIVATE tomlplusplus::tomlplusplus)
-target_compile_options(flexfold_core PRIVATE ${FLEXFOLD_WARNINGS})
+target_compile_options(flexfold_util PUBLIC -UNDEBUG)
+target_link_libraries(flexfold_util PUBLIC ${Simbody_LIBRARIES})
+flexfold_add_layer(element PUBLIC_DEPS flexfold_util Eigen3::Eigen)
+flexfold_add_layer(io PUBLIC_DEPS flexfold_element PRIVATE_DEPS tomlplusplus::tomlplusplus)
+flexfold_add_layer(wing PUBLIC_DEPS flexfold_io PRIVATE_DEPS tomlplusplus::tomlplusplus)
+flexfold_add_layer(studies PUBLIC_DEPS flexfold_wing
+  PRIVATE_DEPS tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+flexfold_add_layer(references PUBLIC_DEPS flexfold_studies PRIVATE_DEPS nlohmann_json::nlohmann_json)
 
 # -------------------------------------------------------------- render ----
 if(FLEXFOLD_BUILD_RENDER)
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
   find_package(PNG REQUIRED)
-  file(GLOB FLEXFOLD_RENDER_SOURCES CONFIGURE_DEPENDS src/render/*.cpp)
-  if(FLEXFOLD_RENDER_SOURCES)
-    add_library(flexfold_render SHARED ${FLEXFOLD_RENDER_SOURCES})
-    add_library(flexfold::render ALIAS flexfold_render)
-    set_target_properties(flexfold_render PROPERTIES OUTPUT_NAME flexfold_render EXPORT_NAME render)
-    # Link libOSMesa ALONE (it carries the GL entry points); never OpenGL::GL,
-    # which makes every image black.
-    target_link_libraries(flexfold_render PUBLIC flexfold_core PRIVATE PkgConfig::OSMESA PNG::PNG)
-    target_compile_options(flexfold_render PRIVATE ${FLEXFOLD_WARNINGS})
-    target_compile_definitions(flexfold_render PUBLIC FLEXFOLD_HAVE_RENDER=1)
-  endif()
+  # Link libOSMesa ALONE (it carries the GL entry points); never OpenGL::GL,
+  # which makes every image black.
+  flexfold_add_layer(render PUBLIC_DEPS flexfold_element PRIVATE_DEPS PkgConfig::OSMESA PNG::PNG)
+  target_compile_definitions(flexfold_render PUBLIC FLEXFOLD_HAVE_RENDER=1)
 endif()
 
 # ----------------------------------------------------------------- cli ----
 file(GLOB FLEXFOLD_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(flexfold ${FLEXFOLD_CLI_SOURCES})
 target_include_directories(flexfold PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(flexfold PRIVATE flexfold_core CLI11::CLI11 nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
+target_link_libraries(flexfold PRIVATE flexfold_references CLI11::CLI11 nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
 if(TARGET flexfold_render)
   target_link_libraries(flexfold PRIVATE flexfold_render)
 endif()
@@ -95,7 +115,7 @@ file(GLOB FLEXFOLD_EXAMPLES CONFIGURE_DEPENDS examples/Example*.cpp)
 foreach(src ${FLEXFOLD_EXAMPLES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE flexfold_core)
+  target_link_libraries(${name} PRIVATE flexfold_references)
   if(TARGET flexfold_render)
     target_link_libraries(${name} PRIVATE flexfold_render)
   endif()
@@ -103,13 +123,8 @@ foreach(src ${FLEXFOLD_EXAMPLES})
 endforeach()
 
 # ------------------------------------------------------------- install ----
-include(GNUInstallDirs)
-set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 include(CMakePackageConfigHelpers)
-set(FLEXFOLD_INSTALL_TARGETS flexfold_core)
-if(TARGET flexfold_render)
-  list(APPEND FLEXFOLD_INSTALL_TARGETS flexfold_render)
-endif()
+get_property(FLEXFOLD_INSTALL_TARGETS GLOBAL PROPERTY FLEXFOLD_LAYERS)
 install(TARGETS ${FLEXFOLD_INSTALL_TARGETS} EXPORT flexfoldTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -3,7 +3,7 @@ file(GLOB FLEXFOLD_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*
 foreach(src ${FLEXFOLD_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE flexfold_core benchmark::benchmark)
+  target_link_libraries(${name} PRIVATE flexfold_references benchmark::benchmark)
   if(TARGET flexfold_render)
     target_link_libraries(${name} PRIVATE flexfold_render)
   endif()

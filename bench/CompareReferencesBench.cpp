@@ -13,11 +13,12 @@
 //    largest relative error of the five.
 //  - CompareReferencesQuick: the whole `flexfold compare-references --quick`
 //    study (spin-up, torque-driven swing, frequencies; CalculiX left out).
-#include "flexfold/CompareReferences.h"
-#include "flexfold/DirectModel.h"
-#include "flexfold/RigidSegmentGrid.h"
-#include "flexfold/RigidSegmentPlate.h"
-#include "flexfold/SpinStudies.h"
+#include "flexfold/references/CompareReferences.h"
+#include "flexfold/references/DirectModel.h"
+#include "flexfold/references/KaneSpinup.h"
+#include "flexfold/references/RigidSegmentGrid.h"
+#include "flexfold/references/RigidSegmentPlate.h"
+#include "flexfold/studies/Campbell.h"
 
 #include <benchmark/benchmark.h>
 
@@ -59,7 +60,11 @@ void BM_SpinupFlexiblePlate(benchmark::State& state) {
     for (auto _ : state) peak = flexfold::runSpinup(o).minTipDeflection_m;
     report(state, peak);
 }
-BENCHMARK(BM_SpinupFlexiblePlate)->Name("Spinup/NonlinearFlexiblePlate")->Arg(3)->Arg(4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SpinupFlexiblePlate)
+    ->Name("Spinup/NonlinearFlexiblePlate")
+    ->Arg(3)
+    ->Arg(4)
+    ->Unit(benchmark::kMillisecond);
 
 void BM_SpinupDirect(benchmark::State& state) {
     flexfold::SpinupOptions o = spinupOptions();
@@ -68,15 +73,26 @@ void BM_SpinupDirect(benchmark::State& state) {
     for (auto _ : state) peak = flexfold::runDirectSpinup(o).minTipDeflection_m;
     report(state, peak);
 }
-BENCHMARK(BM_SpinupDirect)->Name("Spinup/NonlinearDirect")->Arg(3)->Arg(4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SpinupDirect)
+    ->Name("Spinup/NonlinearDirect")
+    ->Arg(3)
+    ->Arg(4)
+    ->Unit(benchmark::kMillisecond);
 
 void BM_SpinupSegments(benchmark::State& state) {
     const flexfold::SpinupOptions o = spinupOptions();
     double peak = 0;
-    for (auto _ : state) peak = flexfold::runRigidSegmentSpinup(o, int(state.range(0))).minTipDeflection_m;
+    for (auto _ : state)
+        peak = flexfold::runRigidSegmentSpinup(o, int(state.range(0))).minTipDeflection_m;
     report(state, peak);
 }
-BENCHMARK(BM_SpinupSegments)->Name("Spinup/RigidSegments")->Arg(4)->Arg(8)->Arg(12)->Arg(16)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SpinupSegments)
+    ->Name("Spinup/RigidSegments")
+    ->Arg(4)
+    ->Arg(8)
+    ->Arg(12)
+    ->Arg(16)
+    ->Unit(benchmark::kMillisecond);
 
 const std::vector<double>& ritzReference() {
     static const std::vector<double> ref = [] {
@@ -103,11 +119,16 @@ void BM_FrequenciesRitz(benchmark::State& state) {
     }
     reportFrequencies(state, w);
 }
-BENCHMARK(BM_FrequenciesRitz)->Name("Frequencies/Ritz")->Arg(6)->Arg(8)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FrequenciesRitz)
+    ->Name("Frequencies/Ritz")
+    ->Arg(6)
+    ->Arg(8)
+    ->Unit(benchmark::kMillisecond);
 
 void BM_FrequenciesGrid(benchmark::State& state) {
     const auto plate = flexfold::makeCompareReferencesPlate(6);
-    const flexfold::RigidSegmentGridPlate gp = flexfold::RigidSegmentGridPlate::fromPlateModel(*plate);
+    const flexfold::RigidSegmentGridPlate gp =
+        flexfold::RigidSegmentGridPlate::fromPlateModel(*plate);
     const int ny = int(state.range(0));
     std::vector<double> w;
     for (auto _ : state) {
@@ -122,7 +143,12 @@ void BM_FrequenciesGrid(benchmark::State& state) {
     }
     reportFrequencies(state, w);
 }
-BENCHMARK(BM_FrequenciesGrid)->Name("Frequencies/SegmentGrid")->Arg(3)->Arg(6)->Arg(12)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FrequenciesGrid)
+    ->Name("Frequencies/SegmentGrid")
+    ->Arg(3)
+    ->Arg(6)
+    ->Arg(12)
+    ->Unit(benchmark::kMillisecond);
 
 // Rotating-frame frequencies under steady spin about the hinge line at
 // Omega/omega0 = 0, 0.5, 1 (the spin-frequencies scenario's FlexiblePlate
@@ -143,10 +169,22 @@ void spinFrequencies(benchmark::State& state, flexfold::ForeshorteningModel fs) 
     const double w1 = 2 * SimTK::Pi * r.curves[0].frequencies_Hz[2][0];
     state.counters["k1"] = (w1 * w1 - w0 * w0) / (r.spinRate_rad_s[2] * r.spinRate_rad_s[2]);
 }
-void BM_SpinFrequenciesFibre(benchmark::State& state) { spinFrequencies(state, flexfold::ForeshorteningModel::FibreWise); }
-void BM_SpinFrequenciesMembrane(benchmark::State& state) { spinFrequencies(state, flexfold::ForeshorteningModel::Membrane); }
-BENCHMARK(BM_SpinFrequenciesFibre)->Name("SpinFrequencies/NonlinearFlexiblePlate")->Arg(6)->Arg(8)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_SpinFrequenciesMembrane)->Name("SpinFrequencies/MembraneFlexiblePlate")->Arg(6)->Arg(8)->Unit(benchmark::kMillisecond);
+void BM_SpinFrequenciesFibre(benchmark::State& state) {
+    spinFrequencies(state, flexfold::ForeshorteningModel::FibreWise);
+}
+void BM_SpinFrequenciesMembrane(benchmark::State& state) {
+    spinFrequencies(state, flexfold::ForeshorteningModel::Membrane);
+}
+BENCHMARK(BM_SpinFrequenciesFibre)
+    ->Name("SpinFrequencies/NonlinearFlexiblePlate")
+    ->Arg(6)
+    ->Arg(8)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SpinFrequenciesMembrane)
+    ->Name("SpinFrequencies/MembraneFlexiblePlate")
+    ->Arg(6)
+    ->Arg(8)
+    ->Unit(benchmark::kMillisecond);
 
 void BM_CompareReferencesQuick(benchmark::State& state) {
     flexfold::CompareReferencesOptions o;

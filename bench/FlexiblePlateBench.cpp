@@ -21,7 +21,7 @@
 // The floors replace the plate's constraint by Simbody's own built-in
 // constraints with the same six equations (or add one built-in Weld to the
 // linear plate), so no project code is in the constraint path at all.
-#include "flexfold/FlexiblePlate.h"
+#include "flexfold/element/FlexiblePlate.h"
 
 #include <benchmark/benchmark.h>
 
@@ -38,7 +38,8 @@ std::shared_ptr<const flexfold::PlateModel> section3Plate() {
         o.basis = flexfold::BasisKind::Polynomial;
         o.spanwiseFunctions = 6;
         o.chordwiseFunctions = 5;
-        return std::make_shared<const flexfold::PlateModel>(flexfold::Planform::rectangle(0.2, 0.4), mat, o);
+        return std::make_shared<const flexfold::PlateModel>(flexfold::Planform::rectangle(0.2, 0.4),
+                                                            mat, o);
     }();
     return model;
 }
@@ -62,8 +63,9 @@ struct HingedPlate {
      * cheapest form (one constraint object). */
     HingedPlate(flexfold::Fidelity fid, int modes, int floor = 0) {
         const Rotation R(UnitVec3(0, 1, 0), ZAxis);  // Pin z on F's y (the hinge line)
-        hinge = MobilizedBody::Pin(matter.Ground(), Transform(R), Body::Rigid(MassProperties(0, Vec3(0), Inertia(0))),
-                                   Transform(R));
+        hinge =
+            MobilizedBody::Pin(matter.Ground(), Transform(R),
+                               Body::Rigid(MassProperties(0, Vec3(0), Inertia(0))), Transform(R));
         Force::UniformGravity(forces, matter, Vec3(0, 0, -9.81));
         flexfold::FlexiblePlateOptions o;
         o.fidelity = fid;
@@ -71,7 +73,8 @@ struct HingedPlate {
         plate = std::make_unique<flexfold::FlexiblePlate>(forces, hinge, section3Plate(), o);
         if (floor == 3) {
             MobilizedBody::Free extra(hinge, Transform(Vec3(0.1, 0.2, 0)),
-                                      Body::Rigid(MassProperties(0.01, Vec3(0), Inertia(1e-5))), Transform());
+                                      Body::Rigid(MassProperties(0.01, Vec3(0), Inertia(1e-5))),
+                                      Transform());
             Constraint::Weld(hinge, Transform(Vec3(0.1, 0.2, 0)), extra, Transform());
         } else if (floor != 0) {
             for (MobilizedBodyIndex c : plate->getCarrierBodies()) {
@@ -97,7 +100,9 @@ struct HingedPlate {
 };
 
 flexfold::Fidelity fidelityOf(int code) {
-    return code == 0 ? flexfold::Fidelity::Rigid : code == 1 ? flexfold::Fidelity::Linear : flexfold::Fidelity::Nonlinear;
+    return code == 0   ? flexfold::Fidelity::Rigid
+           : code == 1 ? flexfold::Fidelity::Linear
+                       : flexfold::Fidelity::Nonlinear;
 }
 
 void realize(benchmark::State& st, bool nudgeQ, int floor = 0) {
@@ -108,26 +113,45 @@ void realize(benchmark::State& st, bool nudgeQ, int floor = 0) {
     const int iu = hp.hinge.getFirstUIndex(s), iq = hp.hinge.getFirstQIndex(s);
     double sign = 1;
     for (auto _ : st) {
-        if (nudgeQ) s.updQ()[iq] += sign * 1e-9;
-        else s.updU()[iu] += sign * 1e-9;
+        if (nudgeQ)
+            s.updQ()[iq] += sign * 1e-9;
+        else
+            s.updU()[iu] += sign * 1e-9;
         sign = -sign;
         hp.system.realize(s, Stage::Acceleration);
         benchmark::DoNotOptimize(s.getUDot()[iu]);
     }
     st.counters["dofs"] = s.getNU();
     st.counters["constraints"] = s.getNQErr();
-    st.SetLabel(std::string(flexfold::toString(fid)) + (fid == flexfold::Fidelity::Rigid ? "" : " " + std::to_string(modes) + " modes"));
+    st.SetLabel(std::string(flexfold::toString(fid)) +
+                (fid == flexfold::Fidelity::Rigid ? "" : " " + std::to_string(modes) + " modes"));
 }
 
-void BM_RealizeAcceleration(benchmark::State& st) { realize(st, false); }
-void BM_RealizeAcceleration_Q(benchmark::State& st) { realize(st, true); }
+void BM_RealizeAcceleration(benchmark::State& st) {
+    realize(st, false);
+}
+void BM_RealizeAcceleration_Q(benchmark::State& st) {
+    realize(st, true);
+}
 // What Simbody's constrained dynamics costs by itself (see HingedPlate).
-void BM_SimbodyFloor_ConstantCoordinate(benchmark::State& st) { realize(st, false, 1); }
-void BM_SimbodyFloor_ConstantCoordinate_Q(benchmark::State& st) { realize(st, true, 1); }
-void BM_SimbodyFloor_PointInPlane(benchmark::State& st) { realize(st, false, 2); }
-void BM_SimbodyFloor_PointInPlane_Q(benchmark::State& st) { realize(st, true, 2); }
-void BM_SimbodyFloor_Weld(benchmark::State& st) { realize(st, false, 3); }
-void BM_SimbodyFloor_Weld_Q(benchmark::State& st) { realize(st, true, 3); }
+void BM_SimbodyFloor_ConstantCoordinate(benchmark::State& st) {
+    realize(st, false, 1);
+}
+void BM_SimbodyFloor_ConstantCoordinate_Q(benchmark::State& st) {
+    realize(st, true, 1);
+}
+void BM_SimbodyFloor_PointInPlane(benchmark::State& st) {
+    realize(st, false, 2);
+}
+void BM_SimbodyFloor_PointInPlane_Q(benchmark::State& st) {
+    realize(st, true, 2);
+}
+void BM_SimbodyFloor_Weld(benchmark::State& st) {
+    realize(st, false, 3);
+}
+void BM_SimbodyFloor_Weld_Q(benchmark::State& st) {
+    realize(st, true, 3);
+}
 
 void BM_SimulateOneSecond(benchmark::State& st) {
     const flexfold::Fidelity fid = fidelityOf(int(st.range(0)));
@@ -143,7 +167,8 @@ void BM_SimulateOneSecond(benchmark::State& st) {
         benchmark::DoNotOptimize(integ.getState().getQ()[0]);
     }
     st.counters["steps"] = steps;
-    st.SetLabel(std::string(flexfold::toString(fid)) + (fid == flexfold::Fidelity::Rigid ? "" : " " + std::to_string(modes) + " modes"));
+    st.SetLabel(std::string(flexfold::toString(fid)) +
+                (fid == flexfold::Fidelity::Rigid ? "" : " " + std::to_string(modes) + " modes"));
 }
 
 // Arguments: {fidelity (0 rigid, 1 linear, 2 nonlinear), modes}.

@@ -1,7 +1,7 @@
 // Cost of building the plate modal model (integrals + Ritz eigenproblem) and
 // of extracting modal data, against basis size and quadrature order, on the
 // paper's Section 4 swept outer plate.
-#include "flexfold/PlateModel.h"
+#include "flexfold/element/PlateModel.h"
 
 #include <benchmark/benchmark.h>
 
@@ -50,8 +50,12 @@ void buildVsModes(benchmark::State& state, flexfold::BasisKind kind) {
     state.counters["quad_chord"] = qc;
 }
 
-void BM_BuildPolynomial(benchmark::State& s) { buildVsModes(s, flexfold::BasisKind::Polynomial); }
-void BM_BuildBeam(benchmark::State& s) { buildVsModes(s, flexfold::BasisKind::BeamFunctions); }
+void BM_BuildPolynomial(benchmark::State& s) {
+    buildVsModes(s, flexfold::BasisKind::Polynomial);
+}
+void BM_BuildBeam(benchmark::State& s) {
+    buildVsModes(s, flexfold::BasisKind::BeamFunctions);
+}
 BENCHMARK(BM_BuildPolynomial)->DenseRange(2, 12, 2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BuildBeam)->DenseRange(2, 12, 2)->Unit(benchmark::kMillisecond);
 
@@ -75,7 +79,13 @@ void BM_BuildVsQuadratureOrder(benchmark::State& state) {
         benchmark::DoNotOptimize(pm.getLambda(0));
     }
 }
-BENCHMARK(BM_BuildVsQuadratureOrder)->Arg(8)->Arg(12)->Arg(16)->Arg(24)->Arg(32)->Arg(48)
+BENCHMARK(BM_BuildVsQuadratureOrder)
+    ->Arg(8)
+    ->Arg(12)
+    ->Arg(16)
+    ->Arg(24)
+    ->Arg(32)
+    ->Arg(48)
     ->Unit(benchmark::kMillisecond);
 
 // calcModalData alone (projections of the precomputed basis tables).
@@ -136,7 +146,13 @@ void BM_BuildMembraneVsModes(benchmark::State& state) {
     }
     state.counters["pairs"] = o.membraneModes * (o.membraneModes + 1) / 2;
 }
-BENCHMARK(BM_BuildMembraneVsModes)->Arg(4)->Arg(8)->Arg(12)->Arg(16)->Arg(24)->Arg(32)
+BENCHMARK(BM_BuildMembraneVsModes)
+    ->Arg(4)
+    ->Arg(8)
+    ->Arg(12)
+    ->Arg(16)
+    ->Arg(24)
+    ->Arg(32)
     ->Unit(benchmark::kMillisecond);
 
 void BM_BuildFibre8x7(benchmark::State& state) {
@@ -159,7 +175,13 @@ void BM_BuildMembraneVsInPlaneBasis(benchmark::State& state) {
         benchmark::DoNotOptimize(pm.getLambda(0));
     }
 }
-BENCHMARK(BM_BuildMembraneVsInPlaneBasis)->Arg(4)->Arg(6)->Arg(8)->Arg(10)->Arg(12)->Arg(16)
+BENCHMARK(BM_BuildMembraneVsInPlaneBasis)
+    ->Arg(4)
+    ->Arg(6)
+    ->Arg(8)
+    ->Arg(10)
+    ->Arg(12)
+    ->Arg(16)
     ->Unit(benchmark::kMillisecond);
 
 // The quartic's gradient (the membrane force of the element) per call.

@@ -21,11 +21,17 @@ namespace {
 
 class WavyPlate : public flexfold::SurfaceSource {
 public:
-    void appendSurfaces(const SimTK::State& s, std::vector<flexfold::ShadedSurface>& out) const override {
+    void appendSurfaces(const SimTK::State& s,
+                        std::vector<flexfold::ShadedSurface>& out) const override {
         const double t = s.getTime();
-        auto w = [t](double u, double v) { return 0.15 * u * u * std::cos(2 * t) + 0.04 * u * (v - 0.5); };
+        auto w = [t](double u, double v) {
+            return 0.15 * u * u * std::cos(2 * t) + 0.04 * u * (v - 0.5);
+        };
         out.push_back(flexfold::makeGridSurface(
-            40, 40, [&](double u, double v) { return SimTK::Vec3(0.8 + 1.2 * u, -1.2 + w(u, v), -0.4 + 0.8 * v); },
+            40, 40,
+            [&](double u, double v) {
+                return SimTK::Vec3(0.8 + 1.2 * u, -1.2 + w(u, v), -0.4 + 0.8 * v);
+            },
             [&](double u, double v) { return w(u, v); }));
     }
 };
@@ -38,17 +44,20 @@ struct Scene {
 
     Scene() {
         SimTK::Body::Rigid link(SimTK::MassProperties(1, SimTK::Vec3(0), SimTK::Inertia(0.1)));
-        link.addDecoration(SimTK::Transform(), SimTK::DecorativeSphere(0.08).setColor(SimTK::Vec3(0.85, 0.3, 0.2)));
+        link.addDecoration(SimTK::Transform(),
+                           SimTK::DecorativeSphere(0.08).setColor(SimTK::Vec3(0.85, 0.3, 0.2)));
         link.addDecoration(SimTK::Vec3(0, 0.25, 0), SimTK::DecorativeCylinder(0.02, 0.25));
-        link.addDecoration(SimTK::Vec3(0.12, 0, 0), SimTK::DecorativeBrick(SimTK::Vec3(0.06, 0.03, 0.1)));
+        link.addDecoration(SimTK::Vec3(0.12, 0, 0),
+                           SimTK::DecorativeBrick(SimTK::Vec3(0.06, 0.03, 0.1)));
         SimTK::MobilizedBody parent = matter.Ground();
         for (int i = 0; i < 4; ++i) {
             SimTK::MobilizedBody::Pin pin(parent, SimTK::Transform(), link,
                                           SimTK::Transform(SimTK::Vec3(0, 0.5, 0)));
             parent = pin;
         }
-        matter.Ground().addBodyDecoration(SimTK::Transform(),
-                                          SimTK::DecorativeBrick(SimTK::Vec3(0.2, 0.05, 0.2)).setColor(SimTK::Vec3(0.3)));
+        matter.Ground().addBodyDecoration(
+            SimTK::Transform(),
+            SimTK::DecorativeBrick(SimTK::Vec3(0.2, 0.05, 0.2)).setColor(SimTK::Vec3(0.3)));
         state = system.realizeTopology();
         for (int i = 1; i <= 4; ++i) {
             matter.getMobilizedBody(SimTK::MobilizedBodyIndex(i)).setOneQ(state, 0, 0.3 * i);
@@ -72,8 +81,10 @@ void BM_RenderFrame(benchmark::State& st) {
         flexfold::Image img = r.render(scene.system, scene.state);
         benchmark::DoNotOptimize(img.rgb.data());
     }
-    st.counters["fps"] = benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
-    st.SetLabel(std::to_string(w) + "x" + std::to_string(h) + (aa > 1 ? " AA x" + std::to_string(aa) : " no AA"));
+    st.counters["fps"] =
+        benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
+    st.SetLabel(std::to_string(w) + "x" + std::to_string(h) +
+                (aa > 1 ? " AA x" + std::to_string(aa) : " no AA"));
 }
 
 BENCHMARK(BM_RenderFrame)
@@ -96,10 +107,15 @@ void BM_WritePng(benchmark::State& st) {
     const std::string path = "/tmp/flexfold-render-bench.png";
     for (auto _ : st) img.writePng(path);
     std::remove(path.c_str());
-    st.counters["fps"] = benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
+    st.counters["fps"] =
+        benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
 }
 
-BENCHMARK(BM_WritePng)->Args({640, 480})->Args({1920, 1080})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_WritePng)
+    ->Args({640, 480})
+    ->Args({1920, 1080})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 

@@ -31,7 +31,7 @@
 // Cost: about 660 integrator steps and 0.26 s of CPU per first-mode period
 // with 3 modes, so the 5000-period run takes about 22 CPU minutes.
 //   run: build/bench/SoakBench [--benchmark_filter=periods:5000]
-#include "flexfold/FlexiblePlate.h"
+#include "flexfold/element/FlexiblePlate.h"
 
 #include "SimTKsimbody.h"
 

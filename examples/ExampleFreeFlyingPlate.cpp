@@ -13,7 +13,7 @@
 //
 // Usage: ExampleFreeFlyingPlate [linear|nonlinear (default)] [DURATION_s=4]
 //                               [ACCURACY=1e-7]
-#include "flexfold/FlexiblePlate.h"
+#include "flexfold/element/FlexiblePlate.h"
 
 #include "SimTKsimbody.h"
 
@@ -27,13 +27,16 @@
 int main(int argc, char** argv) {
     try {
         using namespace SimTK;
-        const flexfold::Fidelity fidelity = flexfold::fidelityFromString(argc > 1 ? argv[1] : "nonlinear");
+        const flexfold::Fidelity fidelity =
+            flexfold::fidelityFromString(argc > 1 ? argv[1] : "nonlinear");
         const double duration = argc > 2 ? std::atof(argv[2]) : 4.0;
         const double accuracy = argc > 3 ? std::atof(argv[3]) : 1e-7;
         if (!(accuracy > 0 && accuracy <= 1e-2))
-            throw std::invalid_argument("accuracy " + std::to_string(accuracy) + " is outside (0, 0.01]");
+            throw std::invalid_argument("accuracy " + std::to_string(accuracy) +
+                                        " is outside (0, 0.01]");
         if (!(duration > 0 && duration <= 1000))
-            throw std::invalid_argument("duration " + std::to_string(duration) + " s is outside (0, 1000]");
+            throw std::invalid_argument("duration " + std::to_string(duration) +
+                                        " s is outside (0, 1000]");
 
         // The wing plate: 0.4 m span x 0.4 m chord, 1 mm GFRP (first mode ~2.6 Hz).
         flexfold::Material mat;
@@ -41,7 +44,8 @@ int main(int argc, char** argv) {
         flexfold::PlateModelOptions basis;
         basis.spanwiseFunctions = 4;
         basis.chordwiseFunctions = 3;
-        auto model = std::make_shared<flexfold::PlateModel>(flexfold::Planform::rectangle(0.4, 0.4), mat, basis);
+        auto model = std::make_shared<flexfold::PlateModel>(flexfold::Planform::rectangle(0.4, 0.4),
+                                                            mat, basis);
 
         MultibodySystem system;
         SimbodyMatterSubsystem matter(system);
@@ -60,7 +64,8 @@ int main(int argc, char** argv) {
         const Rotation R_FP(UnitVec3(0, 1, 0), ZAxis);
         const Vec3 p_BF(0.2, half[1], 0);  // hinge line from 0.2 m forward of the centre, aft
         MobilizedBody::Pin hinge(fuselage, Transform(R_BF * R_FP, p_BF),
-                                 Body::Rigid(MassProperties(0, Vec3(0), Inertia(0))), Transform(R_FP));
+                                 Body::Rigid(MassProperties(0, Vec3(0), Inertia(0))),
+                                 Transform(R_FP));
         Force::MobilityLinearSpring(forces, hinge, 0, 0.5 /*N m/rad*/, 0);
 
         flexfold::FlexiblePlateOptions po;
@@ -87,15 +92,17 @@ int main(int argc, char** argv) {
         const SpatialVec P0 = matter.calcSystemMomentumAboutGroundOrigin(integ.getState());
         const double E0 = system.calcEnergy(integ.getState());
 
-        std::printf("Free-flying fuselage (%g kg box) with a %s flexible wing plate (%.3g kg, %d modes, "
-                    "f1 = %.3g Hz) on a sprung fold hinge; no gravity.\n",
-                    mf, flexfold::toString(fidelity), model->getMass_kg(), po.numModes,
-                    model->getNaturalFrequency_Hz(0));
-        std::printf("Initial momentum about the Ground origin: L = (%.6g, %.6g, %.6g) kg m/s, "
-                    "H = (%.6g, %.6g, %.6g) kg m^2/s; energy %.6g J\n\n",
-                    P0[1][0], P0[1][1], P0[1][2], P0[0][0], P0[0][1], P0[0][2], E0);
-        std::printf("%6s %11s %11s %11s %11s %11s %11s %10s %22s\n", "t [s]", "dL/|L|", "dH/|H|", "dE/E",
-                    "eta1", "eta2", "tip w [m]", "hinge", "fuselage w_B [rad/s]");
+        std::printf(
+            "Free-flying fuselage (%g kg box) with a %s flexible wing plate (%.3g kg, %d modes, "
+            "f1 = %.3g Hz) on a sprung fold hinge; no gravity.\n",
+            mf, flexfold::toString(fidelity), model->getMass_kg(), po.numModes,
+            model->getNaturalFrequency_Hz(0));
+        std::printf(
+            "Initial momentum about the Ground origin: L = (%.6g, %.6g, %.6g) kg m/s, "
+            "H = (%.6g, %.6g, %.6g) kg m^2/s; energy %.6g J\n\n",
+            P0[1][0], P0[1][1], P0[1][2], P0[0][0], P0[0][1], P0[0][2], E0);
+        std::printf("%6s %11s %11s %11s %11s %11s %11s %10s %22s\n", "t [s]", "dL/|L|", "dH/|H|",
+                    "dE/E", "eta1", "eta2", "tip w [m]", "hinge", "fuselage w_B [rad/s]");
         double worstL = 0, worstH = 0, worstE = 0;
         const double dt = duration / 16;
         for (int k = 0; k <= 16; ++k) {
@@ -112,13 +119,18 @@ int main(int argc, char** argv) {
             worstE = std::max(worstE, std::abs(dE));
             const Vector e = wing.getModalAmplitudes(st);
             const Vec3 w_B = ~fuselage.getBodyRotation(st) * fuselage.getBodyAngularVelocity(st);
-            std::printf("%6.2f %11.2e %11.2e %11.2e %11.4g %11.4g %11.4g %10.4f %7.4f %7.4f %7.4f\n", t, dL, dH, dE,
-                        e[0], e[1], wing.calcDeflection(st, 0.4, 0.2), hinge.getAngle(st), w_B[0], w_B[1], w_B[2]);
+            std::printf(
+                "%6.2f %11.2e %11.2e %11.2e %11.4g %11.4g %11.4g %10.4f %7.4f %7.4f %7.4f\n", t, dL,
+                dH, dE, e[0], e[1], wing.calcDeflection(st, 0.4, 0.2), hinge.getAngle(st), w_B[0],
+                w_B[1], w_B[2]);
         }
-        std::printf("\nLargest relative drift over %g s: linear momentum %.2e, angular momentum %.2e, energy %.2e\n"
-                    "(integrator accuracy %g; %d steps). The fuselage's body-frame angular velocity wobbles\n"
-                    "with the wing's vibration and fold-spring motion while the totals stay constant.\n",
-                    duration, worstL, worstH, worstE, accuracy, integ.getNumStepsTaken());
+        std::printf(
+            "\nLargest relative drift over %g s: linear momentum %.2e, angular momentum %.2e, "
+            "energy %.2e\n"
+            "(integrator accuracy %g; %d steps). The fuselage's body-frame angular velocity "
+            "wobbles\n"
+            "with the wing's vibration and fold-spring motion while the totals stay constant.\n",
+            duration, worstL, worstH, worstE, accuracy, integ.getNumStepsTaken());
         return 0;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "ExampleFreeFlyingPlate: error: %s\n", e.what());

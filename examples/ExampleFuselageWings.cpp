@@ -16,7 +16,7 @@
 //     bending frequency.
 //
 // Usage: ExampleFuselageWings [--frames DIR]   (frames need flexfold::render)
-#include "flexfold/FoldingWing.h"
+#include "flexfold/wing/FoldingWing.h"
 
 #ifdef FLEXFOLD_HAVE_RENDER
 #include "flexfold/render/FrameReporter.h"
@@ -54,7 +54,8 @@ double amplitudeAt(const std::vector<double>& t, const std::vector<double>& x, d
     // Normal equations for [1, t, sin, cos] (4x4, solved by Gaussian elimination).
     double A[4][5] = {};
     for (size_t k = 0; k < t.size(); ++k) {
-        const double b[4] = {1, t[k] - t[0], std::sin(2 * Pi * f * t[k]), std::cos(2 * Pi * f * t[k])};
+        const double b[4] = {1, t[k] - t[0], std::sin(2 * Pi * f * t[k]),
+                             std::cos(2 * Pi * f * t[k])};
         for (int i = 0; i < 4; ++i) {
             for (int j = 0; j < 4; ++j) A[i][j] += b[i] * b[j];
             A[i][4] += b[i] * x[k];
@@ -80,8 +81,11 @@ int main(int argc, char** argv) {
     try {
         std::string framesDir;
         for (int i = 1; i < argc; ++i) {
-            if (std::strcmp(argv[i], "--frames") == 0 && i + 1 < argc) framesDir = argv[++i];
-            else throw std::invalid_argument(std::string("unknown argument '") + argv[i] + "'; usage: ExampleFuselageWings [--frames DIR]");
+            if (std::strcmp(argv[i], "--frames") == 0 && i + 1 < argc)
+                framesDir = argv[++i];
+            else
+                throw std::invalid_argument(std::string("unknown argument '") + argv[i] +
+                                            "'; usage: ExampleFuselageWings [--frames DIR]");
         }
 
         // ---------------------------------------------------- the wing --
@@ -92,8 +96,8 @@ int main(int argc, char** argv) {
         flexfold::PlateModelOptions basis;
         basis.spanwiseFunctions = 6;
         basis.chordwiseFunctions = 5;
-        wing.outerPlate = std::make_shared<flexfold::PlateModel>(swept(0.2, inner.planform.tipChord()),
-                                                                  flexfold::Material(), basis);
+        wing.outerPlate = std::make_shared<flexfold::PlateModel>(
+            swept(0.2, inner.planform.tipChord()), flexfold::Material(), basis);
 
         MultibodySystem system;
         SimbodyMatterSubsystem matter(system);
@@ -104,7 +108,8 @@ int main(int argc, char** argv) {
         const Vec3 half(0.7, 0.08, 0.08);
         const double mf = 2.5;
         Body::Rigid fuselageBody(MassProperties(mf, Vec3(0), UnitInertia::brick(half) * mf));
-        fuselageBody.addDecoration(Transform(), DecorativeBrick(half).setColor(Vec3(0.85, 0.86, 0.88)));
+        fuselageBody.addDecoration(Transform(),
+                                   DecorativeBrick(half).setColor(Vec3(0.85, 0.86, 0.88)));
         MobilizedBody::Free fuselage(matter.Ground(), Transform(), fuselageBody, Transform());
 
         // Wing root frames W on the fuselage sides, leading edge 0.1 m ahead of
@@ -123,18 +128,22 @@ int main(int argc, char** argv) {
             o->plate.dampingRatio = {0.005};
         }
         right.hinges = {flexfold::HingeActuation::locked(0),
-                        flexfold::HingeActuation::prescribed(flexfold::AngleSchedule(times, {0, fold, fold, 0}))};
+                        flexfold::HingeActuation::prescribed(
+                            flexfold::AngleSchedule(times, {0, fold, fold, 0}))};
         left.hinges = {flexfold::HingeActuation::locked(0),
-                       flexfold::HingeActuation::prescribed(flexfold::AngleSchedule(times, {0, -fold, -fold, 0}))};
-        flexfold::FoldingWing rightWing(forces, fuselage, Transform(R_right, Vec3(0.1, -0.08, 0)), wing, right);
-        flexfold::FoldingWing leftWing(forces, fuselage, Transform(R_left, Vec3(0.1, 0.08, 0)), wing, left);
+                       flexfold::HingeActuation::prescribed(
+                           flexfold::AngleSchedule(times, {0, -fold, -fold, 0}))};
+        flexfold::FoldingWing rightWing(forces, fuselage, Transform(R_right, Vec3(0.1, -0.08, 0)),
+                                        wing, right);
+        flexfold::FoldingWing leftWing(forces, fuselage, Transform(R_left, Vec3(0.1, 0.08, 0)),
+                                       wing, left);
 
 #ifdef FLEXFOLD_HAVE_RENDER
         if (!framesDir.empty()) {
             auto renderer = std::make_shared<flexfold::OffscreenRenderer>(640, 400, 2);
             renderer->setBackgroundGradient(Vec3(0.78, 0.83, 0.90), Vec3(0.97));
-            renderer->setCamera(flexfold::Camera::lookAt(Vec3(-1.3, -1.1, 2.3), Vec3(0, 0, 0), Vec3(0, 0, 1),
-                                                         30 * Pi / 180)
+            renderer->setCamera(flexfold::Camera::lookAt(Vec3(-1.3, -1.1, 2.3), Vec3(0, 0, 0),
+                                                         Vec3(0, 0, 1), 30 * Pi / 180)
                                     .setAutoFit(true)
                                     .setUpAxis(ZAxis));
             flexfold::GroundGrid grid;
@@ -148,8 +157,10 @@ int main(int argc, char** argv) {
             c.labelScale = 1000;
             renderer->setScalarColoring(c);
             renderer->setFreezeAutomaticView(true);
-            renderer->addSurfaceSource(std::make_shared<flexfold::PlateSurfaceSource>(rightWing.getOuterPlate()));
-            renderer->addSurfaceSource(std::make_shared<flexfold::PlateSurfaceSource>(leftWing.getOuterPlate()));
+            renderer->addSurfaceSource(
+                std::make_shared<flexfold::PlateSurfaceSource>(rightWing.getOuterPlate()));
+            renderer->addSurfaceSource(
+                std::make_shared<flexfold::PlateSurfaceSource>(leftWing.getOuterPlate()));
             auto* frames = new flexfold::FrameReporter(system, renderer, framesDir, 0.1);
             frames->setTimeCaption("fuselage + two folding wings, t = %.2f s");
             system.addEventReporter(frames);
@@ -170,11 +181,13 @@ int main(int argc, char** argv) {
         TimeStepper ts(system, integ);
         ts.initialize(s);
 
-        std::printf("Two Section-4 folding wings on a free fuselage (no gravity), nonlinear plates, 6 modes.\n");
-        std::printf("Both tips fold up 0 -> 40 deg (%.1f-%.1f s) and back (%.1f-%.1f s).\n\n", times[0], times[1],
-                    times[2], times[3]);
-        std::printf("%6s %8s %8s %11s %11s %11s %10s %10s %10s\n", "t [s]", "R fold", "L fold", "fus z [mm]",
-                    "fus vz[mm/s]", "pitch [mrad]", "|P| sys", "|H| sys", "|P| fus");
+        std::printf(
+            "Two Section-4 folding wings on a free fuselage (no gravity), nonlinear plates, 6 "
+            "modes.\n");
+        std::printf("Both tips fold up 0 -> 40 deg (%.1f-%.1f s) and back (%.1f-%.1f s).\n\n",
+                    times[0], times[1], times[2], times[3]);
+        std::printf("%6s %8s %8s %11s %11s %11s %10s %10s %10s\n", "t [s]", "R fold", "L fold",
+                    "fus z [mm]", "fus vz[mm/s]", "pitch [mrad]", "|P| sys", "|H| sys", "|P| fus");
         const double T = 5.0, dt = 0.002;
         double maxP = 0, maxH = 0, maxPf = 0, maxLateral = 0;
         std::vector<double> th, vz;  // fuselage vertical velocity while the wings hold at 40 deg
@@ -188,36 +201,51 @@ int main(int argc, char** argv) {
             maxP = std::max(maxP, P[1].norm());
             maxH = std::max(maxH, P[0].norm());
             maxPf = std::max(maxPf, Pf[1].norm());
-            const Vec3 p = fuselage.getBodyOriginLocation(st), v = fuselage.getBodyOriginVelocity(st);
+            const Vec3 p = fuselage.getBodyOriginLocation(st),
+                       v = fuselage.getBodyOriginVelocity(st);
             const Vec3 w = fuselage.getBodyAngularVelocity(st);
-            maxLateral = std::max(maxLateral, std::max(std::abs(v[1]), std::max(std::abs(w[0]), std::abs(w[2]))));
+            maxLateral = std::max(
+                maxLateral, std::max(std::abs(v[1]), std::max(std::abs(w[0]), std::abs(w[2]))));
             if (t > times[1] + 0.1 && t < times[2]) {
                 th.push_back(t);
                 vz.push_back(v[2]);
             }
             if (k % 125 == 0) {
-                const double pitch = fuselage.getBodyRotation(st).convertRotationToBodyFixedXYZ()[1];
+                const double pitch =
+                    fuselage.getBodyRotation(st).convertRotationToBodyFixedXYZ()[1];
                 std::printf("%6.2f %8.2f %8.2f %11.4f %11.4f %11.4f %10.2e %10.2e %10.2e\n", t,
-                            rightWing.getHingeAngle(st, 1) * 180 / Pi, leftWing.getHingeAngle(st, 1) * 180 / Pi,
-                            1000 * p[2], 1000 * v[2], 1000 * pitch, P[1].norm(), P[0].norm(), Pf[1].norm());
+                            rightWing.getHingeAngle(st, 1) * 180 / Pi,
+                            leftWing.getHingeAngle(st, 1) * 180 / Pi, 1000 * p[2], 1000 * v[2],
+                            1000 * pitch, P[1].norm(), P[0].norm(), Pf[1].norm());
             }
         }
-        std::printf("\nMomentum: max |P_system| = %.2e kg m/s and max |H_system| = %.2e kg m^2/s over %.0f s,\n"
-                    "while the fuselage alone carried up to |P| = %.2e kg m/s: the system's momentum stays zero\n"
-                    "(ratio %.1e). Symmetric fold: the fuselage's sideways velocity, roll and yaw rates stay below %.1e.\n",
-                    maxP, maxH, T, maxPf, maxP / maxPf, maxLateral);
+        std::printf(
+            "\nMomentum: max |P_system| = %.2e kg m/s and max |H_system| = %.2e kg m^2/s over %.0f "
+            "s,\n"
+            "while the fuselage alone carried up to |P| = %.2e kg m/s: the system's momentum stays "
+            "zero\n"
+            "(ratio %.1e). Symmetric fold: the fuselage's sideways velocity, roll and yaw rates "
+            "stay below %.1e.\n",
+            maxP, maxH, T, maxPf, maxP / maxPf, maxLateral);
 
         // The outer plates' vibration in the fuselage's heave while the wings hold at 40 deg.
         const double f1 = wing.outerPlate->getNaturalFrequency_Hz(0);
         double bestF = 0, bestA = 0;
         for (double f = 5; f <= 80; f += 0.05) {
             const double a = amplitudeAt(th, vz, f);
-            if (a > bestA) { bestA = a; bestF = f; }
+            if (a > bestA) {
+                bestA = a;
+                bestF = f;
+            }
         }
-        std::printf("\nWhile the wings hold at 40 deg (%.1f-%.1f s), the fuselage's vertical velocity oscillates\n"
-                    "with its strongest component at %.2f Hz (amplitude %.3f mm/s): the outer plates' first bending\n"
-                    "mode (%.2f Hz clamped; a little higher here, the fuselage being free), seen in the fuselage.\n",
-                    th.front(), th.back(), bestF, 1000 * bestA, f1);
+        std::printf(
+            "\nWhile the wings hold at 40 deg (%.1f-%.1f s), the fuselage's vertical velocity "
+            "oscillates\n"
+            "with its strongest component at %.2f Hz (amplitude %.3f mm/s): the outer plates' "
+            "first bending\n"
+            "mode (%.2f Hz clamped; a little higher here, the fuselage being free), seen in the "
+            "fuselage.\n",
+            th.front(), th.back(), bestF, 1000 * bestA, f1);
         if (!framesDir.empty()) std::printf("Frames written to %s\n", framesDir.c_str());
         return 0;
     } catch (const std::exception& e) {

@@ -11,7 +11,7 @@
 //
 // Usage: ExampleSpinup [OMEGA_S_rad_s=6] [MODES=4]. Headless; prints the tip
 // deflection (rotating frame, normal to the undeformed plate) every second.
-#include "flexfold/SpinStudies.h"
+#include "flexfold/references/KaneSpinup.h"
 
 #include <cmath>
 #include <cstdio>
@@ -29,15 +29,18 @@ int main(int argc, char** argv) {
         options.numModes = modes;
         options.reportInterval_s = 0.01;
 
-        std::printf("Kane-Ryan-Banerjee spin-up: L = %g m, EI = %g N m^2, m = %g kg/m, Omega_s = %g rad/s, "
-                    "T_s = %g s, %d modes\n",
-                    options.beam.length_m, options.beam.bendingStiffness_N_m2, options.beam.massPerLength_kg_m,
-                    omegaS, options.profile.spinupTime_s, modes);
-        std::printf("The plate stands in for the beam: chord %g m, thickness %g m, so E = %.4g Pa, rho = %g kg/m^3.\n\n",
-                    options.beam.chord_m, options.beam.thickness_m,
-                    12 * options.beam.bendingStiffness_N_m2 /
-                        (options.beam.chord_m * std::pow(options.beam.thickness_m, 3)),
-                    options.beam.massPerLength_kg_m / (options.beam.chord_m * options.beam.thickness_m));
+        std::printf(
+            "Kane-Ryan-Banerjee spin-up: L = %g m, EI = %g N m^2, m = %g kg/m, Omega_s = %g rad/s, "
+            "T_s = %g s, %d modes\n",
+            options.beam.length_m, options.beam.bendingStiffness_N_m2,
+            options.beam.massPerLength_kg_m, omegaS, options.profile.spinupTime_s, modes);
+        std::printf(
+            "The plate stands in for the beam: chord %g m, thickness %g m, so E = %.4g Pa, rho = "
+            "%g kg/m^3.\n\n",
+            options.beam.chord_m, options.beam.thickness_m,
+            12 * options.beam.bendingStiffness_N_m2 /
+                (options.beam.chord_m * std::pow(options.beam.thickness_m, 3)),
+            options.beam.massPerLength_kg_m / (options.beam.chord_m * options.beam.thickness_m));
 
         options.fidelity = flexfold::Fidelity::Linear;
         const flexfold::SpinupResult lin = flexfold::runSpinup(options);
@@ -45,7 +48,8 @@ int main(int argc, char** argv) {
         const flexfold::SpinupResult nl = flexfold::runSpinup(options);
 
         std::printf("first bending frequency omega1 = %.4g rad/s\n\n", nl.firstFrequency_rad_s);
-        std::printf("%6s %12s %16s %16s\n", "t [s]", "rate [rad/s]", "linear tip [m]", "nonlinear tip [m]");
+        std::printf("%6s %12s %16s %16s\n", "t [s]", "rate [rad/s]", "linear tip [m]",
+                    "nonlinear tip [m]");
         auto at = [](const flexfold::SpinupResult& r, double t, double& w) {
             for (const auto& s : r.history)
                 if (std::abs(s.t_s - t) < 1e-6) {
@@ -62,15 +66,20 @@ int main(int argc, char** argv) {
             if (at(nl, t, wn)) std::snprintf(ncell, sizeof ncell, "%.5f", wn);
             std::printf("%6.1f %12.4f %16s %16s\n", t, options.profile.rate(t), lcell, ncell);
         }
-        std::printf("\nlinear:    %s\n", lin.diverged ? ("diverged: " + lin.stopReason).c_str() : "completed");
-        std::printf("nonlinear: %s; min tip %.4f m at t = %.2f s, max %.4f m at t = %.2f s (%d steps)\n",
-                    nl.diverged ? ("diverged: " + nl.stopReason).c_str() : "completed", nl.minTipDeflection_m,
-                    nl.timeOfMin_s, nl.maxTipDeflection_m, nl.timeOfMax_s, nl.numSteps);
-        std::printf("\nThe linear model has no geometric stiffening: its rotating-frame stiffness is\n"
-                    "omega1^2 - Omega^2, negative once Omega > omega1 = %.3g rad/s, so it diverges.\n"
-                    "The nonlinear model gains +1.193 Omega^2 from the centrifugal tension (net +0.193 Omega^2)\n"
-                    "and lags by at most %.0f cm before returning to the steady spin.\n",
-                    nl.firstFrequency_rad_s, -100 * nl.minTipDeflection_m);
+        std::printf("\nlinear:    %s\n",
+                    lin.diverged ? ("diverged: " + lin.stopReason).c_str() : "completed");
+        std::printf(
+            "nonlinear: %s; min tip %.4f m at t = %.2f s, max %.4f m at t = %.2f s (%d steps)\n",
+            nl.diverged ? ("diverged: " + nl.stopReason).c_str() : "completed",
+            nl.minTipDeflection_m, nl.timeOfMin_s, nl.maxTipDeflection_m, nl.timeOfMax_s,
+            nl.numSteps);
+        std::printf(
+            "\nThe linear model has no geometric stiffening: its rotating-frame stiffness is\n"
+            "omega1^2 - Omega^2, negative once Omega > omega1 = %.3g rad/s, so it diverges.\n"
+            "The nonlinear model gains +1.193 Omega^2 from the centrifugal tension (net +0.193 "
+            "Omega^2)\n"
+            "and lags by at most %.0f cm before returning to the steady spin.\n",
+            nl.firstFrequency_rad_s, -100 * nl.minTipDeflection_m);
         return 0;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "ExampleSpinup: error: %s\n", e.what());

@@ -6,11 +6,14 @@ include(GoogleTest)
 add_custom_target(flexfold_tests)
 add_dependencies(flexfold_tests flexfold)
 # One test program per component: tests/<Name>Test.cpp.
-file(GLOB FLEXFOLD_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*Test.cpp)
-foreach(src ${FLEXFOLD_TEST_SOURCES})
+# One test program per component, in the folder of its layer (tests/<layer>/,
+# the layout of src/). Each links the layers it tests (the top physics layer
+# brings the rest); render tests also link the renderer.
+function(flexfold_add_test src)
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE flexfold_core GTest::gmock GTest::gtest GTest::gtest_main tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gmock GTest::gtest GTest::gtest_main
+    tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     FLEXFOLD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -18,27 +21,21 @@ foreach(src ${FLEXFOLD_TEST_SOURCES})
   add_dependencies(${name} flexfold)
   add_dependencies(flexfold_tests ${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+endfunction()
+
+foreach(layer util element io wing studies references cli build)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*Test.cpp)
+  foreach(src ${sources})
+    flexfold_add_test(${src} flexfold_references)
+  endforeach()
 endforeach()
 if(TARGET flexfold_render)
-  file(GLOB FLEXFOLD_RENDER_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/render/*Test.cpp)
-  foreach(src ${FLEXFOLD_RENDER_TEST_SOURCES})
-    get_filename_component(name ${src} NAME_WE)
-    add_executable(${name} ${src})
-    target_link_libraries(${name} PRIVATE flexfold_render GTest::gmock GTest::gtest GTest::gtest_main)
-    target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
-    add_dependencies(${name} flexfold)
-    target_compile_definitions(${name} PRIVATE FLEXFOLD_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FLEXFOLD_CLI="$<TARGET_FILE:flexfold>")
-    add_dependencies(flexfold_tests ${name})
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/render/*Test.cpp)
+  foreach(src ${sources})
+    flexfold_add_test(${src} flexfold_render flexfold_references)
   endforeach()
 endif()
-# Long-running physics tests: labelled "slow". The normal suite runs them
-# all; the sanitizer run (scripts/run-sanitized-tests.sh, ctest -LE slow)
-# leaves them out, since ASan + UBSan make them 8-10 times slower (the
-# 200-period energy test alone takes 12 min there). Chosen from measured
-# times (normal build >= 5 s; see docs/robustness.md). gtest_discover_tests
-# creates the tests only when CTest runs, so the labels are set by a file
-# CTest includes after the discovered tests (`ctest -N -L slow` lists them).
+
 set(FLEXFOLD_SLOW_TESTS
   FlexiblePlate.EnergyIsConservedInUndampedNonlinearSwing
   FlexiblePlate.MomentumIsConservedOnAFreeBody
@@ -61,7 +58,7 @@ add_test(NAME BuildFlags.ConfigureStripsNDEBUG
   COMMAND ${CMAKE_COMMAND}
     -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
     -DWORK_DIR=${PROJECT_BINARY_DIR}/configure-flags
-    -P ${CMAKE_CURRENT_SOURCE_DIR}/ConfigureFlags.cmake)
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/build/ConfigureFlags.cmake)
 
 # The install works: install into a scratch prefix and build a consumer
 # project with find_package(flexfold) against it.
@@ -70,5 +67,14 @@ add_test(NAME InstalledPackageConsumer
     -DBUILD_DIR=${PROJECT_BINARY_DIR}
     -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
     -DWORK_DIR=${PROJECT_BINARY_DIR}/installed-consumer
-    -P ${CMAKE_CURRENT_SOURCE_DIR}/InstallConsumer.cmake)
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/build/InstallConsumer.cmake)
 set_tests_properties(InstalledPackageConsumer PROPERTIES TIMEOUT 900)
+
+# The layers of docs/architecture.md: no source or header includes a header of
+# a layer above its own.
+add_test(NAME Layering.NoLayerIncludesOneAboveIt
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/build/CheckLayering.cmake)
+add_test(NAME Layering.CheckerCatchesAnUpwardInclude
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DSELF_TEST=ON
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/build/CheckLayering.cmake)

@@ -1,9 +1,9 @@
 // Builds a folding-wing outer plate on a hinge from the installed package and
 // prints its first frequency, both from the plate model and from the Simbody
 // system (linearised), which must agree.
-#include <flexfold/FlexiblePlate.h>
-#include <flexfold/Linearization.h>
-#include <flexfold/PlateModel.h>
+#include <flexfold/element/FlexiblePlate.h>
+#include <flexfold/element/Linearization.h>
+#include <flexfold/element/PlateModel.h>
 
 #include <cstdio>
 #include <exception>
@@ -23,7 +23,9 @@ int main() {
         SimTK::MultibodySystem system;
         SimTK::SimbodyMatterSubsystem matter(system);
         SimTK::GeneralForceSubsystem forces(system);
-        SimTK::MobilizedBody::Weld root(matter.Ground(), SimTK::Body::Rigid(SimTK::MassProperties(1, SimTK::Vec3(0), SimTK::Inertia(1))));
+        SimTK::MobilizedBody::Weld root(
+            matter.Ground(),
+            SimTK::Body::Rigid(SimTK::MassProperties(1, SimTK::Vec3(0), SimTK::Inertia(1))));
         flexfold::FlexiblePlate plate(forces, root, model);
         SimTK::State state = system.realizeTopology();
         system.realize(state, SimTK::Stage::Velocity);

@@ -5,8 +5,8 @@
 #include "cli/Commands.h"
 #include "cli/Interrupt.h"
 
-#include "flexfold/ModelFile.h"
-#include "flexfold/SpinStudies.h"
+#include "flexfold/io/ModelFile.h"
+#include "flexfold/studies/Campbell.h"
 
 #include <nlohmann/json.hpp>
 
@@ -36,8 +36,10 @@ struct CampbellArgs {
 void runCampbellCommand(const CampbellArgs& a) {
     CampbellOptions o;
     o.axis = spinAxisFromString(a.axis);
-    if (a.fidelity == "all") o.fidelities = {Fidelity::Linear, Fidelity::Nonlinear};
-    else o.fidelities = {fidelityFromString(a.fidelity)};
+    if (a.fidelity == "all")
+        o.fidelities = {Fidelity::Linear, Fidelity::Nonlinear};
+    else
+        o.fidelities = {fidelityFromString(a.fidelity)};
     o.maxSpinRatio = a.maxRatio;
     o.numPoints = a.points;
     o.numModes = a.modes;
@@ -59,7 +61,8 @@ void runCampbellCommand(const CampbellArgs& a) {
     writeCampbellCsv(r, csv);
     if (!r.complete) {
         std::fputc('\n', stderr);
-        guard.throwIfInterrupted("campbell", r.stopReason + "; the points done are in " + csv + " (marked partial)");
+        guard.throwIfInterrupted(
+            "campbell", r.stopReason + "; the points done are in " + csv + " (marked partial)");
     }
     const PlotOutcome plot = plotCampbell(r, csv, png);
     std::fprintf(stderr, "campbell: wrote %s; %s\n", csv.c_str(), plot.message.c_str());
@@ -77,7 +80,8 @@ void runCampbellCommand(const CampbellArgs& a) {
             cj["fidelity"] = toString(r.curves[c].fidelity);
             cj["frequencies_Hz"] = r.curves[c].frequencies_Hz;
             cj["growth_rate_1_s"] = r.curves[c].growthRate_1_s;
-            if (r.spinRate_rad_s.size() >= 2 && r.spinRate_rad_s[1] <= 0.3 * r.omega0_rad_s * (1 + 1e-9))
+            if (r.spinRate_rad_s.size() >= 2 &&
+                r.spinRate_rad_s[1] <= 0.3 * r.omega0_rad_s * (1 + 1e-9))
                 cj["stiffening_slope"] = calcStiffeningSlope(r, int(c));
             curves.push_back(cj);
         }
@@ -98,7 +102,8 @@ void runCampbellCommand(const CampbellArgs& a) {
                 r.omega0_rad_s / (2 * 3.14159265358979323846));
     std::printf("rotating-frame frequencies [Hz]; 'g=' marks a real root (growth rate [1/s])\n");
     std::printf("%12s %10s", "Omega_rad_s", "Omega/w0");
-    for (const CampbellCurve& c : r.curves) std::printf(" %14s_f1 %14s_f2", toString(c.fidelity), toString(c.fidelity));
+    for (const CampbellCurve& c : r.curves)
+        std::printf(" %14s_f1 %14s_f2", toString(c.fidelity), toString(c.fidelity));
     std::printf("\n");
     for (size_t i = 0; i < r.spinRate_rad_s.size(); ++i) {
         std::printf("%12.6g %10.4f", r.spinRate_rad_s[i], r.spinRate_rad_s[i] / r.omega0_rad_s);
@@ -108,8 +113,10 @@ void runCampbellCommand(const CampbellArgs& a) {
                 const auto& g = c.growthRate_1_s[i];
                 char cell[40] = "-";
                 if (k < int(f.size())) {
-                    if (f[k] > 0) std::snprintf(cell, sizeof cell, "%.6g", f[k]);
-                    else std::snprintf(cell, sizeof cell, "g=%.4g", g[k]);
+                    if (f[k] > 0)
+                        std::snprintf(cell, sizeof cell, "%.6g", f[k]);
+                    else
+                        std::snprintf(cell, sizeof cell, "g=%.4g", g[k]);
                 }
                 std::printf(" %17s", cell);
             }
@@ -121,17 +128,23 @@ void addCampbellCommand(CLI::App& app) {
     auto a = std::make_shared<CampbellArgs>();
     CLI::App* sub = app.add_subcommand(
         "campbell", "frequencies of a plate about a steady spin of its frame (Campbell diagram)");
-    sub->add_option("model", a->modelFile, "plate model file (TOML; docs/file-formats.md)")->required();
+    sub->add_option("model", a->modelFile, "plate model file (TOML; docs/file-formats.md)")
+        ->required();
     sub->add_option("--axis", a->axis, "spin axis: hinge (F's y, the fold line) or normal (F's z)")
         ->capture_default_str()
         ->check(CLI::IsMember({"hinge", "normal"}));
     sub->add_option("--fidelity", a->fidelity, "linear, nonlinear or all")
         ->capture_default_str()
         ->check(CLI::IsMember({"linear", "nonlinear", "all"}));
-    sub->add_option("--omega-max-ratio", a->maxRatio, "largest spin rate / omega0, in (0, 100]")->capture_default_str();
-    sub->add_option("--points", a->points, "number of spin rates from 0 to the largest, in [2, 10000]")->capture_default_str();
-    sub->add_option("--modes,-n", a->modes, "Ritz modes retained (>= 3 for nonlinear)")->capture_default_str();
-    sub->add_option("--out", a->outDir, "output folder (campbell.csv, campbell.png)")->capture_default_str();
+    sub->add_option("--omega-max-ratio", a->maxRatio, "largest spin rate / omega0, in (0, 100]")
+        ->capture_default_str();
+    sub->add_option("--points", a->points,
+                    "number of spin rates from 0 to the largest, in [2, 10000]")
+        ->capture_default_str();
+    sub->add_option("--modes,-n", a->modes, "Ritz modes retained (>= 3 for nonlinear)")
+        ->capture_default_str();
+    sub->add_option("--out", a->outDir, "output folder (campbell.csv, campbell.png)")
+        ->capture_default_str();
     sub->add_flag("--json", a->json, "print JSON instead of a table");
     sub->callback([a] { runCampbellCommand(*a); });
 }

@@ -50,14 +50,19 @@ InterruptGuard::~InterruptGuard() {
     gGuardActive = false;
 }
 
-const volatile std::sig_atomic_t* InterruptGuard::getFlag() const { return &gSignal; }
+const volatile std::sig_atomic_t* InterruptGuard::getFlag() const {
+    return &gSignal;
+}
 
-int InterruptGuard::getSignal() const { return gSignal; }
+int InterruptGuard::getSignal() const {
+    return gSignal;
+}
 
 void InterruptGuard::throwIfInterrupted(const std::string& what, const std::string& detail) const {
     const int s = gSignal;
     if (s == 0) return;
-    throw Interrupted(s, what + ": interrupted by " + signalName(s) + (detail.empty() ? "" : "; " + detail));
+    throw Interrupted(
+        s, what + ": interrupted by " + signalName(s) + (detail.empty() ? "" : "; " + detail));
 }
 
 }  // namespace cli

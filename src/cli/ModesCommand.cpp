@@ -2,8 +2,8 @@
 // plate model file, as a table or as JSON.
 #include "cli/Commands.h"
 
-#include "flexfold/ModelFile.h"
-#include "flexfold/PlateModel.h"
+#include "flexfold/element/PlateModel.h"
+#include "flexfold/io/ModelFile.h"
 
 #include <nlohmann/json.hpp>
 
@@ -47,8 +47,8 @@ void runModes(const ModesArgs& args) {
     int n = args.modes > 0 ? args.modes : std::min(10, available);
     if (n < 1 || n > available)
         throw std::invalid_argument("modes: --modes " + std::to_string(args.modes) +
-                                    " is out of range; allowed: 1.." +
-                                    std::to_string(available) + " (the basis size)");
+                                    " is out of range; allowed: 1.." + std::to_string(available) +
+                                    " (the basis size)");
     const Planform& pf = pm.getPlanform();
     const Material& mat = pm.getMaterial();
     const Eigen::Vector2d com = pm.getCenterOfMass();
@@ -94,20 +94,22 @@ void runModes(const ModesArgs& args) {
 
     std::printf("model: %s\n", args.modelFile.c_str());
     if (!spec.description.empty()) std::printf("  %s\n", spec.description.c_str());
-    std::printf("planform: span %.6g m, root chord %.6g m, tip chord %.6g m, "
-                "LE sweep %.6g deg, TE sweep %.6g deg\n",
-                pf.span_m, pf.rootChord_m, pf.tipChord(), pf.leadingEdgeSweep_rad * kRadToDeg,
-                pf.trailingEdgeSweep_rad * kRadToDeg);
-    std::printf("material: E %.6g Pa, nu %.6g, rho %.6g kg/m^3, h %.6g m "
-                "(D = %.6g N m, m = %.6g kg/m^2)\n",
-                mat.youngsModulus_Pa, mat.poissonRatio, mat.density_kg_m3, mat.thickness_m,
-                mat.flexuralRigidity(), mat.arealDensity());
+    std::printf(
+        "planform: span %.6g m, root chord %.6g m, tip chord %.6g m, "
+        "LE sweep %.6g deg, TE sweep %.6g deg\n",
+        pf.span_m, pf.rootChord_m, pf.tipChord(), pf.leadingEdgeSweep_rad * kRadToDeg,
+        pf.trailingEdgeSweep_rad * kRadToDeg);
+    std::printf(
+        "material: E %.6g Pa, nu %.6g, rho %.6g kg/m^3, h %.6g m "
+        "(D = %.6g N m, m = %.6g kg/m^2)\n",
+        mat.youngsModulus_Pa, mat.poissonRatio, mat.density_kg_m3, mat.thickness_m,
+        mat.flexuralRigidity(), mat.arealDensity());
     std::printf("basis: %s, %d x %d = %d functions; quadrature %d x %d Gauss points\n",
                 toString(spec.options.basis), spec.options.spanwiseFunctions,
                 spec.options.chordwiseFunctions, pm.getNumBasisFunctions(),
                 pm.getQuadratureOrderSpan(), pm.getQuadratureOrderChord());
-    std::printf("mass %.6g kg, centre of mass (x, y) = (%.6g, %.6g) m\n\n", pm.getMass_kg(),
-                com(0), com(1));
+    std::printf("mass %.6g kg, centre of mass (x, y) = (%.6g, %.6g) m\n\n", pm.getMass_kg(), com(0),
+                com(1));
     std::printf("%6s %14s %12s\n", "mode", "frequency_Hz", "lambda");
     for (int i = 0; i < n; ++i)
         std::printf("%6d %14.6f %12.6f\n", i + 1, pm.getNaturalFrequency_Hz(i), pm.getLambda(i));

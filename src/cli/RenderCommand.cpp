@@ -17,10 +17,12 @@ namespace {
 void addRenderCommand(CLI::App& app) {
     auto args = std::make_shared<ScenarioCommandArgs>();
     args->forceRender = true;
-    CLI::App* sub = app.add_subcommand("render", "Render a folding-wing scenario headless (frames, MP4, GIF, contact sheet)");
+    CLI::App* sub = app.add_subcommand(
+        "render", "Render a folding-wing scenario headless (frames, MP4, GIF, contact sheet)");
     sub->add_option("--scenario", args->scenarioFile, "Scenario file (TOML)")->required();
     sub->add_option("--out", args->outDir, "Output folder, e.g. renders/NAME")->required();
-    sub->add_option("--fidelity", args->fidelity, "Override the file's fidelity: rigid, linear or nonlinear");
+    sub->add_option("--fidelity", args->fidelity,
+                    "Override the file's fidelity: rigid, linear or nonlinear");
     sub->callback([args] { runScenarioCommand(*args); });
 }
 

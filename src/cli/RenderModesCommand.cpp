@@ -4,8 +4,8 @@
 // renderer, one PNG per mode plus a contact sheet.
 #include "cli/Commands.h"
 
-#include "flexfold/FlexiblePlate.h"
-#include "flexfold/ModelFile.h"
+#include "flexfold/element/FlexiblePlate.h"
+#include "flexfold/io/ModelFile.h"
 
 #ifdef FLEXFOLD_HAVE_RENDER
 #include "flexfold/render/FrameReporter.h"
@@ -31,21 +31,25 @@ struct RenderModesArgs {
 void runRenderModes(const RenderModesArgs& a) {
 #ifndef FLEXFOLD_HAVE_RENDER
     (void)a;
-    throw std::runtime_error("render-modes: this flexfold was built without the renderer (FLEXFOLD_BUILD_RENDER=OFF)");
+    throw std::runtime_error(
+        "render-modes: this flexfold was built without the renderer (FLEXFOLD_BUILD_RENDER=OFF)");
 #else
     if (a.width < 16 || a.width > 8192 || a.height < 16 || a.height > 8192)
         throw std::invalid_argument("render-modes: image size " + std::to_string(a.width) + "x" +
-                                    std::to_string(a.height) + " is outside the allowed range 16..8192 per side");
+                                    std::to_string(a.height) +
+                                    " is outside the allowed range 16..8192 per side");
     const PlateModelSpec spec = loadPlateModelFile(a.modelFile);
     auto model = std::make_shared<PlateModel>(spec.planform, spec.material, spec.options);
     if (a.modes < 1 || a.modes > std::min(12, model->getNumModes()))
-        throw std::invalid_argument("render-modes: --modes " + std::to_string(a.modes) + " is outside the allowed range 1.." +
+        throw std::invalid_argument("render-modes: --modes " + std::to_string(a.modes) +
+                                    " is outside the allowed range 1.." +
                                     std::to_string(std::min(12, model->getNumModes())));
     SimTK::MultibodySystem system;
     SimTK::SimbodyMatterSubsystem matter(system);
     SimTK::GeneralForceSubsystem forces(system);
     matter.setShowDefaultGeometry(false);
-    SimTK::MobilizedBody::Weld root(matter.Ground(), SimTK::Body::Rigid(SimTK::MassProperties(1, SimTK::Vec3(0), SimTK::Inertia(1))));
+    SimTK::MobilizedBody::Weld root(matter.Ground(), SimTK::Body::Rigid(SimTK::MassProperties(
+                                                         1, SimTK::Vec3(0), SimTK::Inertia(1))));
     FlexiblePlateOptions o;
     o.fidelity = Fidelity::Linear;
     o.numModes = a.modes;
@@ -73,8 +77,8 @@ void runRenderModes(const RenderModesArgs& a) {
         plate.setModalAmplitudes(s, eta);
         system.realize(s, SimTK::Stage::Position);
         char caption[128];
-        std::snprintf(caption, sizeof caption, "mode %d: %.2f Hz, lambda %.3f", i + 1, model->getNaturalFrequency_Hz(i),
-                      model->getLambda(i));
+        std::snprintf(caption, sizeof caption, "mode %d: %.2f Hz, lambda %.3f", i + 1,
+                      model->getNaturalFrequency_Hz(i), model->getLambda(i));
         renderer.setCaption(caption);
         const std::string path = a.outDir + "/mode_" + std::to_string(i + 1) + ".png";
         renderer.renderToPng(system, s, path);
@@ -82,13 +86,15 @@ void runRenderModes(const RenderModesArgs& a) {
         std::cerr << "render-modes: wrote " << path << "\n";
     }
     makeContactSheet(frames, std::min(a.modes, 2), a.width / 2, a.outDir + "/modes.png");
-    std::cout << "render-modes: " << a.modes << " mode shapes and the contact sheet " << a.outDir << "/modes.png\n";
+    std::cout << "render-modes: " << a.modes << " mode shapes and the contact sheet " << a.outDir
+              << "/modes.png\n";
 #endif
 }
 
 void addRenderModesCommand(CLI::App& app) {
     auto args = std::make_shared<RenderModesArgs>();
-    CLI::App* sub = app.add_subcommand("render-modes", "Render the plate's Ritz mode shapes (headless, OSMesa)");
+    CLI::App* sub = app.add_subcommand("render-modes",
+                                       "Render the plate's Ritz mode shapes (headless, OSMesa)");
     sub->add_option("model", args->modelFile, "Plate model file (TOML)")->required();
     sub->add_option("--out", args->outDir, "Output folder")->capture_default_str();
     sub->add_option("--modes", args->modes, "Number of modes (1..12)")->capture_default_str();

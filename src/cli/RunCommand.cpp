@@ -9,7 +9,8 @@
 #include "cli/Interrupt.h"
 #include "cli/ScenarioCommand.h"
 
-#include "flexfold/Scenario.h"
+#include "flexfold/util/AtomicWrite.h"
+#include "flexfold/wing/Scenario.h"
 
 #ifdef FLEXFOLD_HAVE_RENDER
 #include "flexfold/render/FrameReporter.h"
@@ -37,11 +38,13 @@ namespace {
 class WingCaption : public SimTK::DecorationGenerator {
 public:
     explicit WingCaption(const FoldingWing& wing) : wing_(wing) {}
-    void generateDecorations(const SimTK::State& s, SimTK::Array_<SimTK::DecorativeGeometry>& geometry) override {
+    void generateDecorations(const SimTK::State& s,
+                             SimTK::Array_<SimTK::DecorativeGeometry>& geometry) override {
         char b[160];
         const int n = wing_.getNumHinges();
         std::snprintf(b, sizeof b, "root %.1f deg  fold %.1f deg  tip w %+.3f mm",
-                      wing_.getHingeAngle(s, 0) * 180 / SimTK::Pi, wing_.getHingeAngle(s, n - 1) * 180 / SimTK::Pi,
+                      wing_.getHingeAngle(s, 0) * 180 / SimTK::Pi,
+                      wing_.getHingeAngle(s, n - 1) * 180 / SimTK::Pi,
                       1000 * wing_.calcTipDeflection(s));
         geometry.push_back(SimTK::DecorativeText(b).setIsScreenText(true));
     }
@@ -52,9 +55,12 @@ private:
 
 Camera makeCamera(const ScenarioSpec& sp) {
     Camera cam = Camera::isometric();
-    if (sp.frames.camera == "front") cam = Camera::front();
-    else if (sp.frames.camera == "side") cam = Camera::side();
-    else if (sp.frames.camera == "top") cam = Camera::top();
+    if (sp.frames.camera == "front")
+        cam = Camera::front();
+    else if (sp.frames.camera == "side")
+        cam = Camera::side();
+    else if (sp.frames.camera == "top")
+        cam = Camera::top();
     else if (sp.frames.camera == "fold") {
         // From behind the wing, inboard and above, looking at the wing's
         // middle (the right wing extends to the right of the image): the
@@ -62,10 +68,11 @@ Camera makeCamera(const ScenarioSpec& sp) {
         // direction and fits the distance (frozen after the first frame).
         const FoldingWingFileSpec& w = sp.wing;
         const double span = w.innerPanels[0].planform.span_m + w.outerPlate.planform.span_m;
-        const SimTK::Vec3 target(0.5 * span, -0.4 * w.innerPanels[0].planform.rootChord_m, 0.05 * span);
+        const SimTK::Vec3 target(0.5 * span, -0.4 * w.innerPanels[0].planform.rootChord_m,
+                                 0.05 * span);
         const SimTK::Vec3 dir(-0.45, -1.25, 0.65);
-        cam = Camera::lookAt(target + dir * span, target, SimTK::Vec3(0, 0, 1),
-                             28 * SimTK::Pi / 180);
+        cam =
+            Camera::lookAt(target + dir * span, target, SimTK::Vec3(0, 0, 1), 28 * SimTK::Pi / 180);
         cam.setAutoFit(true).setFitMargin(1.15);
     }
     cam.setUpAxis(SimTK::ZAxis);
@@ -73,26 +80,31 @@ Camera makeCamera(const ScenarioSpec& sp) {
 }
 #endif
 
-std::string stemOf(const std::string& path) { return std::filesystem::path(path).stem().string(); }
+std::string stemOf(const std::string& path) {
+    return std::filesystem::path(path).stem().string();
+}
 
 }  // namespace
 
 void runScenarioCommand(const ScenarioCommandArgs& a) {
     if (a.outDir.empty()) throw std::invalid_argument("--out: an output folder is required");
     ScenarioSpec spec = loadScenarioFile(a.scenarioFile);
-    if (!a.fidelity.empty()) spec.fidelity = fidelityFromString(a.fidelity);  // throws invalid_argument
+    if (!a.fidelity.empty())
+        spec.fidelity = fidelityFromString(a.fidelity);  // throws invalid_argument
     if (a.forceRender) spec.frames.enabled = true;
     const bool frames = a.render && spec.frames.enabled;
 #ifndef FLEXFOLD_HAVE_RENDER
     if (frames && a.forceRender)
-        throw std::runtime_error("render: this flexfold was built without the renderer (FLEXFOLD_BUILD_RENDER=OFF)");
+        throw std::runtime_error(
+            "render: this flexfold was built without the renderer (FLEXFOLD_BUILD_RENDER=OFF)");
     if (frames)
-        std::cerr << "flexfold run: built without the renderer; no frames (use --no-render to silence this)\n";
+        std::cerr << "flexfold run: built without the renderer; no frames (use --no-render to "
+                     "silence this)\n";
 #endif
     std::filesystem::create_directories(a.outDir);
     ScenarioRun run(spec);
-    std::cerr << "flexfold run: " << a.scenarioFile << " (" << toString(spec.fidelity) << ", " << spec.numModes
-              << " modes, " << spec.duration_s << " s) -> " << a.outDir << "\n";
+    std::cerr << "flexfold run: " << a.scenarioFile << " (" << toString(spec.fidelity) << ", "
+              << spec.numModes << " modes, " << spec.duration_s << " s) -> " << a.outDir << "\n";
 
 #ifdef FLEXFOLD_HAVE_RENDER
     std::shared_ptr<OffscreenRenderer> renderer;
@@ -101,7 +113,8 @@ void runScenarioCommand(const ScenarioCommandArgs& a) {
     if (frames) {
         renderer = std::make_shared<OffscreenRenderer>(spec.frames.width_px, spec.frames.height_px,
                                                        spec.frames.antialiasing);
-        renderer->setBackgroundGradient(SimTK::Vec3(0.78, 0.83, 0.90), SimTK::Vec3(0.97, 0.97, 0.98));
+        renderer->setBackgroundGradient(SimTK::Vec3(0.78, 0.83, 0.90),
+                                        SimTK::Vec3(0.97, 0.97, 0.98));
         renderer->setCamera(makeCamera(spec));
         GroundGrid grid;
         grid.normalAxis = SimTK::ZAxis;
@@ -120,11 +133,13 @@ void runScenarioCommand(const ScenarioCommandArgs& a) {
         c.labelScale = 1000;
         renderer->setScalarColoring(c);
         renderer->setFreezeAutomaticView(true);
-        renderer->addSurfaceSource(std::make_shared<PlateSurfaceSource>(run.getWing().getOuterPlate(), 41, 25));
+        renderer->addSurfaceSource(
+            std::make_shared<PlateSurfaceSource>(run.getWing().getOuterPlate(), 41, 25));
         renderer->addDecorationGenerator(std::make_shared<WingCaption>(run.getWing()));
         reporter = new FrameReporter(run.getSystem(), renderer, framesDir, 1.0 / spec.frames.fps);
-        if (spec.frames.timeCaption) reporter->setTimeCaption(stemOf(a.scenarioFile) + "  " +
-                                                              std::string(toString(spec.fidelity)) + "  t = %.2f s");
+        if (spec.frames.timeCaption)
+            reporter->setTimeCaption(stemOf(a.scenarioFile) + "  " +
+                                     std::string(toString(spec.fidelity)) + "  t = %.2f s");
         run.updSystem().addEventReporter(reporter);  // the System adopts it
     }
 #endif
@@ -147,7 +162,8 @@ void runScenarioCommand(const ScenarioCommandArgs& a) {
         extra["frames_folder"] = framesDir;
         if (res.complete && !guard.isInterrupted() && reporter->getNumFrames() > 0) {
             const std::string name = stemOf(a.scenarioFile);
-            const std::string mp4 = a.outDir + "/" + name + ".mp4", gif = a.outDir + "/" + name + ".gif";
+            const std::string mp4 = a.outDir + "/" + name + ".mp4",
+                              gif = a.outDir + "/" + name + ".gif";
             std::cerr << "flexfold run: assembling " << reporter->getNumFrames() << " frames\n";
             if (assembleVideo(framesDir, spec.frames.fps, mp4, gif, std::cerr)) {
                 extra["video_mp4"] = mp4;
@@ -158,7 +174,8 @@ void runScenarioCommand(const ScenarioCommandArgs& a) {
             std::vector<std::string> pick;
             const int nPick = std::min<int>(12, int(all.size()));
             for (int i = 0; i < nPick; ++i)
-                pick.push_back(all[size_t(nPick > 1 ? (long(i) * (long(all.size()) - 1)) / (nPick - 1) : 0)]);
+                pick.push_back(
+                    all[size_t(nPick > 1 ? (long(i) * (long(all.size()) - 1)) / (nPick - 1) : 0)]);
             const std::string sheet = a.outDir + "/contact-sheet.png";
             makeContactSheet(pick, 4, std::min(320, spec.frames.width_px), sheet);
             extra["contact_sheet"] = sheet;
@@ -175,18 +192,24 @@ void runScenarioCommand(const ScenarioCommandArgs& a) {
         writeFileAtomically(path, j.dump(2) + "\n");
     }
 
-    std::printf("flexfold run: %s  %s  %d steps  wall %.1f s\n", res.complete ? "complete" : "PARTIAL",
-                toString(spec.fidelity), res.steps, res.wallTime_s);
-    std::printf("  max |w_tip| = %.4g mm at t = %.3f s; final angles", 1000 * res.maxAbsTipDeflection_m,
-                res.timeOfMaxTipDeflection_s);
+    std::printf("flexfold run: %s  %s  %d steps  wall %.1f s\n",
+                res.complete ? "complete" : "PARTIAL", toString(spec.fidelity), res.steps,
+                res.wallTime_s);
+    std::printf("  max |w_tip| = %.4g mm at t = %.3f s; final angles",
+                1000 * res.maxAbsTipDeflection_m, res.timeOfMaxTipDeflection_s);
     for (double q : res.finalAngles_deg) std::printf(" %.3f", q);
-    std::printf(" deg\n  energy: E0 = %.6g J, E = %.6g J, actuator work %.6g J, damping loss %.6g J, residual %.3g J\n",
-                res.initialEnergy_J, res.finalEnergy_J, res.actuatorWork_J, res.dampingLoss_J, res.energyResidual_J);
+    std::printf(
+        " deg\n  energy: E0 = %.6g J, E = %.6g J, actuator work %.6g J, damping loss %.6g J, "
+        "residual %.3g J\n",
+        res.initialEnergy_J, res.finalEnergy_J, res.actuatorWork_J, res.dampingLoss_J,
+        res.energyResidual_J);
     std::printf("  outputs in %s\n", a.outDir.c_str());
-    const std::string where = "t = " + std::to_string(res.endTime_s) + " s; partial results in " + a.outDir;
+    const std::string where =
+        "t = " + std::to_string(res.endTime_s) + " s; partial results in " + a.outDir;
     guard.throwIfInterrupted("run", (res.complete ? "after the run, at " : "stopped at ") + where);
     if (!res.complete)
-        throw std::runtime_error("the run stopped early: " + res.failure + " at t = " + std::to_string(res.endTime_s) +
+        throw std::runtime_error("the run stopped early: " + res.failure +
+                                 " at t = " + std::to_string(res.endTime_s) +
                                  " s; partial results in " + a.outDir);
 }
 
@@ -194,11 +217,14 @@ namespace {
 
 void addRunCommand(CLI::App& app) {
     auto args = std::make_shared<ScenarioCommandArgs>();
-    CLI::App* sub = app.add_subcommand("run", "Run a folding-wing scenario (CSV, summary, frames, video)");
+    CLI::App* sub =
+        app.add_subcommand("run", "Run a folding-wing scenario (CSV, summary, frames, video)");
     sub->add_option("scenario", args->scenarioFile, "Scenario file (TOML)")->required();
     sub->add_option("--out", args->outDir, "Output folder")->required();
-    sub->add_option("--fidelity", args->fidelity, "Override the file's fidelity: rigid, linear or nonlinear");
-    sub->add_flag("--no-render", [args](std::int64_t) { args->render = false; }, "Do not render frames");
+    sub->add_option("--fidelity", args->fidelity,
+                    "Override the file's fidelity: rigid, linear or nonlinear");
+    sub->add_flag(
+        "--no-render", [args](std::int64_t) { args->render = false; }, "Do not render frames");
     sub->callback([args] { runScenarioCommand(*args); });
 }
 

@@ -5,7 +5,7 @@
 #include "cli/Commands.h"
 #include "cli/Interrupt.h"
 
-#include "flexfold/SpinStudies.h"
+#include "flexfold/references/KaneSpinup.h"
 
 #include <nlohmann/json.hpp>
 
@@ -63,7 +63,8 @@ void runSpinupCommand(const SpinupArgs& a) {
     writeSpinupCsv(r, csv);
     if (r.interrupted) {
         std::fputc('\n', stderr);
-        guard.throwIfInterrupted("spinup", r.stopReason + "; the samples so far are in " + csv + " (marked partial)");
+        guard.throwIfInterrupted(
+            "spinup", r.stopReason + "; the samples so far are in " + csv + " (marked partial)");
     }
     char title[160];
     std::snprintf(title, sizeof title, "Kane spin-up, Omega_s = %g rad/s, %s, %d modes", a.omegaS,
@@ -97,9 +98,10 @@ void runSpinupCommand(const SpinupArgs& a) {
         std::cout << j.dump(2) << '\n';
         return;
     }
-    std::printf("Kane-Ryan-Banerjee spin-up: Omega_s = %g rad/s, T_s = %g s, %s fidelity, %d modes "
-                "(omega1 = %.4g rad/s)\n",
-                a.omegaS, a.spinupTime, a.fidelity.c_str(), a.modes, r.firstFrequency_rad_s);
+    std::printf(
+        "Kane-Ryan-Banerjee spin-up: Omega_s = %g rad/s, T_s = %g s, %s fidelity, %d modes "
+        "(omega1 = %.4g rad/s)\n",
+        a.omegaS, a.spinupTime, a.fidelity.c_str(), a.modes, r.firstFrequency_rad_s);
     std::printf("  min tip deflection %.6g m at t = %.4g s\n", r.minTipDeflection_m, r.timeOfMin_s);
     std::printf("  max tip deflection %.6g m at t = %.4g s\n", r.maxTipDeflection_m, r.timeOfMax_s);
     if (r.diverged)
@@ -111,21 +113,26 @@ void runSpinupCommand(const SpinupArgs& a) {
 void addSpinupCommand(CLI::App& app) {
     auto a = std::make_shared<SpinupArgs>();
     CLI::App* sub = app.add_subcommand(
-        "spinup", "Kane-Ryan-Banerjee spin-up of a 10 m beam-like plate (geometric stiffening benchmark)");
+        "spinup",
+        "Kane-Ryan-Banerjee spin-up of a 10 m beam-like plate (geometric stiffening benchmark)");
     sub->add_option("--omega-s", a->omegaS, "final spin rate Omega_s [rad/s], in (0, 1000]")
         ->capture_default_str();
     sub->add_option("--spinup-time", a->spinupTime, "spin-up time T_s [s]")->capture_default_str();
     sub->add_option("--fidelity", a->fidelity, "linear or nonlinear")
         ->capture_default_str()
         ->check(CLI::IsMember({"linear", "nonlinear"}));
-    sub->add_option("--modes,-n", a->modes, "Ritz modes retained (>= 3 for nonlinear)")->capture_default_str();
+    sub->add_option("--modes,-n", a->modes, "Ritz modes retained (>= 3 for nonlinear)")
+        ->capture_default_str();
     sub->add_option("--spanwise", a->spanwise, "spanwise polynomial functions of the beam's basis")
         ->capture_default_str();
-    sub->add_option("--duration", a->duration, "simulated time [s], in (0, 1e4]")->capture_default_str();
-    sub->add_option("--accuracy", a->accuracy, "integrator accuracy (RungeKuttaMerson)")->capture_default_str();
+    sub->add_option("--duration", a->duration, "simulated time [s], in (0, 1e4]")
+        ->capture_default_str();
+    sub->add_option("--accuracy", a->accuracy, "integrator accuracy (RungeKuttaMerson)")
+        ->capture_default_str();
     sub->add_option("--report-interval", a->reportInterval, "sample interval of the history [s]")
         ->capture_default_str();
-    sub->add_option("--out", a->outDir, "output folder (spinup.csv, spinup.png)")->capture_default_str();
+    sub->add_option("--out", a->outDir, "output folder (spinup.csv, spinup.png)")
+        ->capture_default_str();
     sub->add_flag("--json", a->json, "print JSON instead of a summary");
     sub->callback([a] { runSpinupCommand(*a); });
 }

@@ -11,7 +11,7 @@
 #define FLEXFOLD_STUDY_INTERRUPT 1
 #endif
 
-#include "flexfold/Studies.h"
+#include "flexfold/studies/Studies.h"
 
 #ifdef FLEXFOLD_HAVE_RENDER
 #include "flexfold/render/FrameReporter.h"
@@ -48,8 +48,8 @@ struct StudyArgs {
 // Draws mode k of each frequencies case: the linearised eigenvector (plate η
 // and hinge angles, signs kept) scaled so that the largest displacement is
 // 12% of the outer span, on the wing at its fold angle.
-void renderModeShapes(const StudySpec& spec, const std::string& outDir, const std::vector<std::string>& ids,
-                      const StudyArgs& a) {
+void renderModeShapes(const StudySpec& spec, const std::string& outDir,
+                      const std::vector<std::string>& ids, const StudyArgs& a) {
     using Json = nlohmann::json;
     const std::vector<StudyCase> cases = makeStudyCases(spec);
     for (const StudyCase& c : cases) {
@@ -71,7 +71,8 @@ void renderModeShapes(const StudySpec& spec, const std::string& outDir, const st
         for (const RigidCoordinate& h : hinges)
             q0.push_back(run.getMatter().getMobilizedBody(h.body).getOneQ(s, h.which));
         OffscreenRenderer renderer(a.width, a.height, 2);
-        if (c.fidelity != Fidelity::Rigid) renderer.addSurfaceSource(std::make_shared<PlateSurfaceSource>(plate, 31, 21));
+        if (c.fidelity != Fidelity::Rigid)
+            renderer.addSurfaceSource(std::make_shared<PlateSurfaceSource>(plate, 31, 21));
         renderer.setCamera(Camera::isometric());
         const double span = pm.getPlanform().span_m;
         double reach = span;
@@ -87,29 +88,36 @@ void renderModeShapes(const StudySpec& spec, const std::string& outDir, const st
                     double x, y;
                     pm.getPlanform().mapToPlane(iu / 10.0, iv / 10.0, x, y);
                     double w = 0;
-                    for (size_t i = 0; i < eta.size(); ++i) w += pm.evalMode(int(i), x, y).w * eta[i].get<double>();
+                    for (size_t i = 0; i < eta.size(); ++i)
+                        w += pm.evalMode(int(i), x, y).w * eta[i].get<double>();
                     wmax = std::max(wmax, std::abs(w));
                 }
             double hmax = 0;
-            for (size_t i = 0; i < hq.size(); ++i) hmax = std::max(hmax, std::abs(hq[i].get<double>()) * reach);
+            for (size_t i = 0; i < hq.size(); ++i)
+                hmax = std::max(hmax, std::abs(hq[i].get<double>()) * reach);
             const double scale = 0.12 * span / std::max(1e-300, std::max(wmax, hmax));
             if (c.fidelity != Fidelity::Rigid) {
                 SimTK::Vector e(plate.getNumModes(), 0.0);
-                for (size_t i = 0; i < eta.size() && int(i) < e.size(); ++i) e[int(i)] = scale * eta[i].get<double>();
+                for (size_t i = 0; i < eta.size() && int(i) < e.size(); ++i)
+                    e[int(i)] = scale * eta[i].get<double>();
                 plate.setModalAmplitudes(s, e);
             }
             for (size_t i = 0; i < hinges.size() && i < hq.size(); ++i)
-                run.getMatter().getMobilizedBody(hinges[i].body).setOneQ(s, hinges[i].which, q0[i] + scale * hq[i].get<double>());
+                run.getMatter()
+                    .getMobilizedBody(hinges[i].body)
+                    .setOneQ(s, hinges[i].which, q0[i] + scale * hq[i].get<double>());
             if (c.fidelity != Fidelity::Rigid) {
                 SimTK::Vector e(plate.getNumModes(), 0.0);
-                for (size_t i = 0; i < eta.size() && int(i) < e.size(); ++i) e[int(i)] = scale * eta[i].get<double>();
+                for (size_t i = 0; i < eta.size() && int(i) < e.size(); ++i)
+                    e[int(i)] = scale * eta[i].get<double>();
                 plate.setModalAmplitudes(s, e);  // again: the carriers follow the new hinge pose
             }
             run.getSystem().realize(s, SimTK::Stage::Position);
             char caption[160];
-            std::snprintf(caption, sizeof caption, "%s, fold %.0f deg, mode %zu: %.2f Hz, lambda %.2f", toString(c.fidelity),
-                          c.foldAngle_rad * 180 / SimTK::Pi, k + 1, j["frequencies_Hz"][k].get<double>(),
-                          j["lambda"][k].get<double>());
+            std::snprintf(caption, sizeof caption,
+                          "%s, fold %.0f deg, mode %zu: %.2f Hz, lambda %.2f", toString(c.fidelity),
+                          c.foldAngle_rad * 180 / SimTK::Pi, k + 1,
+                          j["frequencies_Hz"][k].get<double>(), j["lambda"][k].get<double>());
             renderer.setCaption(caption);
             const std::string path = dir + "/mode_" + std::to_string(k + 1) + ".png";
             renderer.renderToPng(run.getSystem(), s, path);
@@ -125,8 +133,9 @@ void runStudyCommand(StudyKind kind, const StudyArgs& a) {
     if (a.outDir.empty()) throw std::invalid_argument("--out: an output folder is required");
     const StudySpec spec = loadStudyFile(a.studyFile);
     if (spec.kind != kind)
-        throw std::invalid_argument(a.studyFile + ": study = \"" + toString(spec.kind) + "\" cannot be run by `flexfold " +
-                                    toString(kind) + "`; run it with `flexfold " + toString(spec.kind) + " " +
+        throw std::invalid_argument(a.studyFile + ": study = \"" + toString(spec.kind) +
+                                    "\" cannot be run by `flexfold " + toString(kind) +
+                                    "`; run it with `flexfold " + toString(spec.kind) + " " +
                                     a.studyFile + "`");
     StudyRunResult r;
     if (!a.merge.empty()) {
@@ -142,7 +151,8 @@ void runStudyCommand(StudyKind kind, const StudyArgs& a) {
         InterruptGuard guard;
         o.interrupt = guard.getFlag();
         r = runStudy(spec, o);
-        guard.throwIfInterrupted(toString(kind), "finished cases are in " + a.outDir + "; summary.json says complete: false");
+        guard.throwIfInterrupted(toString(kind), "finished cases are in " + a.outDir +
+                                                     "; summary.json says complete: false");
 #else
         r = runStudy(spec, o);
 #endif
@@ -155,20 +165,27 @@ void runStudyCommand(StudyKind kind, const StudyArgs& a) {
         std::cerr << "frequencies: built without the renderer; no mode-shape images\n";
 #endif
     }
-    std::cout << toString(kind) << ": " << (r.complete ? "complete" : "incomplete") << ", " << r.caseIds.size() << " of "
-              << r.casesTotal << " cases; summary " << r.summaryPath << "\n";
-    if (!r.complete) throw std::runtime_error(std::string(toString(kind)) + ": some cases did not finish (see " + r.summaryPath + ")");
+    std::cout << toString(kind) << ": " << (r.complete ? "complete" : "incomplete") << ", "
+              << r.caseIds.size() << " of " << r.casesTotal << " cases; summary " << r.summaryPath
+              << "\n";
+    if (!r.complete)
+        throw std::runtime_error(std::string(toString(kind)) + ": some cases did not finish (see " +
+                                 r.summaryPath + ")");
 }
 
 void addStudyCommand(CLI::App& app, StudyKind kind, const std::string& help) {
     auto args = std::make_shared<StudyArgs>();
     CLI::App* sub = app.add_subcommand(toString(kind), help);
-    sub->add_option("study", args->studyFile, "Study file (TOML), e.g. examples/studies/...")->required();
+    sub->add_option("study", args->studyFile, "Study file (TOML), e.g. examples/studies/...")
+        ->required();
     sub->add_option("--out", args->outDir, "Output folder, e.g. renders/NAME")->required();
-    sub->add_option("--threads", args->threads, "Worker threads (0: all local cores)")->capture_default_str();
-    sub->add_option("--shard", args->shard, "Run only shard i of n (cases k with k mod n = i-1), e.g. 2/8")
+    sub->add_option("--threads", args->threads, "Worker threads (0: all local cores)")
         ->capture_default_str();
-    sub->add_option("--merge", args->merge, "Merge these shard output folders into --out (runs no case)");
+    sub->add_option("--shard", args->shard,
+                    "Run only shard i of n (cases k with k mod n = i-1), e.g. 2/8")
+        ->capture_default_str();
+    sub->add_option("--merge", args->merge,
+                    "Merge these shard output folders into --out (runs no case)");
     if (kind == StudyKind::Frequencies) {
         sub->add_flag("--no-render", args->noRender, "Do not draw the mode shapes");
         sub->add_option("--width", args->width, "Mode image width [px]")->capture_default_str();
@@ -178,18 +195,22 @@ void addStudyCommand(CLI::App& app, StudyKind kind, const std::string& help) {
 }
 
 void addTorqueSweep(CLI::App& app) {
-    addStudyCommand(app, StudyKind::TorqueSweep,
-                    "Paper Figs. 2-5: fold-hinge torque sweep (drive frequency x amplitude x fidelity)");
+    addStudyCommand(
+        app, StudyKind::TorqueSweep,
+        "Paper Figs. 2-5: fold-hinge torque sweep (drive frequency x amplitude x fidelity)");
 }
 void addFrequencies(CLI::App& app) {
-    addStudyCommand(app, StudyKind::Frequencies,
-                    "Paper Table 1: whole-wing natural frequencies at fold angles, rigid/linear/nonlinear");
+    addStudyCommand(
+        app, StudyKind::Frequencies,
+        "Paper Table 1: whole-wing natural frequencies at fold angles, rigid/linear/nonlinear");
 }
 void addExcitation(CLI::App& app) {
-    addStudyCommand(app, StudyKind::Excitation, "Paper Figs. 7-9: modal excitation p sin(2 pi F t) at fold angles");
+    addStudyCommand(app, StudyKind::Excitation,
+                    "Paper Figs. 7-9: modal excitation p sin(2 pi F t) at fold angles");
 }
 void addCompare(CLI::App& app) {
-    addStudyCommand(app, StudyKind::Compare, "One scenario in several fidelities, overlaid and differenced");
+    addStudyCommand(app, StudyKind::Compare,
+                    "One scenario in several fidelities, overlaid and differenced");
 }
 
 const CommandRegistration registerTorqueSweep("torque-sweep", &addTorqueSweep);

@@ -37,8 +37,9 @@ void addRegisteredCommands(CLI::App& app) {
 
 int main(int argc, char** argv) {
     namespace cli = flexfold::cli;
-    CLI::App app{"flexfold: assumed-mode flexible plates on Simbody hinge chains "
-                 "(folding wings)"};
+    CLI::App app{
+        "flexfold: assumed-mode flexible plates on Simbody hinge chains "
+        "(folding wings)"};
     app.require_subcommand(1);
     try {
         cli::addModesCommand(app);

@@ -1,4 +1,4 @@
-#include "internal/BitmapFont.h"
+#include "render/internal/BitmapFont.h"
 
 #include <algorithm>
 

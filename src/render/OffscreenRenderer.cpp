@@ -1,8 +1,8 @@
 #include "flexfold/render/OffscreenRenderer.h"
 
-#include "internal/BitmapFont.h"
-#include "internal/Scene.h"
-#include "internal/SceneBuilder.h"
+#include "render/internal/BitmapFont.h"
+#include "render/internal/Scene.h"
+#include "render/internal/SceneBuilder.h"
 
 // libOSMesa alone supplies the GL entry points (see the header).
 #include <GL/osmesa.h>

@@ -1,4 +1,4 @@
-#include "internal/SceneBuilder.h"
+#include "render/internal/SceneBuilder.h"
 
 #include "flexfold/render/ColorMap.h"
 

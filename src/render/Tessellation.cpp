@@ -1,5 +1,5 @@
 // Triangle meshes of Simbody's decorative primitives in their local frames.
-#include "internal/Scene.h"
+#include "render/internal/Scene.h"
 
 #include <algorithm>
 #include <cmath>

@@ -16,8 +16,8 @@
  * Readers: parsePlateModelText (ModelFile.h), parseFoldingWingText and
  * parseScenarioText (Scenario.h). File formats: docs/file-formats.md.
  */
-#include "flexfold/ModelFile.h"
-#include "flexfold/Scenario.h"
+#include "flexfold/io/ModelFile.h"
+#include "flexfold/wing/Scenario.h"
 
 #include <cmath>
 #include <exception>
@@ -40,7 +40,9 @@ struct CheckResult {
 
 namespace detail {
 
-inline bool finite(double v) { return std::isfinite(v); }
+inline bool finite(double v) {
+    return std::isfinite(v);
+}
 
 /** Empty if the planform, material and options keep every promise of
  * docs/file-formats.md, else the first broken one. */
@@ -88,8 +90,10 @@ inline std::string brokenInvariant(const FoldingWingFileSpec& w) {
     if (!plate.empty()) return "[outer] " + plate;
     if (w.innerPanels.empty()) return "at least one inner panel";
     for (const RigidPanel& p : w.innerPanels) {
-        if (!(finite(p.thickness_m) && p.thickness_m > 0)) return "[inner] thickness finite and > 0";
-        if (!(finite(p.density_kg_m3) && p.density_kg_m3 > 0)) return "[inner] density finite and > 0";
+        if (!(finite(p.thickness_m) && p.thickness_m > 0))
+            return "[inner] thickness finite and > 0";
+        if (!(finite(p.density_kg_m3) && p.density_kg_m3 > 0))
+            return "[inner] density finite and > 0";
         if (!(finite(p.planform.tipChord()) && p.planform.tipChord() > 0))
             return "[inner] tip chord finite and > 0";
         try {
@@ -235,8 +239,8 @@ inline CheckResult checkWingText(const std::string& text, const std::string& fil
  * paths resolve against baseDir. */
 inline CheckResult checkScenarioText(const std::string& text, const std::string& fileName,
                                      const std::string& baseDir) {
-    return detail::check<ScenarioSpec>(
-        fileName, [&] { return parseScenarioText(text, fileName, baseDir); });
+    return detail::check<ScenarioSpec>(fileName,
+                                       [&] { return parseScenarioText(text, fileName, baseDir); });
 }
 
 }  // namespace fuzz

@@ -25,8 +25,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     const std::string text(reinterpret_cast<const char*>(data), size);
-    const flexfold::fuzz::CheckResult r = flexfold::fuzz::checkScenarioText(text, "fuzz-scenario.toml",
-                                                                          FLEXFOLD_SOURCE_DIR "/examples/scenarios");
+    const flexfold::fuzz::CheckResult r = flexfold::fuzz::checkScenarioText(
+        text, "fuzz-scenario.toml", FLEXFOLD_SOURCE_DIR "/examples/scenarios");
     if (r.outcome == flexfold::fuzz::Outcome::Failure) {
         std::fprintf(stderr, "\n==flexfold-fuzz== FAILURE: %s\n", r.detail.c_str());
         std::fflush(stderr);

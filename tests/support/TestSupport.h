@@ -66,7 +66,8 @@ struct CliRun {
 /** Runs `flexfold ARGS` (ARGS already quoted for the shell). */
 inline CliRun runCli(const std::string& args) {
     const std::string errFile = tempPath("stderr.txt");
-    const std::string cmd = std::string("\"") + FLEXFOLD_CLI + "\" " + args + " 2>\"" + errFile + "\"";
+    const std::string cmd =
+        std::string("\"") + FLEXFOLD_CLI + "\" " + args + " 2>\"" + errFile + "\"";
     CliRun r;
     FILE* p = popen(cmd.c_str(), "r");
     if (!p) return r;

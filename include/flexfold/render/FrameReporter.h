@@ -78,8 +78,10 @@ std::string findFfmpeg();
  * yuv420p, dimensions padded to even numbers; "" to skip) and `outGif`
  * (palettegen/paletteuse, at most 640 px wide; "" to skip), at `fps`
  * frames per second (> 0). Each output is written to a temporary name and
- * renamed when complete. Returns false, after saying so on `log`, if ffmpeg
- * is not on PATH; throws std::runtime_error naming the command if ffmpeg
+ * renamed when complete. The GIF is made in two passes through a palette
+ * file next to it (removed afterwards), so that ffmpeg's memory does not
+ * depend on the number of frames. Returns false, after saying so on `log`,
+ * if ffmpeg is not on PATH; throws std::runtime_error naming the command if ffmpeg
  * fails, std::invalid_argument for fps ≤ 0 or a folder without frame 0. */
 bool assembleVideo(const std::string& folder, double fps, const std::string& outMp4,
                    const std::string& outGif, std::ostream& log);

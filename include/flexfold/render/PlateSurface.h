@@ -6,7 +6,7 @@
  * strain-energy density e = ½ D [(κxx + κyy)² − 2(1 − ν)(κxx κyy − κxy²)]
  * [J/m²] (κ = ∂²w), optionally with the undeformed plate's outline.
  */
-#include "flexfold/FlexiblePlate.h"
+#include "flexfold/element/FlexiblePlate.h"
 #include "flexfold/render/ShadedSurface.h"
 
 namespace flexfold {

@@ -24,11 +24,11 @@ namespace flexfold {
  * triangles and outlineEdges is in [0, vertices_G.size()); every coordinate
  * is finite. Winding does not matter (two-sided lighting). */
 struct ShadedSurface {
-    std::vector<SimTK::Vec3> vertices_G;         ///< positions in Ground [m]
-    std::vector<SimTK::Vec3> normals_G;          ///< unit normals (empty: computed)
-    std::vector<double> scalar;                  ///< per-vertex field (empty: uniform colour)
-    std::vector<std::array<int, 3>> triangles;   ///< vertex indices
-    std::vector<std::array<int, 2>> outlineEdges;///< drawn as lines (optional)
+    std::vector<SimTK::Vec3> vertices_G;           ///< positions in Ground [m]
+    std::vector<SimTK::Vec3> normals_G;            ///< unit normals (empty: computed)
+    std::vector<double> scalar;                    ///< per-vertex field (empty: uniform colour)
+    std::vector<std::array<int, 3>> triangles;     ///< vertex indices
+    std::vector<std::array<int, 2>> outlineEdges;  ///< drawn as lines (optional)
     /** Colour when `scalar` is empty (components in [0, 1]). */
     SimTK::Vec3 color = SimTK::Vec3(0.72, 0.76, 0.84);
     /** Colour of the outline edges. A surface with outline edges but no

@@ -1,7 +1,7 @@
 #pragma once
 // Private to flexfold_render: visits DecorativeGeometry (Simbody's
 // DecorativeGeometryImplementation) and appends placed primitives to a Scene.
-#include "Scene.h"
+#include "render/internal/Scene.h"
 
 #include <Simbody.h>
 

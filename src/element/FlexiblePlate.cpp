@@ -1,0 +1,431 @@
+#include "flexfold/element/FlexiblePlate.h"
+
+#include "element/internal/PlateElements.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace flexfold {
+
+using namespace SimTK;
+using internal::PlateData;
+
+Fidelity fidelityFromString(const std::string& name) {
+    if (name == "rigid") return Fidelity::Rigid;
+    if (name == "linear") return Fidelity::Linear;
+    if (name == "nonlinear") return Fidelity::Nonlinear;
+    throw std::invalid_argument("fidelity '" + name + "' is not one of: rigid, linear, nonlinear");
+}
+
+const char* toString(Fidelity f) {
+    switch (f) {
+        case Fidelity::Rigid:
+            return "rigid";
+        case Fidelity::Linear:
+            return "linear";
+        case Fidelity::Nonlinear:
+            return "nonlinear";
+    }
+    return "?";
+}
+
+namespace {
+MassProperties laminaMassProperties(double mass, const Eigen::Vector2d& f,
+                                    const Eigen::Matrix2d& S) {
+    // Thin lamina in z = 0: inertia about the body origin.
+    const Inertia I(Vec3(S(1, 1), S(0, 0), S(0, 0) + S(1, 1)), Vec3(-S(0, 1), 0, 0));
+    return MassProperties(mass, Vec3(f[0] / mass, f[1] / mass, 0), I);
+}
+
+std::vector<double> rowMajor(const Eigen::MatrixXd& M) {
+    std::vector<double> v(size_t(M.rows() * M.cols()));
+    for (int i = 0; i < M.rows(); ++i)
+        for (int j = 0; j < M.cols(); ++j) v[size_t(i * M.cols() + j)] = M(i, j);
+    return v;
+}
+}  // namespace
+
+FlexiblePlate::FlexiblePlate(GeneralForceSubsystem& forces, MobilizedBody& frame,
+                             std::shared_ptr<const PlateModel> model,
+                             const FlexiblePlateOptions& options) {
+    if (!model) throw std::invalid_argument("FlexiblePlate: the plate model is null");
+    if (!frame.isInSubsystem())
+        throw std::invalid_argument(
+            "FlexiblePlate: the frame MobilizedBody is not part of a matter subsystem");
+    SimbodyMatterSubsystem& matter = frame.updMatterSubsystem();
+    if (&matter.getSystem() != static_cast<const System*>(&forces.getMultibodySystem()))
+        throw std::invalid_argument(
+            "FlexiblePlate: the frame body belongs to another System than the force subsystem");
+    if (options.fidelity != Fidelity::Rigid && options.fidelity != Fidelity::Linear &&
+        options.fidelity != Fidelity::Nonlinear)
+        throw std::invalid_argument(
+            "FlexiblePlate: fidelity = " + std::to_string(int(options.fidelity)) +
+            " is not one of Fidelity::Rigid, Linear, Nonlinear");
+    const int maxModes = std::min(model->getNumModes(), internal::kMaxModes);
+    if (options.numModes < 1 || options.numModes > maxModes)
+        throw std::invalid_argument(
+            "FlexiblePlate: numModes = " + std::to_string(options.numModes) +
+            " is outside the allowed range [1, " + std::to_string(maxModes) + "]");
+
+    auto d = std::make_shared<PlateData>();
+    d->model = model;
+    d->options = options;
+    d->forces = &forces;
+    d->matter = &matter;
+    d->frame = frame.getMobilizedBodyIndex();
+
+    const ModalData md = model->calcModalData(options.numModes);
+    if (options.membraneEnergy) {
+        if (options.fidelity != Fidelity::Nonlinear)
+            throw std::invalid_argument(
+                std::string("FlexiblePlate: membraneEnergy needs the nonlinear fidelity (got ") +
+                toString(options.fidelity) + ")");
+        if (md.membraneQuartic.rows() != options.numModes * (options.numModes + 1) / 2)
+            throw std::invalid_argument(
+                "FlexiblePlate: membraneEnergy needs a plate model built with the membrane "
+                "foreshortening model ([basis] foreshortening = \"membrane\")");
+        d->W.assign(md.membraneQuartic.data(),
+                    md.membraneQuartic.data() + md.membraneQuartic.size());
+    }
+    if (options.fidelity == Fidelity::Rigid) {
+        // Damping ratios are still checked so that a scenario is valid in every fidelity.
+        EquivalentMechanism::build(md, options.dampingRatio, false);
+        d->n = 0;
+        MobilizedBody::Weld lamina(
+            frame, Transform(),
+            Body::Rigid(laminaMassProperties(md.mass_kg, md.firstMoment, md.secondMoment)),
+            Transform());
+        d->lamina = lamina.getMobilizedBodyIndex();
+        data_ = d;
+        return;
+    }
+    const bool nonlinear = options.fidelity == Fidelity::Nonlinear;
+    d->mech = EquivalentMechanism::build(md, options.dampingRatio, nonlinear);
+    const EquivalentMechanism& m = d->mech;
+    const int n = d->n = m.numCarriers;
+    d->K = rowMajor(m.stiffness);
+    d->C = rowMajor(m.damping);
+    d->Sinv = rowMajor(m.Sinv);
+    const int nj = int(m.inPlaneCarriers.size());
+    if (nonlinear) {
+        d->Gx.resize(size_t(nj) * n * n);
+        d->Gy.resize(size_t(nj) * n * n);
+        for (int r = 0; r < nj; ++r) {
+            const auto gx = rowMajor(m.Gx[r]), gy = rowMajor(m.Gy[r]);
+            std::copy(gx.begin(), gx.end(), d->Gx.begin() + size_t(r) * n * n);
+            std::copy(gy.begin(), gy.end(), d->Gy.begin() + size_t(r) * n * n);
+        }
+    }
+
+    MobilizedBody::Weld lamina(
+        frame, Transform(),
+        Body::Rigid(laminaMassProperties(m.remainderMass_kg, m.remainderFirstMoment,
+                                         m.remainderSecondMoment)),
+        Transform());
+    d->lamina = lamina.getMobilizedBodyIndex();
+
+    const Body::Rigid carrierBody(MassProperties(m.carrierMass_kg, Vec3(0), Inertia(0)));
+    int off = 0;
+    for (int k = 0; k < n; ++k) {
+        const Vec3 p(m.carrierPosition_m[k][0], m.carrierPosition_m[k][1], 0);
+        const auto it = std::find(m.inPlaneCarriers.begin(), m.inPlaneCarriers.end(), k);
+        d->qOff.push_back(off);
+        d->station.push_back(p);
+        if (nonlinear && it != m.inPlaneCarriers.end()) {
+            // In-plane carrier: x, y (constrained to d(η)) and ζ.
+            MobilizedBody::Translation c(frame, Transform(p), carrierBody, Transform());
+            d->carriers.push_back(c.getMobilizedBodyIndex());
+            d->zOff.push_back(off + 2);
+            off += 3;
+        } else {
+            d->zOff.push_back(off);
+            off += 1;
+            // Slider moves along the common x axis of its frames: turn it onto F's z.
+            const Rotation R_FM(-Pi / 2, YAxis);
+            MobilizedBody::Slider c(frame, Transform(R_FM, p), carrierBody, Transform(R_FM));
+            d->carriers.push_back(c.getMobilizedBodyIndex());
+        }
+    }
+    for (int r = 0; r < nj; ++r) {
+        d->inPlane.push_back(m.inPlaneCarriers[r]);
+        d->inPlaneQOff.push_back(d->qOff[m.inPlaneCarriers[r]]);
+    }
+    Force::Custom(forces, new internal::PlateElasticForce(d));
+    if (nonlinear) Constraint::Custom(new internal::PlateForeshorteningConstraint(matter, d));
+    data_ = d;
+}
+
+Fidelity FlexiblePlate::getFidelity() const {
+    return data_->options.fidelity;
+}
+int FlexiblePlate::getNumModes() const {
+    return data_->n;
+}
+const PlateModel& FlexiblePlate::getPlateModel() const {
+    return *data_->model;
+}
+const EquivalentMechanism& FlexiblePlate::getMechanism() const {
+    return data_->mech;
+}
+const MobilizedBody& FlexiblePlate::getFrame() const {
+    return data_->matter->getMobilizedBody(data_->frame);
+}
+const std::vector<MobilizedBodyIndex>& FlexiblePlate::getCarrierBodies() const {
+    return data_->carriers;
+}
+MobilizedBodyIndex FlexiblePlate::getLaminaBody() const {
+    return data_->lamina;
+}
+
+namespace {
+void checkPoint(const PlateModel& model, double x, double y, const char* what) {
+    if (!std::isfinite(x) || !std::isfinite(y) || !model.getPlanform().contains(x, y, 1e-9))
+        throw std::invalid_argument(std::string("FlexiblePlate::") + what + ": the point (" +
+                                    std::to_string(x) + ", " + std::to_string(y) +
+                                    ") m is outside the planform");
+}
+}  // namespace
+
+void FlexiblePlate::addModalForce(int mode, TimeFunction Q) {
+    if (mode < 0 || mode >= data_->options.numModes)
+        throw std::invalid_argument("FlexiblePlate::addModalForce: mode " + std::to_string(mode) +
+                                    " is outside the allowed range [0, " +
+                                    std::to_string(data_->options.numModes - 1) + "]");
+    if (!Q) throw std::invalid_argument("FlexiblePlate::addModalForce: the time function is empty");
+    internal::PlateLoadForce::Spec spec;
+    spec.modal = true;
+    spec.mode = mode;
+    spec.f = std::move(Q);
+    Force::Custom(*data_->forces, new internal::PlateLoadForce(data_, std::move(spec)));
+}
+
+void FlexiblePlate::addPointForce(double x, double y, const Vec3& direction, bool inGround,
+                                  TimeFunction f) {
+    const PlateModel& model = *data_->model;
+    checkPoint(model, x, y, "addPointForce");
+    if (!f) throw std::invalid_argument("FlexiblePlate::addPointForce: the time function is empty");
+    const double len = direction.norm();
+    if (!(len > 0) || !std::isfinite(len))
+        throw std::invalid_argument(
+            "FlexiblePlate::addPointForce: the direction must be a non-zero finite vector");
+    internal::PlateLoadForce::Spec spec;
+    spec.modal = false;
+    spec.x = x;
+    spec.y = y;
+    spec.direction = direction / len;
+    spec.inGround = inGround;
+    spec.f = std::move(f);
+    const int n = data_->n;
+    spec.phi.resize(n);
+    for (int i = 0; i < n; ++i) spec.phi[i] = model.evalMode(i, x, y).w;
+    if (data_->options.fidelity == Fidelity::Nonlinear) {
+        spec.H1.resize(size_t(n) * n);
+        spec.H2.resize(size_t(n) * n);
+        model.evalH(n, x, y, spec.H1.data(), spec.H2.data());
+    }
+    Force::Custom(*data_->forces, new internal::PlateLoadForce(data_, std::move(spec)));
+}
+
+void FlexiblePlate::requireModel(const State& state, const char* what) const {
+    if (!data_->matter->getSystem().systemTopologyHasBeenRealized() ||
+        state.getSystemStage() < Stage::Model)
+        throw std::logic_error(
+            std::string("FlexiblePlate::") + what +
+            ": the state is not realized to Model stage (call realizeTopology() first "
+            "and use the state it returns)");
+}
+
+Vector FlexiblePlate::getModalAmplitudes(const State& s) const {
+    requireModel(s, "getModalAmplitudes");
+    const int n = data_->n;
+    Vector eta(n, 0.0);
+    internal::Buf z, e;
+    data_->readZeta(s, z.data());
+    data_->toModal(z.data(), e.data());
+    for (int i = 0; i < n; ++i) eta[i] = e[i];
+    return eta;
+}
+
+Vector FlexiblePlate::getModalRates(const State& s) const {
+    requireModel(s, "getModalRates");
+    const int n = data_->n;
+    Vector etad(n, 0.0);
+    internal::Buf z, e;
+    data_->readZetaDot(s, z.data());
+    data_->toModal(z.data(), e.data());
+    for (int i = 0; i < n; ++i) etad[i] = e[i];
+    return etad;
+}
+
+void FlexiblePlate::setModalAmplitudes(State& s, const Vector& eta) const {
+    requireModel(s, "setModalAmplitudes");
+    const PlateData& d = *data_;
+    const int n = d.n;
+    if (eta.size() != n)
+        throw std::invalid_argument(
+            "FlexiblePlate::setModalAmplitudes: " + std::to_string(eta.size()) +
+            " amplitudes given; the plate has " + std::to_string(n) + " modes");
+    for (int i = 0; i < n; ++i)
+        if (!std::isfinite(eta[i]))
+            throw std::invalid_argument("FlexiblePlate::setModalAmplitudes: amplitude " +
+                                        std::to_string(i) + " is not finite");
+    const Eigen::Map<const Eigen::VectorXd> e(&eta[0], n);
+    const Eigen::VectorXd z = d.mech.S * e;
+    if (n == 0) return;
+    double* q = &s.updQ()[d.firstCarrierQ(s)];
+    for (int k = 0; k < n; ++k) q[d.zOff[k]] = z[k];
+    for (size_t r = 0; r < d.inPlane.size(); ++r) {
+        q[d.inPlaneQOff[r]] = z.dot(d.mech.Gx[r] * z);
+        q[d.inPlaneQOff[r] + 1] = z.dot(d.mech.Gy[r] * z);
+    }
+    if (!d.inPlane.empty()) setModalRates(s, getModalRates(s));
+}
+
+void FlexiblePlate::setModalRates(State& s, const Vector& etaDot) const {
+    requireModel(s, "setModalRates");
+    const PlateData& d = *data_;
+    const int n = d.n;
+    if (etaDot.size() != n)
+        throw std::invalid_argument(
+            "FlexiblePlate::setModalRates: " + std::to_string(etaDot.size()) +
+            " rates given; the plate has " + std::to_string(n) + " modes");
+    for (int i = 0; i < n; ++i)
+        if (!std::isfinite(etaDot[i]))
+            throw std::invalid_argument("FlexiblePlate::setModalRates: rate " + std::to_string(i) +
+                                        " is not finite");
+    if (n == 0) return;
+    const Eigen::Map<const Eigen::VectorXd> ed(&etaDot[0], n);
+    const Eigen::VectorXd zd = d.mech.S * ed;
+    Eigen::VectorXd z(n);
+    d.readZeta(s, z.data());
+    double* u = &s.updU()[d.firstCarrierU(s)];
+    for (int k = 0; k < n; ++k) u[d.zOff[k]] = zd[k];
+    for (size_t r = 0; r < d.inPlane.size(); ++r) {
+        u[d.inPlaneQOff[r]] = 2 * zd.dot(d.mech.Gx[r] * z);
+        u[d.inPlaneQOff[r] + 1] = 2 * zd.dot(d.mech.Gy[r] * z);
+    }
+}
+
+double FlexiblePlate::calcDeflection(const State& s, double x, double y) const {
+    checkPoint(*data_->model, x, y, "calcDeflection");
+    const Vector eta = getModalAmplitudes(s);
+    double w = 0;
+    for (int i = 0; i < eta.size(); ++i) w += data_->model->evalMode(i, x, y).w * eta[i];
+    return w;
+}
+
+Vec2 FlexiblePlate::calcInPlaneDisplacement(const State& s, double x, double y) const {
+    checkPoint(*data_->model, x, y, "calcInPlaneDisplacement");
+    const Vector eta = getModalAmplitudes(s);
+    if (data_->options.fidelity != Fidelity::Nonlinear) return Vec2(0);
+    const int n = eta.size();
+    std::vector<double> H1(size_t(n) * n), H2(size_t(n) * n);
+    data_->model->evalH(n, x, y, H1.data(), H2.data());
+    double ux = 0, uy = 0;
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+            ux -= 0.5 * eta[i] * eta[j] * H1[i * n + j];
+            uy -= 0.5 * eta[i] * eta[j] * H2[i * n + j];
+        }
+    return Vec2(ux, uy);
+}
+
+Vec3 FlexiblePlate::findPointLocationInFrame(const State& s, double x, double y) const {
+    const Vec2 U = calcInPlaneDisplacement(s, x, y);
+    return Vec3(x + U[0], y + U[1], calcDeflection(s, x, y));
+}
+
+Vec3 FlexiblePlate::findPointLocationInGround(const State& s, double x, double y) const {
+    return getFrame().findStationLocationInGround(s, findPointLocationInFrame(s, x, y));
+}
+
+Vec3 FlexiblePlate::findPointVelocityInGround(const State& s, double x, double y) const {
+    checkPoint(*data_->model, x, y, "findPointVelocityInGround");
+    const Vector eta = getModalAmplitudes(s), etad = getModalRates(s);
+    const int n = eta.size();
+    const PlateModel& m = *data_->model;
+    double w = 0, wd = 0, ux = 0, uy = 0, uxd = 0, uyd = 0;
+    for (int i = 0; i < n; ++i) {
+        const double phi = m.evalMode(i, x, y).w;
+        w += phi * eta[i];
+        wd += phi * etad[i];
+    }
+    std::vector<double> H1(size_t(n) * n), H2(size_t(n) * n);
+    if (data_->options.fidelity == Fidelity::Nonlinear) m.evalH(n, x, y, H1.data(), H2.data());
+    if (data_->options.fidelity == Fidelity::Nonlinear)
+        for (int i = 0; i < n; ++i)
+            for (int j = 0; j < n; ++j) {
+                const double h1 = H1[i * n + j], h2 = H2[i * n + j];
+                ux -= 0.5 * eta[i] * eta[j] * h1;
+                uy -= 0.5 * eta[i] * eta[j] * h2;
+                uxd -= etad[i] * eta[j] * h1;
+                uyd -= etad[i] * eta[j] * h2;
+            }
+    const MobilizedBody& F = getFrame();
+    const Vec3 p_F(x + ux, y + uy, w);
+    const Vec3 vrel_F(uxd, uyd, wd);
+    return F.findStationVelocityInGround(s, p_F) + F.getBodyRotation(s) * vrel_F;
+}
+
+double FlexiblePlate::calcStrainEnergy(const State& s) const {
+    const Vector eta = getModalAmplitudes(s);
+    const int n = eta.size();
+    if (n == 0) return 0;
+    // ½ ζᵀ Kc ζ equals ½ ηᵀ K η by construction.
+    internal::Buf z;
+    data_->readZeta(s, z.data());
+    double e = 0;
+    for (int k = 0; k < n; ++k)
+        for (int j = 0; j < n; ++j) e += z[k] * data_->K[k * n + j] * z[j];
+    return 0.5 * e;
+}
+
+void FlexiblePlate::calcSurfaceGrid(const State& s, int nu, int nv, std::vector<Vec3>& points_G,
+                                    std::vector<double>& deflection) const {
+    if (nu < 2 || nv < 2 || nu > 1000 || nv > 1000)
+        throw std::invalid_argument("FlexiblePlate::calcSurfaceGrid: grid " + std::to_string(nu) +
+                                    " x " + std::to_string(nv) +
+                                    " is outside the allowed range [2, 1000] per side");
+    requireModel(s, "calcSurfaceGrid");
+    const PlateData& d = *data_;
+    const int n = d.n;
+    const auto g = d.getGrid(nu, nv);
+    const Vector eta = getModalAmplitudes(s);
+    const Transform& X_GF = getFrame().getBodyTransform(s);
+    const int np = nu * nv;
+    points_G.resize(np);
+    deflection.resize(np);
+    const bool fs = d.options.fidelity == Fidelity::Nonlinear;
+    for (int p = 0; p < np; ++p) {
+        double w = 0, ux = 0, uy = 0;
+        for (int i = 0; i < n; ++i) w += g->phi[size_t(p) * n + i] * eta[i];
+        if (fs)
+            for (int i = 0; i < n; ++i)
+                for (int j = 0; j < n; ++j) {
+                    const double ee = eta[i] * eta[j];
+                    ux -= 0.5 * ee * g->H1[size_t(p) * n * n + i * n + j];
+                    uy -= 0.5 * ee * g->H2[size_t(p) * n * n + i * n + j];
+                }
+        deflection[p] = w;
+        points_G[p] = X_GF * Vec3(g->x[p] + ux, g->y[p] + uy, w);
+    }
+}
+
+double FlexiblePlate::calcConstraintError(const State& s) const {
+    requireModel(s, "calcConstraintError");
+    const PlateData& d = *data_;
+    if (d.options.fidelity != Fidelity::Nonlinear) return 0;
+    const int n = d.n;
+    Eigen::VectorXd z(n);
+    d.readZeta(s, z.data());
+    double err = 0;
+    const double* q = &s.getQ()[d.firstCarrierQ(s)];
+    for (size_t r = 0; r < d.inPlane.size(); ++r) {
+        err = std::max(err, std::abs(q[d.inPlaneQOff[r]] - z.dot(d.mech.Gx[r] * z)));
+        err = std::max(err, std::abs(q[d.inPlaneQOff[r] + 1] - z.dot(d.mech.Gy[r] * z)));
+    }
+    return err;
+}
+
+}  // namespace flexfold

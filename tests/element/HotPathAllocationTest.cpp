@@ -1,0 +1,262 @@
+// The plate's custom Simbody elements evaluate without heap allocation per
+// call (issue 3: "the force and constraint evaluate without heap allocation
+// per call"). This test program replaces the global operator new with a
+// counting one; each callback Simbody calls on the hot path is called
+// directly, through the Implementation objects the Simbody handles own,
+// with its argument arrays allocated beforehand, and the count must stay 0.
+// The direct calls are checked against what Simbody itself computed in the
+// same state, so they are the real calls with real arguments; a positive
+// control shows that the counter sees allocations at all.
+#include "element/internal/PlateElements.h"
+#include "flexfold/element/FlexiblePlate.h"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <new>
+#include <vector>
+
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+
+void* countedAlloc(std::size_t n) {
+    if (g_counting.load(std::memory_order_relaxed))
+        g_allocations.fetch_add(1, std::memory_order_relaxed);
+    return std::malloc(n ? n : 1);
+}
+}  // namespace
+
+void* operator new(std::size_t n) {
+    if (void* p = countedAlloc(n)) return p;
+    throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) {
+    if (void* p = countedAlloc(n)) return p;
+    throw std::bad_alloc();
+}
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
+    return countedAlloc(n);
+}
+void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
+    return countedAlloc(n);
+}
+void operator delete(void* p) noexcept {
+    std::free(p);
+}
+void operator delete[](void* p) noexcept {
+    std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+    std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+    std::free(p);
+}
+
+namespace {
+
+using namespace SimTK;
+using flexfold::internal::PlateElasticForce;
+using flexfold::internal::PlateForeshorteningConstraint;
+using flexfold::internal::PlateLoadForce;
+
+/** Counts the allocations made while f runs. */
+template <class F>
+long allocationsDuring(F&& f) {
+    g_allocations = 0;
+    g_counting = true;
+    f();
+    g_counting = false;
+    return g_allocations.load();
+}
+
+// The handles' getImplementation() is protected; a pointer to it formed in a
+// derived class has the base's member type and can be applied to any handle.
+struct ForcePeek : Force::Custom {
+    static const Force::Custom::Implementation& impl(const Force::Custom& f) {
+        const Force::Custom::Implementation& (Force::Custom::*get)() const =
+            &ForcePeek::getImplementation;
+        return (f.*get)();
+    }
+};
+struct ConstraintPeek : Constraint::Custom {
+    static const Constraint::Custom::Implementation& impl(const Constraint::Custom& c) {
+        const Constraint::Custom::Implementation& (Constraint::Custom::*get)() const =
+            &ConstraintPeek::getImplementation;
+        return (c.*get)();
+    }
+};
+
+/** A damped nonlinear plate with the membrane quartic, a modal and a point
+ * load, on a swinging hinge, in a generic moving and deformed state. */
+struct Fixture {
+    MultibodySystem system;
+    SimbodyMatterSubsystem matter{system};
+    GeneralForceSubsystem forces{system};
+    MobilizedBody::Pin hinge;
+    std::unique_ptr<flexfold::FlexiblePlate> plate;
+    State s;
+    static constexpr int kModes = 6;
+
+    Fixture() {
+        flexfold::PlateModelOptions mo;
+        mo.spanwiseFunctions = 5;
+        mo.chordwiseFunctions = 4;
+        mo.foreshortening = flexfold::ForeshorteningModel::Membrane;
+        auto model = std::make_shared<const flexfold::PlateModel>(
+            flexfold::Planform::rectangle(0.2, 0.4), flexfold::Material(), mo);
+        const Rotation R(UnitVec3(0, 1, 0), ZAxis);
+        hinge = MobilizedBody::Pin(matter.Ground(), Transform(R),
+                                   Body::Rigid(MassProperties(0.1, Vec3(0), Inertia(1e-3))),
+                                   Transform(R));
+        Force::UniformGravity(forces, matter, Vec3(0, 0, -9.81));
+        flexfold::FlexiblePlateOptions o;
+        o.numModes = kModes;
+        o.dampingRatio = {0.02};
+        o.membraneEnergy = true;
+        plate = std::make_unique<flexfold::FlexiblePlate>(forces, hinge, model, o);
+        plate->addModalForce(1, [](double t) { return 0.3 * std::sin(20 * t); });
+        plate->addPointForce(0.15, 0.1, Vec3(1, 0, 1) / std::sqrt(2.0), false,
+                             [](double t) { return 2 + std::cos(5 * t); });
+        s = system.realizeTopology();
+        system.realize(s, Stage::Model);
+        s.updTime() = 0.37;
+        hinge.setAngle(s, 0.4);
+        hinge.setRate(s, -1.3);
+        const double sc = 0.01 * std::sqrt(model->getMass_kg());
+        Vector eta(kModes), etaDot(kModes);
+        for (int i = 0; i < kModes; ++i) {
+            eta[i] = sc * std::cos(1.0 + i);
+            etaDot[i] = 30 * sc * std::sin(2.0 + i);
+        }
+        plate->setModalAmplitudes(s, eta);
+        plate->setModalRates(s, etaDot);
+        system.realize(s, Stage::Acceleration);
+    }
+};
+
+TEST(HotPathAllocation, CounterSeesAllocations) {
+    std::vector<double>* v = nullptr;
+    const long n = allocationsDuring([&] { v = new std::vector<double>(100); });
+    delete v;
+    EXPECT_GE(n, 2);  // the vector object and its buffer
+}
+
+TEST(HotPathAllocation, ForceElementsDoNotAllocate) {
+    Fixture fx;
+    const State& s = fx.s;
+    Vector_<SpatialVec> bodyForces(fx.matter.getNumBodies());
+    Vector_<Vec3> particleForces(0);
+    Vector mobilityForces(s.getNU());
+    int elastic = 0, loads = 0;
+    for (ForceIndex i(0); i < fx.forces.getNumForces(); ++i) {
+        const Force& f = fx.forces.getForce(i);
+        if (!Force::Custom::isInstanceOf(f)) continue;
+        const Force::Custom::Implementation& impl = ForcePeek::impl(Force::Custom::downcast(f));
+        const bool isElastic = dynamic_cast<const PlateElasticForce*>(&impl) != nullptr;
+        const bool isLoad = dynamic_cast<const PlateLoadForce*>(&impl) != nullptr;
+        ASSERT_TRUE(isElastic || isLoad);
+        elastic += isElastic;
+        loads += isLoad;
+        bodyForces.setToZero();
+        mobilityForces.setToZero();
+        double energy = 0;
+        const long n = allocationsDuring([&] {
+            for (int rep = 0; rep < 10; ++rep) {
+                impl.calcForce(s, bodyForces, particleForces, mobilityForces);
+                energy += impl.calcPotentialEnergy(s);
+            }
+        });
+        EXPECT_EQ(n, 0) << (isElastic ? "elastic force" : "plate load");
+        // The calls did real work.
+        EXPECT_GT(mobilityForces.normInf(), 0.0);
+        if (isElastic) EXPECT_GT(energy, 0.0);
+    }
+    EXPECT_EQ(elastic, 1);
+    EXPECT_EQ(loads, 2);
+}
+
+TEST(HotPathAllocation, ForeshorteningConstraintDoesNotAllocate) {
+    Fixture fx;
+    // Violate the constraint a little at position and velocity level, so
+    // that Simbody's own errors (compared below) are not all zero.
+    for (MobilizedBodyIndex b : fx.plate->getCarrierBodies()) {
+        const MobilizedBody& mb = fx.matter.getMobilizedBody(b);
+        if (!MobilizedBody::Translation::isInstanceOf(mb)) continue;
+        mb.setOneQ(fx.s, MobilizerQIndex(0), mb.getOneQ(fx.s, MobilizerQIndex(0)) + 1e-4);
+        mb.setOneU(fx.s, MobilizerUIndex(1), mb.getOneU(fx.s, MobilizerUIndex(1)) - 1e-3);
+        break;
+    }
+    fx.system.realize(fx.s, Stage::Acceleration);
+    const State& s = fx.s;
+    ASSERT_EQ(fx.matter.getNumConstraints(), 1);
+    const Constraint& c = fx.matter.getConstraint(ConstraintIndex(0));
+    ASSERT_TRUE(Constraint::Custom::isInstanceOf(c));
+    const auto* impl = dynamic_cast<const PlateForeshorteningConstraint*>(
+        &ConstraintPeek::impl(Constraint::Custom::downcast(c)));
+    ASSERT_NE(impl, nullptr);
+
+    // Constrained bodies: F, then the carriers; their motion relative to F.
+    const MobilizedBody& F = fx.hinge;
+    std::vector<MobilizedBodyIndex> bodies{F.getMobilizedBodyIndex()};
+    for (MobilizedBodyIndex b : fx.plate->getCarrierBodies()) bodies.push_back(b);
+    const int nb = int(bodies.size());
+    Array_<Transform, ConstrainedBodyIndex> X_AB(nb);
+    Array_<SpatialVec, ConstrainedBodyIndex> V_AB(nb), A_AB(nb);
+    for (int k = 0; k < nb; ++k) {
+        const MobilizedBody& B = fx.matter.getMobilizedBody(bodies[k]);
+        X_AB[ConstrainedBodyIndex(k)] = B.findBodyTransformInAnotherBody(s, F);
+        V_AB[ConstrainedBodyIndex(k)] = B.findBodyVelocityInAnotherBody(s, F);
+        A_AB[ConstrainedBodyIndex(k)] = B.findBodyAccelerationInAnotherBody(s, F);
+    }
+    int m = 0, mv = 0, ma = 0;
+    c.getNumConstraintEquationsInUse(s, m, mv, ma);
+    ASSERT_EQ(m, 6);
+    ASSERT_EQ(mv + ma, 0);
+    Array_<Real, ConstrainedQIndex> noQ;
+    Array_<Real> perr(m), pverr(m), paerr(m), lambda(m, 0.0);
+    Array_<SpatialVec, ConstrainedBodyIndex> F_A(nb, SpatialVec(Vec3(0), Vec3(0)));
+    for (int i = 0; i < m; ++i) lambda[i] = 0.1 * (i + 1);
+
+    const long n = allocationsDuring([&] {
+        for (int rep = 0; rep < 10; ++rep) {
+            impl->calcPositionErrors(s, X_AB, noQ, perr);
+            impl->calcPositionDotErrors(s, V_AB, noQ, pverr);
+            impl->calcPositionDotDotErrors(s, A_AB, noQ, paerr);
+            impl->addInPositionConstraintForces(s, lambda, F_A, noQ);
+        }
+    });
+    EXPECT_EQ(n, 0);
+
+    // The counter sees allocations made inside shared libraries: Simbody's
+    // own constrained realize(Acceleration) allocates (its G M^-1 G^T
+    // temporaries and QTZ factorization).
+    State s2 = s;
+    fx.hinge.setRate(s2, fx.hinge.getRate(s2) + 1e-9);
+    EXPECT_GT(allocationsDuring([&] { fx.system.realize(s2, Stage::Acceleration); }), 0);
+
+    // They are the calls Simbody makes: the errors equal Simbody's own
+    // (position and velocity errors as violated above; acceleration errors
+    // ~0, since Simbody solved for accelerations that satisfy them).
+    const Vector pe = c.getPositionErrorsAsVector(s);
+    const Vector ve = c.getVelocityErrorsAsVector(s);
+    const Vector ae = c.getAccelerationErrorsAsVector(s);
+    EXPECT_GT(pe.normInf(), 0.5e-4);
+    EXPECT_GT(ve.normInf(), 0.5e-3);
+    for (int i = 0; i < m; ++i) {
+        EXPECT_NEAR(perr[i], pe[i], 1e-13) << i;
+        EXPECT_NEAR(pverr[i], ve[i], 1e-11) << i;
+        EXPECT_NEAR(paerr[i], ae[i], 1e-8) << i;
+        EXPECT_NEAR(paerr[i], 0.0, 1e-8) << i;
+    }
+    // Ten applications of G^T lambda: equal and opposite forces, so zero net force.
+    Vec3 net(0);
+    for (int k = 0; k < nb; ++k) net += F_A[ConstrainedBodyIndex(k)][1];
+    EXPECT_GT(F_A[ConstrainedBodyIndex(1)].norm(), 0.0);
+    EXPECT_LT(net.norm(), 1e-12);
+}
+
+}  // namespace

@@ -1,0 +1,440 @@
+// SpinStudies: the Campbell and Kane spin-up drivers against independent
+// values (beam theory: Southwell coefficients, the exact ω² − Ω² of the
+// linear model, a quasi-static Galerkin solution of the rotating beam
+// written here), their files, and the `flexfold campbell` / `flexfold spinup`
+// subcommands (JSON parsed, bad arguments refused with exit code 2).
+#include "flexfold/references/KaneSpinup.h"
+#include "flexfold/studies/Campbell.h"
+#include "support/TestSupport.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <Eigen/Dense>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+using flexfold::CampbellOptions;
+using flexfold::CampbellResult;
+using flexfold::Fidelity;
+using flexfold::KaneBeam;
+using flexfold::SpinAxis;
+using flexfold::SpinupOptions;
+using flexfold::SpinupResult;
+using testing::HasSubstr;
+
+constexpr double kPi = 3.14159265358979323846;
+
+using flexfold::test::readAll;
+using flexfold::test::tempPath;
+
+std::vector<std::vector<std::string>> readCsv(const std::string& path) {
+    std::vector<std::vector<std::string>> rows;
+    std::istringstream in(readAll(path));
+    std::string line;
+    while (std::getline(in, line)) {
+        std::vector<std::string> row;
+        std::string cell;
+        std::istringstream ls(line);
+        while (std::getline(ls, cell, ',')) row.push_back(cell);
+        if (!line.empty() && line.back() == ',') row.push_back("");
+        rows.push_back(row);
+    }
+    return rows;
+}
+
+// A narrow plate (span/chord = 20), Poisson's ratio 0: a beam.
+std::shared_ptr<const flexfold::PlateModel> narrowPlate() {
+    flexfold::Material mat;
+    mat.poissonRatio = 0;
+    flexfold::PlateModelOptions opt;
+    opt.spanwiseFunctions = 6;
+    opt.chordwiseFunctions = 2;
+    return std::make_shared<flexfold::PlateModel>(flexfold::Planform::rectangle(1.0, 0.05), mat,
+                                                  opt);
+}
+
+}  // namespace
+
+// ------------------------------------------------------------- Campbell ----
+
+TEST(SpinStudies, CampbellSlopesAreTheBeamValues) {
+    auto model = narrowPlate();
+    CampbellOptions o;
+    o.maxSpinRatio = 0.3;
+    o.numPoints = 4;
+    o.numModes = 4;
+    o.axis = SpinAxis::HingeLine;
+    o.fidelities = {Fidelity::Linear, Fidelity::Nonlinear};
+    int calls = 0;
+    o.progress = [&](int done, int total) {
+        ++calls;
+        EXPECT_EQ(done, calls);
+        EXPECT_EQ(total, 8);
+    };
+    const CampbellResult hinge = flexfold::runCampbell(model, o);
+    EXPECT_EQ(calls, 8);
+    ASSERT_EQ(hinge.curves.size(), 2u);
+    ASSERT_EQ(hinge.spinRate_rad_s.size(), 4u);
+    const double w0 = model->getNaturalFrequency_rad_s(0);
+    EXPECT_DOUBLE_EQ(hinge.omega0_rad_s, w0);
+    EXPECT_DOUBLE_EQ(hinge.spinRate_rad_s[0], 0.0);
+    EXPECT_NEAR(hinge.spinRate_rad_s[3], 0.3 * w0, 1e-12 * w0);
+    // At rest the frequencies are the Ritz frequencies (both fidelities).
+    for (const auto& c : hinge.curves)
+        for (int k = 0; k < 2; ++k)
+            EXPECT_NEAR(c.frequencies_Hz[0].at(k) / model->getNaturalFrequency_Hz(k), 1.0, 1e-6);
+    // Beam theory: in-plane bending of a spinning cantilever, d(ω1²)/d(Ω²) =
+    // 1.193 (Southwell) − 1 (the in-plane centrifugal softening) = 0.193;
+    // without foreshortening only the −1 remains.
+    EXPECT_NEAR(flexfold::calcStiffeningSlope(hinge, 0), -1.0, 0.02);
+    EXPECT_NEAR(flexfold::calcStiffeningSlope(hinge, 1), 0.193, 0.02 * 0.193);
+
+    o.axis = SpinAxis::PlateNormal;
+    o.fidelities = {Fidelity::Nonlinear};
+    o.progress = nullptr;
+    const CampbellResult normal = flexfold::runCampbell(model, o);
+    EXPECT_NEAR(flexfold::calcStiffeningSlope(normal, 0), 1.193, 0.02 * 1.193);
+
+    // The CSV holds exactly these arrays.
+    const std::string csv = tempPath("campbell.csv");
+    flexfold::writeCampbellCsv(hinge, csv);
+    const auto rows = readCsv(csv);
+    ASSERT_EQ(rows.size(), 5u);
+    ASSERT_GE(rows[0].size(), 6u);
+    EXPECT_EQ(rows[0][0], "spin_rad_s");
+    EXPECT_EQ(rows[0][1], "spin_ratio");
+    EXPECT_EQ(rows[0][2], "linear_max_growth_1_s");
+    EXPECT_EQ(rows[0][3], "linear_f1_Hz");
+    EXPECT_EQ(rows[0][4], "linear_growth1_1_s");
+    const int nr = int(hinge.curves[0].frequencies_Hz[0].size());
+    const int nonlinearF1 = 2 + (1 + 2 * nr) + 1;
+    ASSERT_EQ(int(rows[0].size()), 2 + 2 * (1 + 2 * nr));
+    EXPECT_EQ(rows[0][nonlinearF1], "nonlinear_f1_Hz");
+    for (int i = 0; i < 4; ++i) {
+        ASSERT_EQ(rows[i + 1].size(), rows[0].size()) << "row " << i;
+        EXPECT_NEAR(std::stod(rows[i + 1][0]), hinge.spinRate_rad_s[i], 1e-9 * w0);
+        EXPECT_NEAR(std::stod(rows[i + 1][1]), hinge.spinRate_rad_s[i] / w0, 1e-9);
+        EXPECT_NEAR(std::stod(rows[i + 1][3]), hinge.curves[0].frequencies_Hz[i][0],
+                    1e-9 * hinge.curves[0].frequencies_Hz[i][0]);
+        EXPECT_NEAR(std::stod(rows[i + 1][nonlinearF1]), hinge.curves[1].frequencies_Hz[i][0],
+                    1e-9 * hinge.curves[1].frequencies_Hz[i][0]);
+    }
+    std::remove(csv.c_str());
+}
+
+TEST(SpinStudies, CampbellLinearModelLosesStabilityAboveOmega0AboutTheHingeLine) {
+    auto model = narrowPlate();
+    CampbellOptions o;
+    o.maxSpinRatio = 2;
+    o.numPoints = 3;  // Ω = 0, ω0, 2ω0
+    o.numModes = 3;
+    o.fidelities = {Fidelity::Linear, Fidelity::Nonlinear};
+    const CampbellResult r = flexfold::runCampbell(model, o);
+    const double w0 = r.omega0_rad_s;
+    // Without foreshortening the rotating-frame equations are η̈ + (ω_i² − Ω²) η = 0
+    // exactly: at Ω = 2ω0 the first root is real, λ = √3 ω0, frequency 0.
+    const auto& lin = r.curves[0];
+    EXPECT_EQ(lin.frequencies_Hz[2][0], 0.0);
+    EXPECT_NEAR(lin.growthRate_1_s[2][0] / (std::sqrt(3.0) * w0), 1.0, 1e-4);
+    const double w2 = model->getNaturalFrequency_rad_s(1);
+    EXPECT_NEAR(2 * kPi * lin.frequencies_Hz[2][1] / std::sqrt(w2 * w2 - 4 * w0 * w0), 1.0, 1e-4);
+    // The nonlinear model stays stable and stiffer than at rest.
+    const auto& nl = r.curves[1];
+    for (int i = 0; i < 3; ++i) {
+        EXPECT_GT(nl.frequencies_Hz[i][0], 0.0);
+        for (double g : nl.growthRate_1_s[i]) EXPECT_LT(g, 1e-3 * w0);
+    }
+    EXPECT_GT(nl.frequencies_Hz[2][0], nl.frequencies_Hz[0][0] * 1.05);
+}
+
+TEST(SpinStudies, CampbellRefusesBadOptions) {
+    auto model = narrowPlate();
+    CampbellOptions o;
+    o.maxSpinRatio = -1;
+    EXPECT_THAT([&] { flexfold::runCampbell(model, o); },
+                testing::ThrowsMessage<std::invalid_argument>(HasSubstr("-1")));
+    o = CampbellOptions();
+    o.numPoints = 1;
+    EXPECT_THAT([&] { flexfold::runCampbell(model, o); },
+                testing::ThrowsMessage<std::invalid_argument>(HasSubstr("number of points 1")));
+    o = CampbellOptions();
+    o.fidelities = {Fidelity::Rigid};
+    EXPECT_THAT([&] { flexfold::runCampbell(model, o); },
+                testing::ThrowsMessage<std::invalid_argument>(HasSubstr("rigid")));
+    o = CampbellOptions();
+    o.numModes = 2;
+    EXPECT_THAT([&] { flexfold::runCampbell(model, o); },
+                testing::ThrowsMessage<std::invalid_argument>(HasSubstr("numModes = 2")));
+    o.numModes = 99;
+    o.fidelities = {Fidelity::Linear};
+    EXPECT_THAT([&] { flexfold::runCampbell(model, o); },
+                testing::ThrowsMessage<std::invalid_argument>(HasSubstr("numModes = 99")));
+    EXPECT_THROW(flexfold::spinAxisFromString("diagonal"), std::invalid_argument);
+    // A NaN ratio selected every point (every comparison false).
+    flexfold::CampbellResult r;
+    r.curves.resize(1);
+    for (double bad : {std::nan(""), 0.0, -0.3})
+        EXPECT_THAT([&] { flexfold::calcStiffeningSlope(r, 0, bad); },
+                    testing::ThrowsMessage<std::invalid_argument>(
+                        HasSubstr("calcStiffeningSlope: maxRatio = ")));
+    EXPECT_THAT(
+        [&] { flexfold::plotCampbell(r, "never.csv", "never.png", 0); },
+        testing::ThrowsMessage<std::invalid_argument>(HasSubstr("plotCampbell: numRoots = 0")));
+}
+
+// -------------------------------------------------------------- spin-up ----
+
+TEST(SpinStudies, SpinupProfileIsKanesAndItsDerivativesAreExact) {
+    flexfold::SpinupProfile p;
+    p.finalRate_rad_s = 6;
+    p.spinupTime_s = 15;
+    EXPECT_NEAR(p.angle(15), 6 * 7.5, 1e-12);  // Ωs Ts / 2
+    EXPECT_NEAR(p.angle(15 - 1e-9), p.angle(15 + 1e-9), 1e-7);
+    EXPECT_NEAR(p.rate(15), 6, 1e-12);
+    EXPECT_NEAR(p.acceleration(7.5), 2 * 6 / 15.0, 1e-12);  // peak 2 Ωs / Ts
+    EXPECT_NEAR(p.angle(20), 6 * (20 - 7.5), 1e-12);
+    const double h = 1e-5;
+    for (double t : {0.3, 4.0, 9.9, 14.7, 17.0}) {
+        EXPECT_NEAR((p.angle(t + h) - p.angle(t - h)) / (2 * h), p.rate(t), 1e-7) << t;
+        EXPECT_NEAR((p.rate(t + h) - p.rate(t - h)) / (2 * h), p.acceleration(t), 1e-7) << t;
+    }
+}
+
+TEST(SpinStudies, KaneBeamPlateIsTheEulerBernoulliBeam) {
+    const KaneBeam beam;
+    auto model = beam.makePlateModel();
+    const auto& mat = model->getMaterial();
+    EXPECT_NEAR(mat.youngsModulus_Pa, 1.68e12, 1e-3 * 1.68e12);
+    EXPECT_NEAR(mat.density_kg_m3, 1200, 1e-9);
+    EXPECT_NEAR(mat.flexuralRigidity() * beam.chord_m, 1.4e4, 1e-8 * 1.4e4);
+    EXPECT_NEAR(mat.arealDensity() * beam.chord_m, 1.2, 1e-12);
+    // Cantilever: ω_i = β_i² sqrt(EI/(m L⁴)), β_i L = 1.8751, 4.6941, 7.8548.
+    const double s = std::sqrt(1.4e4 / (1.2 * 1e4));
+    const double beta[] = {1.875104, 4.694091, 7.854757};
+    for (int i = 0; i < 3; ++i)
+        EXPECT_NEAR(model->getNaturalFrequency_rad_s(i) / (beta[i] * beta[i] * s), 1.0, 1e-5) << i;
+    KaneBeam bad;
+    bad.chord_m = 0;
+    EXPECT_THAT([&] { bad.makePlateModel(); },
+                testing::ThrowsMessage<std::invalid_argument>(HasSubstr("chord_m = 0")));
+}
+
+namespace {
+// Quasi-static in-plane deflection of the spinning beam (rotating frame):
+//   EI w'''' − (T w')' − m Ω² w = −m α x,  T = m Ω² (L² − x²)/2,
+// clamped at the hub, free at the tip; Galerkin with w = Σ c_k (x/L)^(k+2),
+// all integrals in closed form. Independent of the plate model's code.
+double quasiStaticTipDeflection(double EI, double m, double L, double Omega, double alpha) {
+    const int K = 10;
+    Eigen::MatrixXd A(K, K);
+    Eigen::VectorXd b(K);
+    for (int k = 0; k < K; ++k) {
+        b[k] = -m * alpha * L * L / (k + 4);
+        for (int j = 0; j < K; ++j) {
+            const double p = k + j;
+            A(k, j) =
+                EI / (L * L * L) * (k + 2) * (k + 1) * (j + 2) * (j + 1) / (p + 1) +
+                0.5 * m * Omega * Omega * L * (k + 2) * (j + 2) * (1 / (p + 3) - 1 / (p + 5)) -
+                m * Omega * Omega * L / (p + 5);
+        }
+    }
+    return A.fullPivLu().solve(b).sum();
+}
+}  // namespace
+
+TEST(SpinStudies, NonlinearSpinupStaysBoundedAndFollowsTheQuasiStaticDeflection) {
+    SpinupOptions o;
+    o.profile.finalRate_rad_s = 6;
+    o.fidelity = Fidelity::Nonlinear;
+    o.numModes = 4;
+    o.duration_s = 20;
+    o.reportInterval_s = 0.05;
+    const SpinupResult r = flexfold::runSpinup(o);
+    ASSERT_FALSE(r.diverged) << r.stopReason;
+    EXPECT_NEAR(r.endTime_s, 20, 1e-9);
+    EXPECT_EQ(r.history.size(), 401u);
+    EXPECT_GT(r.numSteps, 0);
+    // Bounded: the tip lags by about 6% of the length at most (Kane et al.'s
+    // Fig. for Ωs = 6 rad/s dips to about −0.55 m near t = 7 s).
+    EXPECT_LT(std::abs(r.minTipDeflection_m), 0.7);
+    EXPECT_GT(std::abs(r.minTipDeflection_m), 0.4);
+    EXPECT_GT(r.timeOfMin_s, 5.0);
+    EXPECT_LT(r.timeOfMin_s, 9.0);
+    // The load period (15 s) is ten times the beam's first period, so the
+    // response follows the quasi-static deflection; at t = Ts/2: Ω = Ωs/2,
+    // α = 2Ωs/Ts.
+    const double wqs = quasiStaticTipDeflection(1.4e4, 1.2, 10, 3.0, 0.8);
+    double wMid = 0;
+    for (const auto& s : r.history)
+        if (std::abs(s.t_s - 7.5) < 1e-9) wMid = s.tipDeflection_m;
+    EXPECT_NEAR(wMid / wqs, 1.0, 0.015)
+        << "simulated " << wMid << " m, quasi-static " << wqs << " m";
+    // At the end of the spin-up α = 0: the quasi-static deflection is 0, and
+    // what remains is a small free vibration about the steady spin.
+    EXPECT_LT(std::abs(r.tipDeflectionAtSpinupEnd_m), 0.02 * std::abs(r.minTipDeflection_m));
+    for (const auto& s : r.history) {
+        if (s.t_s > 15) EXPECT_LT(std::abs(s.tipDeflection_m), 0.02) << "t = " << s.t_s;
+    }
+    // The hub follows the prescribed schedule.
+    EXPECT_NEAR(r.history.back().hubAngle_rad, o.profile.angle(20), 1e-9);
+    EXPECT_NEAR(r.history.back().hubRate_rad_s, 6, 1e-9);
+}
+
+TEST(SpinStudies, LinearSpinupDivergesAndStopsCleanly) {
+    SpinupOptions o;
+    o.profile.finalRate_rad_s = 6;
+    o.fidelity = Fidelity::Linear;
+    o.numModes = 3;
+    o.reportInterval_s = 0.05;
+    const SpinupResult r = flexfold::runSpinup(o);
+    EXPECT_TRUE(r.diverged);
+    EXPECT_THAT(r.stopReason, HasSubstr("exceeds the beam length"));
+    EXPECT_LT(r.endTime_s, 20);
+    // It diverges once Ω passes ω1 ≈ 3.8 rad/s (t ≈ 6.4 s for Ωs = 6).
+    EXPECT_GT(r.endTime_s, 6.0);
+    EXPECT_LT(r.minTipDeflection_m, -10.0);
+    EXPECT_NEAR(r.history.back().t_s, r.endTime_s, 1e-12);
+    // The CSV is complete up to the stop.
+    const std::string csv = tempPath("spinup.csv");
+    flexfold::writeSpinupCsv(r, csv);
+    const auto rows = readCsv(csv);
+    ASSERT_EQ(rows.size(), r.history.size() + 1);
+    EXPECT_EQ(rows[0], (std::vector<std::string>{"t_s", "tip_deflection_m", "hub_angle_rad",
+                                                 "hub_rate_rad_s"}));
+    ASSERT_EQ(rows.back().size(), 4u);
+    EXPECT_NEAR(std::stod(rows.back()[0]), r.endTime_s, 1e-9);
+    EXPECT_NEAR(std::stod(rows.back()[1]), r.history.back().tipDeflection_m, 1e-9);
+    std::remove(csv.c_str());
+}
+
+TEST(SpinStudies, SpinupRefusesBadOptions) {
+    auto refuses = [](const SpinupOptions& o, const std::string& what) {
+        EXPECT_THAT([&] { flexfold::runSpinup(o); },
+                    testing::ThrowsMessage<std::invalid_argument>(HasSubstr(what)));
+    };
+    SpinupOptions o;
+    o.profile.finalRate_rad_s = -4;
+    refuses(o, "Omega_s = -4");
+    o = SpinupOptions();
+    o.duration_s = 0;
+    refuses(o, "duration 0 s");
+    o = SpinupOptions();
+    o.fidelity = Fidelity::Rigid;
+    refuses(o, "rigid");
+    o = SpinupOptions();
+    o.numModes = 2;
+    refuses(o, "numModes = 2");
+    o = SpinupOptions();
+    o.reportInterval_s = 30;
+    refuses(o, "report interval 30");
+}
+
+// ------------------------------------------------------------------ CLI ----
+
+namespace {
+using flexfold::test::CliRun;
+using flexfold::test::runCli;
+
+const char* kNarrowModel = R"(
+description = "narrow plate, Poisson 0"
+[planform]
+span_m = 1.0
+root_chord_m = 0.05
+[material]
+youngs_modulus_Pa = 10e9
+poisson_ratio = 0.0
+density_kg_m3 = 1600
+thickness_m = 0.002
+[basis]
+kind = "polynomial"
+spanwise = 6
+chordwise = 2
+)";
+}  // namespace
+
+TEST(SpinStudiesCli, CampbellPrintsJsonAndWritesTheCsv) {
+    const std::string modelPath = tempPath("narrow.toml");
+    std::ofstream(modelPath) << kNarrowModel;
+    const std::string out = tempPath("campbell_out");
+    const CliRun r = runCli("campbell \"" + modelPath +
+                            "\" --axis hinge --fidelity nonlinear --omega-max-ratio 0.3 "
+                            "--points 4 --modes 4 --out \"" +
+                            out + "\" --json");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j.at("fidelity"), "nonlinear");
+    EXPECT_EQ(j.at("axis"), "hinge");
+    ASSERT_EQ(j.at("omega_rad_s").size(), 4u);
+    ASSERT_EQ(j.at("frequencies_Hz").size(), 4u);
+    EXPECT_EQ(j.at("frequencies_Hz")[0].size(), 4u);
+    EXPECT_NEAR(j.at("curves")[0].at("stiffening_slope").get<double>(), 0.193, 0.02 * 0.193);
+    EXPECT_TRUE(std::filesystem::exists(out + "/campbell.csv"));
+    EXPECT_THAT(r.err, HasSubstr("campbell.csv"));
+    // Table output, both fidelities.
+    const CliRun t = runCli("campbell \"" + modelPath +
+                            "\" --fidelity all --points 3 --modes 3 --out \"" + out + "\"");
+    ASSERT_EQ(t.exitCode, 0) << t.err;
+    EXPECT_THAT(t.out, HasSubstr("linear_f1"));
+    EXPECT_THAT(t.out, HasSubstr("nonlinear_f1"));
+    EXPECT_THAT(t.out, HasSubstr("g="));  // the linear model's real root at Ω = 3ω0
+    std::filesystem::remove_all(out);
+    std::remove(modelPath.c_str());
+}
+
+TEST(SpinStudiesCli, SpinupReportsTheDivergenceAsAResult) {
+    const std::string out = tempPath("spinup_out");
+    const CliRun r = runCli(
+        "spinup --omega-s 6 --fidelity linear --modes 3 --duration 20 --report-interval 0.05 "
+        "--out \"" +
+        out + "\" --json");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    EXPECT_TRUE(j.at("diverged").get<bool>());
+    EXPECT_LT(j.at("min_tip_deflection_m").get<double>(), -10.0);
+    EXPECT_TRUE(j.contains("max_tip_deflection_m"));
+    EXPECT_TRUE(j.contains("time_of_min_s"));
+    EXPECT_GT(j.at("steps").get<int>(), 0);
+    EXPECT_THAT(r.err, HasSubstr("stopped"));
+    const auto rows = readCsv(out + "/spinup.csv");
+    EXPECT_EQ(rows.size(), j.at("samples").get<size_t>() + 1);
+    std::filesystem::remove_all(out);
+}
+
+TEST(SpinStudiesCli, BadArgumentsExitWithCode2AndNameTheValue) {
+    const std::string out = tempPath("bad_out");
+    struct Case {
+        std::string args, expect;
+    };
+    const Case cases[] = {
+        {"spinup --omega-s -3 --out \"" + out + "\"", "-3"},
+        {"spinup --omega-s=-3 --out \"" + out + "\"", "-3"},
+        {"spinup --fidelity wobbly --out \"" + out + "\"", "wobbly"},
+        {"spinup --duration 0 --out \"" + out + "\"", "duration 0"},
+        {"spinup --modes 0 --out \"" + out + "\"", "numModes = 0"},
+        {"campbell nonexistent-model.toml --out \"" + out + "\"", "nonexistent-model.toml"},
+        {"campbell x.toml --fidelity rigid --out \"" + out + "\"", "rigid"},
+        {"campbell x.toml --omega-max-ratio -2 --out \"" + out + "\"", "-2"},
+        {"campbell x.toml --axis sideways --out \"" + out + "\"", "sideways"},
+    };
+    for (const Case& c : cases) {
+        const CliRun r = runCli(c.args);
+        EXPECT_EQ(r.exitCode, 2) << c.args << "\n" << r.err;
+        EXPECT_THAT(r.err, HasSubstr(c.expect)) << c.args;
+        EXPECT_TRUE(r.out.empty()) << c.args;
+    }
+    EXPECT_FALSE(std::filesystem::exists(out + "/spinup.csv"));
+    std::filesystem::remove_all(out);
+}

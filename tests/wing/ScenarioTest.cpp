@@ -1,0 +1,357 @@
+// Scenario files and the scenario run: every file error is reported with the
+// file, the key and what is allowed; runs write complete CSV/JSON files, or
+// files marked as partial; the energy balance of a run closes; the shipped
+// scenario and wing model files are valid.
+#include "flexfold/wing/Scenario.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <unistd.h>
+
+using namespace flexfold;
+
+namespace {
+
+const std::string kSource = FLEXFOLD_SOURCE_DIR;
+const std::string kModel = kSource + "/examples/models/section3-wing.toml";
+
+// A per-process scratch folder, removed at exit.
+const std::string& scratch() {
+    static const std::string dir = [] {
+        const std::string d = (std::filesystem::temp_directory_path() /
+                               ("flexfold-scenario-test-" + std::to_string(::getpid())))
+                                  .string();
+        std::filesystem::create_directories(d);
+        std::atexit([] {
+            std::error_code ec;
+            std::filesystem::remove_all(
+                std::filesystem::temp_directory_path() /
+                    ("flexfold-scenario-test-" + std::to_string(::getpid())),
+                ec);
+        });
+        return d;
+    }();
+    return dir;
+}
+
+// A short, valid scenario: Section 3 wing, the fold hinge driven by the
+// paper's torque form, root locked, no gravity, undamped. `extra` is appended
+// (TOML tables), `top` goes before the first table.
+std::string scenarioText(const std::string& top = "", const std::string& extra = "",
+                         const std::string& fold =
+                             "mode = \"free\"\n[hinges.fold.torque]\nkind = \"sine\"\n"
+                             "amplitude_N_m = 0.04\nfrequency_Hz = 0.8\nend_s = 30.0\n") {
+    return "description = \"test\"\nmodel = \"" + kModel +
+           "\"\nfidelity = \"linear\"\nmodes = 3\nduration_s = 0.2\nreport_interval_s = 0.01\n" +
+           top +
+           "\n[integrator]\naccuracy = 1e-7\n[hinges.root]\nmode = \"locked\"\n[hinges.fold]\n" +
+           fold + "\n[frames]\nenabled = false\n" + extra;
+}
+
+ScenarioSpec parse(const std::string& text) {
+    return parseScenarioText(text, "test.toml", ".");
+}
+
+void expectError(const std::string& text, const std::vector<std::string>& fragments) {
+    try {
+        parse(text);
+        ADD_FAILURE() << "no error for:\n" << text;
+    } catch (const std::invalid_argument& e) {
+        const std::string msg = e.what();
+        for (const std::string& f : fragments)
+            EXPECT_NE(msg.find(f), std::string::npos) << "'" << f << "' not in: " << msg;
+    }
+}
+
+std::string readFile(const std::string& path) {
+    std::ifstream in(path);
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+}  // namespace
+
+TEST(Scenario, ValidFileIsRead) {
+    const ScenarioSpec sp = parse(scenarioText());
+    EXPECT_EQ(sp.fidelity, Fidelity::Linear);
+    EXPECT_EQ(sp.numModes, 3);
+    EXPECT_DOUBLE_EQ(sp.duration_s, 0.2);
+    ASSERT_EQ(sp.hinges.size(), 2u);
+    EXPECT_EQ(sp.hinges[0].actuation.mode, HingeActuation::Mode::Locked);
+    EXPECT_EQ(sp.hinges[1].actuation.mode, HingeActuation::Mode::Free);
+    EXPECT_EQ(sp.hinges[1].torque.kind, TimeSignal::Kind::Sine);
+    EXPECT_NEAR(sp.hinges[1].torque(0.3125), 0.04, 1e-15);  // sin(2π 0.8 0.3125) = 1
+    EXPECT_EQ(sp.hinges[1].torque(31.0), 0.0);              // off after 30 s
+    EXPECT_FALSE(sp.frames.enabled);
+    ASSERT_EQ(sp.wing.innerPanels.size(), 1u);
+    EXPECT_DOUBLE_EQ(sp.wing.innerPanels[0].planform.span_m, 0.4);
+}
+
+TEST(Scenario, ShippedFilesAreValid) {
+    for (const char* m : {"section3-wing.toml", "section4-wing.toml"}) {
+        const FoldingWingFileSpec w = loadFoldingWingFile(kSource + "/examples/models/" + m);
+        EXPECT_NO_THROW(w.makeGeometry()) << m;
+    }
+    const ScenarioSpec sp = loadScenarioFile(kSource + "/examples/scenarios/fold-0-40-0.toml");
+    EXPECT_EQ(sp.fidelity, Fidelity::Nonlinear);
+    EXPECT_EQ(sp.hinges[1].actuation.mode, HingeActuation::Mode::Prescribed);
+    EXPECT_NEAR(sp.hinges[1].actuation.schedule.getMaxAngle(), 40 * SimTK::Pi / 180, 1e-14);
+    EXPECT_NEAR(sp.hinges[1].actuation.schedule.getAngle(sp.duration_s), 0.0, 1e-14);
+    // The swept wing's outer root chord is the inner panel's tip chord.
+    EXPECT_NEAR(sp.wing.outerPlate.planform.rootChord_m, sp.wing.innerPanels[0].planform.tipChord(),
+                1e-7);
+}
+
+TEST(Scenario, FileErrorsAreReportedClearly) {
+    // Unknown key, with the nearest known key suggested.
+    expectError(scenarioText("duraton_s = 3.0\n"),
+                {"test.toml", "duraton_s", "did you mean 'duration_s'"});
+    // Unknown table.
+    expectError(scenarioText("", "[gravty]\nenabled = true\n"),
+                {"gravty", "did you mean 'gravity'"});
+    // Bad angle units: radians where degrees are expected.
+    expectError(scenarioText("", "", "mode = \"locked\"\nangle_rad = 0.5\n"),
+                {"[hinges.fold] angle_rad", "degrees", "angle_deg"});
+    expectError(
+        scenarioText("", "",
+                     "mode = \"prescribed\"\ntimes_s = [0.0, 0.1]\nangles_rad = [0.0, 0.7]\n"),
+        {"angles_rad", "degrees", "angles_deg"});
+    // Negative duration.
+    {
+        std::string t = scenarioText();
+        t.replace(t.find("duration_s = 0.2"), 16, "duration_s = -1.0");
+        expectError(t, {"duration_s = -1.0", "out of range", "> 0"});
+    }
+    // Missing model file.
+    {
+        std::string t = scenarioText();
+        t.replace(t.find(kModel), kModel.size(), "/nonexistent/wing.toml");
+        expectError(t, {"model", "/nonexistent/wing.toml", "does not exist"});
+    }
+    // Report interval longer than the run.
+    {
+        std::string t = scenarioText();
+        t.replace(t.find("report_interval_s = 0.01"), 24, "report_interval_s = 5.0");
+        expectError(t, {"report_interval_s = 5.0", "longer than the run", "duration_s = 0.2"});
+    }
+    // A fold schedule outside the hinge stops.
+    expectError(
+        scenarioText("", "",
+                     "mode = \"prescribed\"\ntimes_s = [0.0, 0.1]\nangles_deg = [0.0, 60.0]\n"
+                     "[hinges.fold.stops]\nlower_deg = -10.0\nupper_deg = 45.0\n"),
+        {"angles_deg", "outside the hinge stops", "45"});
+    // A schedule that runs past the end of the run.
+    expectError(
+        scenarioText("", "",
+                     "mode = \"prescribed\"\ntimes_s = [0.0, 5.0]\nangles_deg = [0.0, 40.0]\n"),
+        {"times_s", "after the end of the run"});
+    // Times that do not increase.
+    expectError(
+        scenarioText("", "",
+                     "mode = \"prescribed\"\ntimes_s = [0.1, 0.1]\nangles_deg = [0.0, 40.0]\n"),
+        {"times_s", "increase strictly"});
+    // Wrong fidelity, a key of another mode, too many modes, a bad point load.
+    {
+        std::string t = scenarioText();
+        t.replace(t.find("fidelity = \"linear\""), 19, "fidelity = \"nonlinaer\"");
+        expectError(t, {"fidelity", "nonlinaer", "did you mean \"nonlinear\""});
+    }
+    expectError(scenarioText("", "", "mode = \"locked\"\nstiffness_N_m_rad = 3.0\n"),
+                {"stiffness_N_m_rad", "not used by mode = \"locked\""});
+    {
+        std::string t = scenarioText();
+        t.replace(t.find("modes = 3"), 9, "modes = 200");
+        expectError(t, {"modes = 200", "out of range"});
+    }
+    expectError(
+        scenarioText(
+            "", "[loads.point]\nx_m = 0.1\ny_m = 0.9\nkind = \"constant\"\namplitude_N = 1.0\n"),
+        {"[loads.point] y_m", "outside the outer plate"});
+    expectError(scenarioText("initial_deflection = \"static\"\n"),
+                {"initial_deflection", "needs gravity"});
+}
+
+TEST(Scenario, WingFileErrorsAreReportedClearly) {
+    const std::string good = readFile(kSource + "/examples/models/section4-wing.toml");
+    std::string bad = good;
+    bad.replace(bad.find("root_chord_m = 0.5682191"), 24, "root_chord_m = 0.6");
+    try {
+        parseFoldingWingText(bad, "wing.toml");
+        ADD_FAILURE() << "no error";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("must equal the inner panel's tip chord"),
+                  std::string::npos)
+            << e.what();
+    }
+    bad = good;
+    bad.replace(bad.find("span_m = 0.4"), 12, "spam_m = 0.4");
+    try {
+        parseFoldingWingText(bad, "wing.toml");
+        ADD_FAILURE() << "no error";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("did you mean 'span_m'"), std::string::npos)
+            << e.what();
+    }
+}
+
+TEST(Scenario, RunWritesCompleteFilesAndTheEnergyBalanceCloses) {
+    for (Fidelity fid : {Fidelity::Rigid, Fidelity::Linear, Fidelity::Nonlinear}) {
+        ScenarioSpec sp = parse(scenarioText());
+        sp.fidelity = fid;  // the same file in every fidelity
+        ScenarioRun run(sp);
+        const std::string out = scratch() + "/run-" + toString(fid);
+        ScenarioRunOptions o;
+        o.outDir = out;
+        const ScenarioResult r = run.run(o);
+        EXPECT_TRUE(r.complete) << r.failure;
+        EXPECT_EQ(r.rows, 21);
+        // Undamped: the torque's work is the change of energy.
+        EXPECT_GT(r.actuatorWork_J, 1e-6);
+        EXPECT_LT(std::abs(r.energyResidual_J), 1e-5 * r.energyScale_J) << toString(fid);
+        std::printf("[ energy ] %s: actuator work %.6e J, residual %.2e J (%.1e relative)\n",
+                    toString(fid), r.actuatorWork_J, r.energyResidual_J,
+                    r.energyResidual_J / r.energyScale_J);
+        const std::string csv = readFile(out + "/timeseries.csv");
+        EXPECT_EQ(csv.find("# partial"), std::string::npos);
+        EXPECT_NE(csv.find("t_s,theta1_deg,theta2_deg"), std::string::npos);
+        EXPECT_NE(csv.find("w_tip_m,tip_x_m,tip_y_m,tip_z_m,eta1,eta2,eta3,strain_energy_J"),
+                  std::string::npos);
+        const nlohmann::json j = nlohmann::json::parse(readFile(out + "/summary.json"));
+        EXPECT_TRUE(j["complete"].get<bool>());
+        EXPECT_EQ(j["fidelity"].get<std::string>(), toString(fid));
+        EXPECT_NEAR(j["end_time_s"].get<double>(), 0.2, 1e-12);
+        EXPECT_GT(j["steps"].get<int>(), 0);
+        // No temporary files left behind.
+        for (const auto& e : std::filesystem::directory_iterator(out))
+            EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
+    }
+}
+
+TEST(Scenario, PrescribedFoldUnderGravityBalancesMotorWork) {
+    const ScenarioSpec sp = parse(
+        scenarioText("initial_deflection = \"static\"\n", "[gravity]\nenabled = true\n",
+                     "mode = \"prescribed\"\ntimes_s = [0.02, 0.18]\nangles_deg = [0.0, 30.0]\n"));
+    ScenarioRun run(sp);
+    const ScenarioResult r = run.run(ScenarioRunOptions());
+    ASSERT_TRUE(r.complete) << r.failure;
+    EXPECT_NEAR(r.finalAngles_deg[1], 30.0, 1e-9);
+    EXPECT_GT(r.actuatorWork_J, 0.01);  // lifting the outer plate
+    EXPECT_LT(std::abs(r.energyResidual_J), 1e-4 * r.energyScale_J)
+        << "motor work " << r.actuatorWork_J << " J, residual " << r.energyResidual_J << " J";
+}
+
+TEST(Scenario, PlateLoadsDoTheWorkTheEnergyBalanceCounts) {
+    // The paper's transverse excitation p sin(2π F t) on the first transverse
+    // coordinate (p = 1, F = 10 Hz) plus a point force at the tip, with the
+    // wing clamped (both hinges locked); undamped.
+    const ScenarioSpec sp = parse(scenarioText(
+        "",
+        "[loads.modal]\nmode = 1\nkind = \"sine\"\namplitude = 1.0\nfrequency_Hz = 10.0\n"
+        "[loads.point]\nx_m = 0.2\ny_m = 0.3\ndirection = [0.0, 0.3, 1.0]\nkind = \"sine\"\n"
+        "amplitude_N = 0.5\nfrequency_Hz = 17.0\n",
+        "mode = \"locked\"\nangle_deg = 20.0\n"));
+    for (Fidelity fid : {Fidelity::Linear, Fidelity::Nonlinear}) {
+        ScenarioSpec s2 = sp;
+        s2.fidelity = fid;
+        ScenarioRun run(s2);
+        const ScenarioResult r = run.run(ScenarioRunOptions());
+        ASSERT_TRUE(r.complete) << r.failure;
+        EXPECT_EQ(r.actuatorWork_J, 0.0);  // locked hinges do no work
+        EXPECT_GT(r.energyScale_J, 1e-7);
+        EXPECT_LT(std::abs(r.energyResidual_J), 1e-4 * r.energyScale_J)
+            << toString(fid) << ": load work " << r.loadWork_J << " J, ΔE "
+            << r.finalEnergy_J - r.initialEnergy_J;
+        EXPECT_GT(r.maxAbsTipDeflection_m, 1e-5);
+    }
+}
+
+TEST(Scenario, InterruptedRunIsMarkedPartial) {
+    const ScenarioSpec sp = parse(scenarioText());
+    ScenarioRun run(sp);
+    volatile std::sig_atomic_t flag = 1;
+    ScenarioRunOptions o;
+    o.outDir = scratch() + "/interrupted";
+    o.interrupt = &flag;
+    const ScenarioResult r = run.run(o);
+    EXPECT_FALSE(r.complete);
+    EXPECT_NE(r.failure.find("interrupted"), std::string::npos);
+    const std::string csv = readFile(o.outDir + "/timeseries.csv");
+    EXPECT_EQ(csv.rfind("# partial: interrupted", 0), 0u) << csv.substr(0, 80);
+    const nlohmann::json j = nlohmann::json::parse(readFile(o.outDir + "/summary.json"));
+    EXPECT_FALSE(j["complete"].get<bool>());
+}
+
+TEST(Scenario, NonFiniteStateStopsTheRunMarkedPartial) {
+    ScenarioSpec sp = parse(scenarioText());
+    // A torque that becomes infinite at t = 0.05 s (not writable in a file:
+    // the reader refuses non-finite numbers).
+    sp.hinges[1].torque.kind = TimeSignal::Kind::Constant;
+    sp.hinges[1].torque.amplitude = std::numeric_limits<double>::infinity();
+    sp.hinges[1].torque.start_s = 0.05;
+    ScenarioRun run(sp);
+    ScenarioRunOptions o;
+    o.outDir = scratch() + "/nonfinite";
+    const ScenarioResult r = run.run(o);
+    EXPECT_FALSE(r.complete);
+    EXPECT_LT(r.endTime_s, 0.1);
+    std::printf("[ partial ] %s at t = %.4f s\n", r.failure.c_str(), r.endTime_s);
+    const std::string csv = readFile(o.outDir + "/timeseries.csv");
+    EXPECT_EQ(csv.rfind("# partial: ", 0), 0u) << csv.substr(0, 200);
+    // No NaN or infinity reaches the data rows.
+    std::istringstream lines(csv);
+    std::string line;
+    int dataRows = 0;
+    while (std::getline(lines, line)) {
+        if (line.empty() || line[0] == '#' || line[0] == 't') continue;
+        ++dataRows;
+        EXPECT_EQ(line.find("nan"), std::string::npos) << line;
+        EXPECT_EQ(line.find("inf"), std::string::npos) << line;
+    }
+    EXPECT_GE(dataRows, 2) << r.failure << " at "
+                           << r.endTime_s;  // what was computed before the failure is kept
+    const nlohmann::json j = nlohmann::json::parse(readFile(o.outDir + "/summary.json"));
+    EXPECT_FALSE(j["complete"].get<bool>());
+    EXPECT_FALSE(j["failure"].get<std::string>().empty());
+}
+
+TEST(Scenario, CommandLineRunAndErrors) {
+    const std::string cli = FLEXFOLD_CLI;
+    const std::string file = scratch() + "/cli.toml";
+    {
+        std::ofstream f(file);
+        f << scenarioText();
+    }
+    const std::string out = scratch() + "/cli-out";
+    int rc = std::system((cli + " run " + file + " --out " + out +
+                          " --fidelity nonlinear --no-render > " + scratch() + "/cli.log 2>&1")
+                             .c_str());
+    EXPECT_EQ(WEXITSTATUS(rc), 0) << readFile(scratch() + "/cli.log");
+    EXPECT_TRUE(std::filesystem::exists(out + "/timeseries.csv"));
+    const nlohmann::json j = nlohmann::json::parse(readFile(out + "/summary.json"));
+    EXPECT_EQ(j["fidelity"].get<std::string>(), "nonlinear");
+    EXPECT_NE(readFile(scratch() + "/cli.log").find("100%"),
+              std::string::npos);  // progress on stderr
+
+    {
+        std::ofstream f(file);
+        f << scenarioText("duraton_s = 1.0\n");
+    }
+    rc = std::system(
+        (cli + " run " + file + " --out " + out + " --no-render > " + scratch() + "/cli2.log 2>&1")
+            .c_str());
+    EXPECT_EQ(WEXITSTATUS(rc), 2);
+    EXPECT_NE(readFile(scratch() + "/cli2.log").find("did you mean 'duration_s'"),
+              std::string::npos);
+    rc = std::system(
+        (cli + " run " + file + " --out " + out + " --fidelity stiff > /dev/null 2>&1").c_str());
+    EXPECT_EQ(WEXITSTATUS(rc), 2);
+}

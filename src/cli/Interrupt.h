@@ -57,7 +57,7 @@ public:
     InterruptGuard& operator=(const InterruptGuard&) = delete;
 
     /** The flag the handlers set to the signal number (0: none). Pass it to
-     * the library (ScenarioRunOptions::interrupt, SpinupOptions::interrupt,
+     * the library (ScenarioRunOptions::control, SpinupOptions::interrupt,
      * CampbellOptions::interrupt), which stops when *flag != 0. */
     const volatile std::sig_atomic_t* getFlag() const;
     bool isInterrupted() const { return getSignal() != 0; }

@@ -28,6 +28,8 @@
 #include <iostream>
 #include <stdexcept>
 
+#include <unistd.h>
+
 namespace flexfold {
 namespace cli {
 
@@ -150,8 +152,8 @@ void runScenarioCommand(const ScenarioCommandArgs& a) {
     {
         ScenarioRunOptions o;
         o.outDir = a.outDir;
-        o.progress = &std::cerr;
-        o.interrupt = guard.getFlag();
+        o.control.onProgress = makeProgressPrinter(std::cerr, ::isatty(STDERR_FILENO) != 0);
+        o.control.stopFlag = guard.getFlag();
         res = run.run(o);
     }
 

@@ -257,7 +257,7 @@ Json runTimeCase(const CaseContext& ctx, const StudyCase& c, const std::string& 
     try {
         rec->sample(s0);
         ScenarioRunOptions o;
-        o.interrupt = ctx.interrupt;
+        o.control.stopFlag = ctx.interrupt;
         res = run.run(o);
         if (!res.complete) {
             if (rec->diverged)

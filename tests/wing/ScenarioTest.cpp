@@ -280,7 +280,7 @@ TEST(Scenario, InterruptedRunIsMarkedPartial) {
     volatile std::sig_atomic_t flag = 1;
     ScenarioRunOptions o;
     o.outDir = scratch() + "/interrupted";
-    o.interrupt = &flag;
+    o.control.stopFlag = &flag;
     const ScenarioResult r = run.run(o);
     EXPECT_FALSE(r.complete);
     EXPECT_NE(r.failure.find("interrupted"), std::string::npos);

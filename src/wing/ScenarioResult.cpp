@@ -1,0 +1,43 @@
+#include "flexfold/wing/ScenarioResult.h"
+
+#include <nlohmann/json.hpp>
+
+namespace flexfold {
+
+std::string ScenarioResult::toJson(const ScenarioSpec& spec) const {
+    // ordered_json keeps the keys in the order a reader expects; non-finite
+    // numbers are written as null.
+    nlohmann::ordered_json j;
+    j["complete"] = complete;
+    if (!complete) j["failure"] = failure;
+    j["scenario"] = spec.fileName;
+    j["description"] = spec.description;
+    j["model"] = spec.modelFile;
+    j["fidelity"] = toString(spec.fidelity);
+    j["modes"] = spec.numModes;
+    j["damping_ratio"] = spec.dampingRatio;
+    j["duration_s"] = spec.duration_s;
+    j["end_time_s"] = endTime_s;
+    j["integrator"] = spec.integrator;
+    j["accuracy"] = spec.accuracy;
+    j["steps"] = steps;
+    j["rows"] = rows;
+    j["wall_time_s"] = wallTime_s;
+    j["max_abs_tip_deflection_m"] = maxAbsTipDeflection_m;
+    j["time_of_max_tip_deflection_s"] = timeOfMaxTipDeflection_s;
+    j["final_tip_deflection_m"] = finalTipDeflection_m;
+    j["final_angles_deg"] = finalAngles_deg;
+    nlohmann::ordered_json e;
+    e["initial_J"] = initialEnergy_J;
+    e["final_J"] = finalEnergy_J;
+    e["actuator_work_J"] = actuatorWork_J;
+    e["load_work_J"] = loadWork_J;
+    e["damping_loss_J"] = dampingLoss_J;
+    e["residual_J"] = energyResidual_J;
+    e["scale_J"] = energyScale_J;
+    e["relative_residual"] = energyScale_J > 0 ? energyResidual_J / energyScale_J : 0.0;
+    j["energy"] = e;
+    return j.dump(2) + "\n";
+}
+
+}  // namespace flexfold

@@ -1,0 +1,244 @@
+#include "flexfold/wing/ScenarioRun.h"
+
+#include "flexfold/util/AtomicWrite.h"
+#include "wing/internal/RunSampler.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+
+namespace flexfold {
+
+using namespace SimTK;
+using internal::RunSampler;
+using internal::RunStopped;
+
+namespace {
+
+/** Samples the run at every sample time (and at the report times the
+ * TimeStepper lands on). */
+class SampleReporter : public PeriodicEventReporter {
+public:
+    SampleReporter(std::shared_ptr<RunSampler> sampler, double interval)
+        : PeriodicEventReporter(interval), sampler_(std::move(sampler)) {}
+    void handleEvent(const State& s) const override { sampler_->sample(s, false); }
+
+private:
+    std::shared_ptr<RunSampler> sampler_;
+};
+
+std::unique_ptr<Integrator> makeIntegrator(const std::string& name, MultibodySystem& system) {
+    if (name == "rk-merson") return std::make_unique<RungeKuttaMersonIntegrator>(system);
+    if (name == "rk3") return std::make_unique<RungeKutta3Integrator>(system);
+    if (name == "rk-feldberg") return std::make_unique<RungeKuttaFeldbergIntegrator>(system);
+    if (name == "cpodes")
+        return std::make_unique<CPodesIntegrator>(system, CPodes::BDF, CPodes::Newton);
+    if (name == "verlet") return std::make_unique<VerletIntegrator>(system);
+    throw std::invalid_argument("unknown integrator '" + name + "'");
+}
+
+}  // namespace
+
+struct ScenarioRun::Impl {
+    ScenarioSpec spec;
+    MultibodySystem system;
+    SimbodyMatterSubsystem matter{system};
+    GeneralForceSubsystem forces{system};
+    std::unique_ptr<FoldingWing> wing;
+    std::shared_ptr<RunSampler> sampler;
+    bool realized = false;
+    State initial;
+};
+
+ScenarioRun::ScenarioRun(const ScenarioSpec& spec) : impl_(std::make_unique<Impl>()) {
+    Impl& d = *impl_;
+    d.spec = spec;
+    d.matter.setShowDefaultGeometry(false);
+    const std::string where = spec.fileName.empty() ? std::string("scenario") : spec.fileName;
+    try {
+        FoldingWingGeometry geometry = spec.wing.makeGeometry();
+        FoldingWingOptions o;
+        o.plate.fidelity = spec.fidelity;
+        o.plate.numModes = spec.numModes;
+        if (spec.dampingRatio > 0) o.plate.dampingRatio = {spec.dampingRatio};
+        for (const ScenarioHinge& h : spec.hinges) {
+            HingeActuation a = h.actuation;
+            a.torque = h.torque.toFunction();
+            o.hinges.push_back(a);
+        }
+        d.wing = std::make_unique<FoldingWing>(d.forces, d.matter.updGround(),
+                                               scenarioWingPlacement(), geometry, o);
+        FlexiblePlate& plate = d.wing->updOuterPlate();
+        if (spec.hasModalLoad && !spec.modalLoad.isNone())
+            plate.addModalForce(spec.modalLoadMode, spec.modalLoad.toFunction());
+        if (spec.hasPointLoad && !spec.pointLoad.isNone())
+            plate.addPointForce(spec.pointLoadPoint_m[0], spec.pointLoadPoint_m[1],
+                                spec.pointLoadDirection, spec.pointLoadInGround,
+                                spec.pointLoad.toFunction());
+    } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(where + ": " + e.what());
+    }
+    if (spec.gravity) Force::UniformGravity(d.forces, d.matter, spec.gravity_m_s2);
+
+    // Power and energy are sampled more finely than the CSV rows (at least 16
+    // samples per period of the first retained mode), from interpolated states.
+    const PlateModel& pm = d.wing->getOuterPlate().getPlateModel();
+    const double T1 = 2 * Pi / pm.getNaturalFrequency_rad_s(0);
+    int rowEvery = std::max(1, int(std::ceil(spec.reportInterval_s / (T1 / 16) - 1e-9)));
+    rowEvery = std::min(rowEvery + rowEvery % 2, 64);  // even: rows fall on completed Simpson pairs
+    const double sampleInterval = spec.reportInterval_s / rowEvery;
+    const double ctol = spec.constraintTolerance > 0 ? spec.constraintTolerance : spec.accuracy;
+    const double maxConstraintError =
+        spec.maxConstraintErrorFactor * ctol * spec.wing.outerPlate.planform.span_m;
+    d.sampler =
+        std::make_shared<RunSampler>(d.spec, d.system, *d.wing, rowEvery, maxConstraintError);
+    d.system.addEventReporter(new SampleReporter(d.sampler, sampleInterval));
+}
+
+ScenarioRun::~ScenarioRun() = default;
+
+const ScenarioSpec& ScenarioRun::getSpec() const {
+    return impl_->spec;
+}
+MultibodySystem& ScenarioRun::updSystem() {
+    return impl_->system;
+}
+const MultibodySystem& ScenarioRun::getSystem() const {
+    return impl_->system;
+}
+const SimbodyMatterSubsystem& ScenarioRun::getMatter() const {
+    return impl_->matter;
+}
+const FoldingWing& ScenarioRun::getWing() const {
+    return *impl_->wing;
+}
+
+const State& ScenarioRun::getInitialState() {
+    Impl& d = *impl_;
+    if (d.realized) return d.initial;
+    State s = d.system.realizeTopology();
+    d.system.realize(s, Stage::Model);
+    d.wing->setInitialState(s);
+    if (d.spec.initialDeflection == "static" && d.spec.gravity &&
+        d.spec.fidelity != Fidelity::Rigid) {
+        // η = K⁻¹ Q with Q_i = (g·z_F) ∫ m φ_i dA: the linear static deflection
+        // under the gravity component normal to the plate in its initial pose.
+        d.system.realize(s, Stage::Position);
+        const FlexiblePlate& plate = d.wing->getOuterPlate();
+        const Vec3 g_F = ~plate.getFrame().getBodyRotation(s) * d.spec.gravity_m_s2;
+        const ModalData md = plate.getPlateModel().calcModalData(d.spec.numModes);
+        Vector eta(d.spec.numModes, 0.0);
+        for (int i = 0; i < d.spec.numModes; ++i) eta[i] = g_F[2] * md.a[i] / md.K(i, i);
+        plate.setModalAmplitudes(s, eta);
+    }
+    d.system.realize(s, Stage::Velocity);
+    d.initial = s;
+    d.realized = true;
+    return d.initial;
+}
+
+ScenarioResult ScenarioRun::run(const ScenarioRunOptions& options) {
+    Impl& d = *impl_;
+    const ScenarioSpec& sp = d.spec;
+    const State& s0 = getInitialState();
+    RunSampler& r = *d.sampler;
+    r.begin(options.control);
+    const auto wallStart = std::chrono::steady_clock::now();
+
+    std::unique_ptr<Integrator> integ = makeIntegrator(sp.integrator, d.system);
+    integ->setAccuracy(sp.accuracy);
+    integ->setConstraintTolerance(sp.constraintTolerance > 0 ? sp.constraintTolerance
+                                                             : sp.accuracy);
+    if (sp.maxStep_s > 0) integ->setMaximumStepSize(sp.maxStep_s);
+
+    ScenarioResult res;
+    double tFail = 0;
+    // Simbody asserts (its Debian build keeps assertions) when an integrator
+    // that never initialised is asked for its time or step count.
+    bool initialized = false;
+    try {
+        TimeStepper ts(d.system, *integ);
+        try {
+            ts.initialize(s0);
+            initialized = true;
+        } catch (const std::exception& e) {
+            throw RunStopped(
+                std::string("the initial state cannot be assembled (constraints that cannot be "
+                            "satisfied?): ") +
+                    e.what(),
+                s0.getTime());
+        }
+        // Return every few hundred internal steps (and at every report) so
+        // that a stop request is seen even when the step size has collapsed
+        // and no report comes.
+        integ->setInternalStepLimit(200);
+        ts.setReportAllSignificantStates(true);
+        while (integ->getTime() < sp.duration_s * (1 - 1e-12) && !integ->isSimulationOver()) {
+            ts.stepTo(sp.duration_s);
+            r.checkStop(integ->getTime());
+        }
+        if (integ->getTime() < sp.duration_s * (1 - 1e-12)) {
+            // The integrator ends a run early only on termination requests.
+            const std::string why =
+                integ->isSimulationOver()
+                    ? Integrator::getTerminationReasonString(integ->getTerminationReason())
+                    : std::string("unknown reason");
+            throw RunStopped("the integrator stopped early (" + why + ")", integ->getTime());
+        }
+        if (r.getLastTime() < sp.duration_s * (1 - 1e-12)) r.sample(integ->getState(), true);
+        res.complete = true;
+    } catch (const RunStopped& e) {
+        res.failure = e.what();
+        tFail = e.t;
+    } catch (const std::exception& e) {
+        res.failure = std::string("integration failed: ") + e.what();
+        tFail = initialized ? integ->getTime() : s0.getTime();
+    }
+    // Trim Simbody's multi-line messages to their first meaningful lines.
+    if (res.failure.size() > 600) res.failure = res.failure.substr(0, 600) + "...";
+    for (char& c : res.failure)
+        if (c == '\n' || c == '\r') c = ' ';
+
+    const internal::EnergyLedger& e = r.getLedger();
+    res.wallTime_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
+    res.steps = initialized ? integ->getNumStepsTaken() : 0;
+    res.rows = r.getRecorder().getNumRows();
+    res.endTime_s = std::max(r.getLastTime(), 0.0);
+    res.maxAbsTipDeflection_m = r.getMaxAbsTipDeflection();
+    res.timeOfMaxTipDeflection_s = r.getTimeOfMaxTipDeflection();
+    res.finalTipDeflection_m = r.getLastTipDeflection();
+    res.finalAngles_deg = r.getLastAngles_deg();
+    res.initialEnergy_J = e.initialEnergy();
+    res.finalEnergy_J = e.energy();
+    res.actuatorWork_J = e.actuatorWork();
+    res.loadWork_J = e.loadWork();
+    res.dampingLoss_J = e.dampingLoss();
+    res.energyResidual_J = e.residual();
+    res.energyScale_J = e.scale();
+
+    if (!options.outDir.empty()) {
+        std::filesystem::create_directories(options.outDir);
+        if (sp.writeCsv) {
+            std::string partial;
+            if (!res.complete) {
+                char b[64];
+                std::snprintf(b, sizeof b, " at t = %.6g s", tFail);
+                partial = "# partial: " + res.failure + b + "\n";
+            }
+            const std::string header = "# flexfold run " + sp.fileName + ": fidelity " +
+                                       toString(sp.fidelity) + ", " + std::to_string(sp.numModes) +
+                                       " modes; angles in degrees, w_tip along the outer "
+                                       "plate's z_F\n";
+            writeFileAtomically(options.outDir + "/timeseries.csv",
+                                r.getRecorder().csvText(partial, header));
+        }
+        writeFileAtomically(options.outDir + "/summary.json", res.toJson(sp));
+    }
+    return res;
+}
+
+}  // namespace flexfold

@@ -1,0 +1,266 @@
+#include "wing/internal/RunSampler.h"
+
+#include "util/Require.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace flexfold {
+namespace internal {
+
+using namespace SimTK;
+
+namespace {
+const double kDeg = Pi / 180.0;
+}  // namespace
+
+// ------------------------------------------------------------ integrals ----
+
+void SimpsonIntegral::start(double t, double f) {
+    t0_ = t;
+    f0_ = f;
+    pending_ = false;
+    done_ = value_ = 0;
+}
+
+void SimpsonIntegral::add(double t, double f) {
+    if (!pending_) {
+        t1_ = t;
+        f1_ = f;
+        pending_ = true;
+        value_ = done_ + 0.5 * (t1_ - t0_) * (f0_ + f1_);
+        return;
+    }
+    const double h0 = t1_ - t0_, h1 = t - t1_;
+    done_ += (h0 + h1) / 6 *
+             ((2 - h1 / h0) * f0_ + (h0 + h1) * (h0 + h1) / (h0 * h1) * f1_ + (2 - h0 / h1) * f);
+    t0_ = t;
+    f0_ = f;
+    pending_ = false;
+    value_ = done_;
+}
+
+// --------------------------------------------------------------- ledger ----
+
+void EnergyLedger::add(double t, double actuatorPower, double loadPower, double dampingRate,
+                       double kineticEnergy, double strainEnergy, double energy) {
+    if (!started_) {
+        actuator_.start(t, actuatorPower);
+        load_.start(t, loadPower);
+        damping_.start(t, dampingRate);
+        started_ = true;
+        E0_ = energy;
+    } else if (t > lastT_) {
+        actuator_.add(t, actuatorPower);
+        load_.add(t, loadPower);
+        damping_.add(t, dampingRate);
+    }
+    lastT_ = t;
+    E_ = energy;
+    maxKE_ = std::max(maxKE_, kineticEnergy);
+    maxStrain_ = std::max(maxStrain_, strainEnergy);
+}
+
+double EnergyLedger::residual() const {
+    return E_ - E0_ - actuatorWork() - loadWork() + dampingLoss();
+}
+
+double EnergyLedger::scale() const {
+    return std::max(
+        {std::abs(actuatorWork()) + std::abs(loadWork()), dampingLoss(), maxKE_ + maxStrain_});
+}
+
+// --------------------------------------------------------------- health ----
+
+void RunHealth::checkState(const State& s) const {
+    const double t = s.getTime();
+    const Vector& q = s.getQ();
+    const Vector& u = s.getU();
+    for (int i = 0; i < q.size(); ++i)
+        if (!std::isfinite(q[i]))
+            throw RunStopped("non-finite state (generalized coordinate " + std::to_string(i) + ")",
+                             t);
+    for (int i = 0; i < u.size(); ++i)
+        if (!std::isfinite(u[i]))
+            throw RunStopped("non-finite state (generalized speed " + std::to_string(i) + ")", t);
+}
+
+void RunHealth::checkFinite(double tipDeflection_m, double energy_J, double t) const {
+    if (!std::isfinite(tipDeflection_m) || !std::isfinite(energy_J))
+        throw RunStopped("non-finite tip deflection or energy", t);
+}
+
+void RunHealth::checkConstraintError(double error_m, double t) const {
+    if (!std::isfinite(error_m)) throw RunStopped("non-finite constraint error", t);
+    if (maxConstraintError_ > 0 && error_m > maxConstraintError_)
+        throw RunStopped("the plate's foreshortening constraint cannot be satisfied: its error " +
+                             num(error_m) + " m exceeds " + num(maxConstraintError_) + " m (" +
+                             num(factor_) + " x the constraint tolerance x the span)",
+                         t);
+}
+
+void RunHealth::checkEnergyBalance(const EnergyLedger& ledger, long sampleCount, double t) const {
+    if (!(maxEnergyGrowth_ > 0) || sampleCount < 16 || sampleCount % 2 != 0) return;
+    // Energy created by the integration (the balance's residual), against the
+    // energy that moved; a floor keeps round-off of E0 from counting.
+    const double created = ledger.residual();
+    const double scale = ledger.scale();
+    if (created > maxEnergyGrowth_ * scale &&
+        created > 1e-9 * (1 + std::abs(ledger.initialEnergy())))
+        throw RunStopped(
+            "energy growing without bound: the energy balance E - E0 - W + D = " + num(created) +
+                " J exceeds max_energy_growth = " + num(maxEnergyGrowth_) +
+                " of the energy scale " + num(scale) +
+                " J (energy created by the integration; try a smaller accuracy or "
+                "max_step_s)",
+            t);
+}
+
+// ------------------------------------------------------------- recorder ----
+
+void TimeSeriesRecorder::addRow(const std::vector<double>& row, double t) {
+    for (size_t i = 0; i < row.size(); ++i)
+        if (!std::isfinite(row[i]))
+            throw RunStopped("non-finite value in CSV column " +
+                                 (i < columns_.size() ? columns_[i] : std::to_string(i)),
+                             t);
+    char b[32];
+    for (size_t i = 0; i < row.size(); ++i) {
+        std::snprintf(b, sizeof b, "%.10g", row[i]);
+        rowsText_ += b;
+        rowsText_ += i + 1 < row.size() ? ',' : '\n';
+    }
+    ++rows_;
+}
+
+std::string TimeSeriesRecorder::csvText(const std::string& partialLine,
+                                        const std::string& header) const {
+    std::string text = partialLine + header;
+    for (size_t i = 0; i < columns_.size(); ++i)
+        text += columns_[i] + (i + 1 < columns_.size() ? "," : "\n");
+    return text + rowsText_;
+}
+
+void TimeSeriesRecorder::clear() {
+    rowsText_.clear();
+    rows_ = 0;
+}
+
+// -------------------------------------------------------------- sampler ----
+
+RunSampler::RunSampler(const ScenarioSpec& spec, const MultibodySystem& system,
+                       const FoldingWing& wing, int rowEvery, double maxConstraintError_m)
+    : spec_(spec),
+      system_(system),
+      wing_(wing),
+      rowEvery_(rowEvery),
+      health_(maxConstraintError_m, spec.maxConstraintErrorFactor, spec.maxEnergyGrowth) {
+    const PlateModel& pm = wing.getOuterPlate().getPlateModel();
+    for (int i = 0; i < spec.numModes; ++i) omega_.push_back(pm.getNaturalFrequency_rad_s(i));
+    const int nh = wing.getNumHinges();
+    std::vector<std::string> c{"t_s"};
+    for (int k = 0; k < nh; ++k) c.push_back("theta" + std::to_string(k + 1) + "_deg");
+    for (int k = 0; k < nh; ++k) c.push_back("theta" + std::to_string(k + 1) + "_dot_deg_s");
+    for (int k = 0; k < nh; ++k) c.push_back("tau" + std::to_string(k + 1) + "_N_m");
+    for (const char* n : {"w_tip_m", "tip_x_m", "tip_y_m", "tip_z_m"}) c.push_back(n);
+    for (int i = 0; i < spec.numModes; ++i) c.push_back("eta" + std::to_string(i + 1));
+    for (const char* n :
+         {"strain_energy_J", "kinetic_energy_J", "total_energy_J", "actuator_work_J", "load_work_J",
+          "damping_loss_J", "energy_residual_J", "constraint_error_m"})
+        c.push_back(n);
+    recorder_.setColumns(std::move(c));
+}
+
+void RunSampler::begin(const RunControl& control) {
+    control_ = control;
+    ledger_ = EnergyLedger();
+    recorder_.clear();
+    samples_ = 0;
+    lastT_ = -1;
+    maxW_ = tMaxW_ = lastW_ = 0;
+    lastAngles_.clear();
+    nextProgress_ = 1;
+}
+
+void RunSampler::checkStop(double t) const {
+    if (control_.stopRequested()) throw RunStopped(control_.stopReason(), t);
+}
+
+void RunSampler::sample(const State& s, bool forceRow) {
+    const double t = s.getTime();
+    checkStop(t);
+    health_.checkState(s);
+    system_.realize(s, Stage::Acceleration);
+    const FlexiblePlate& plate = wing_.getOuterPlate();
+    const Vector eta = plate.getModalAmplitudes(s);
+    const Vector etad = plate.getModalRates(s);
+    const double Pact = wing_.calcActuatorPower(s);
+    double Pload = 0;
+    if (spec_.hasModalLoad && spec_.modalLoadMode < etad.size())
+        Pload += spec_.modalLoad(t) * etad[spec_.modalLoadMode];
+    if (spec_.hasPointLoad) {
+        const Vec3 dirUnit = spec_.pointLoadDirection / spec_.pointLoadDirection.norm();
+        const Vec3 dir_G =
+            spec_.pointLoadInGround ? dirUnit : plate.getFrame().getBodyRotation(s) * dirUnit;
+        const Vec3 v = plate.findPointVelocityInGround(s, spec_.pointLoadPoint_m[0],
+                                                       spec_.pointLoadPoint_m[1]);
+        Pload += spec_.pointLoad(t) * (~dir_G * v);
+    }
+    double D = 0;
+    for (int i = 0; i < etad.size(); ++i)
+        D += 2 * spec_.dampingRatio * omega_[size_t(i)] * etad[i] * etad[i];
+    const double KE = system_.calcKineticEnergy(s);
+    const double strain = plate.calcStrainEnergy(s);
+    const double E = system_.calcEnergy(s);
+    ledger_.add(t, Pact, Pload, D, KE, strain, E);
+    lastT_ = t;
+    const double w = wing_.calcTipDeflection(s);
+    health_.checkFinite(w, E, t);
+    const double constraintError = plate.calcConstraintError(s);
+    health_.checkConstraintError(constraintError, t);
+    health_.checkEnergyBalance(ledger_, samples_, t);
+    lastW_ = w;
+    if (std::abs(w) > maxW_) {
+        maxW_ = std::abs(w);
+        tMaxW_ = t;
+    }
+    const int nh = wing_.getNumHinges();
+    lastAngles_.assign(size_t(nh), 0.0);
+    for (int k = 0; k < nh; ++k) lastAngles_[size_t(k)] = wing_.getHingeAngle(s, k) / kDeg;
+
+    if (spec_.writeCsv && (forceRow || samples_ % rowEvery_ == 0)) {
+        const Vec3 tip = wing_.findTipLocationInGround(s);
+        std::vector<double> row;
+        row.reserve(recorder_.getColumns().size());
+        row.push_back(t);
+        for (int k = 0; k < nh; ++k) row.push_back(wing_.getHingeAngle(s, k) / kDeg);
+        for (int k = 0; k < nh; ++k) row.push_back(wing_.getHingeRate(s, k) / kDeg);
+        for (int k = 0; k < nh; ++k) row.push_back(wing_.calcHingeTorque(s, k));
+        row.push_back(w);
+        row.push_back(tip[0]);
+        row.push_back(tip[1]);
+        row.push_back(tip[2]);
+        for (int i = 0; i < spec_.numModes; ++i) row.push_back(i < eta.size() ? eta[i] : 0.0);
+        row.push_back(strain);
+        row.push_back(KE);
+        row.push_back(E);
+        row.push_back(ledger_.actuatorWork());
+        row.push_back(ledger_.loadWork());
+        row.push_back(ledger_.dampingLoss());
+        row.push_back(ledger_.residual());
+        row.push_back(constraintError);
+        recorder_.addRow(row, t);
+    }
+    ++samples_;
+    const double T = spec_.duration_s;
+    while (nextProgress_ <= 20 && t >= T * nextProgress_ / 20.0 * (1 - 1e-12)) {
+        char b[96];
+        std::snprintf(b, sizeof b, "t = %.3f s of %.3f s", t, T);
+        control_.progress("run", T * nextProgress_ / 20.0, T, b);
+        ++nextProgress_;
+    }
+}
+
+}  // namespace internal
+}  // namespace flexfold

@@ -4,7 +4,11 @@
 //    of continuum energies and integrals do not reuse the library's;
 //  - running the built `flexfold` program (FLEXFOLD_CLI) and capturing its
 //    exit code, stdout and stderr;
-//  - per-process temporary paths (CTest runs tests in parallel).
+//  - per-process temporary paths (CTest runs tests in parallel);
+//  - FLEXFOLD_REQUIRE_TOOL: a test that needs an external program (ccx,
+//    ffmpeg) skips with the reason when it is missing on a developer's
+//    machine, and fails instead in CI (CI=true) and under
+//    scripts/run-tests.sh (FLEXFOLD_REQUIRE_TOOLS=1).
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -12,6 +16,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -57,6 +63,14 @@ inline std::string tempPath(const std::string& name) {
     return ::testing::TempDir() + "flexfold_test_" + std::to_string(getpid()) + "_" + name;
 }
 
+/** True when a missing tool must fail a test rather than skip it: the
+ * environment has CI=true or FLEXFOLD_REQUIRE_TOOLS set to anything but 0. */
+inline bool toolsAreRequired() {
+    const char* ci = std::getenv("CI");
+    const char* req = std::getenv("FLEXFOLD_REQUIRE_TOOLS");
+    return (ci && std::strcmp(ci, "true") == 0) || (req && *req && std::strcmp(req, "0") != 0);
+}
+
 struct CliRun {
     int exitCode = -1;  ///< -1: did not exit normally (or could not start)
     std::string out, err;
@@ -84,3 +98,15 @@ inline CliRun runCli(const std::string& args) {
 
 }  // namespace test
 }  // namespace flexfold
+
+/** In a TEST body: unless `available`, skip with `reason` (a stream
+ * expression), or fail when tools are required (toolsAreRequired()). */
+#define FLEXFOLD_REQUIRE_TOOL(available, reason)                                             \
+    do {                                                                                     \
+        if (!(available)) {                                                                  \
+            if (::flexfold::test::toolsAreRequired())                                        \
+                FAIL() << reason                                                             \
+                       << " (a skip is a failure when CI=true or FLEXFOLD_REQUIRE_TOOLS=1)"; \
+            GTEST_SKIP() << reason;                                                          \
+        }                                                                                    \
+    } while (0)

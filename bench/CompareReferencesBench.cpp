@@ -1,5 +1,5 @@
 // Cost against accuracy of every model of the hinged plate, in one run
-// (issue 6; docs/reference-models.md, section 5). Google Benchmark reports
+// (docs/reference-models.md, section 5). Google Benchmark reports
 // the time of one run (use --benchmark_repetitions=5 for medians); the
 // counter `error` is the run's relative error against a converged reference
 // computed once at start-up, so that time can be read at matched accuracy.

@@ -132,7 +132,7 @@ void BM_EvalHAllPairs6(benchmark::State& state) {
 }
 BENCHMARK(BM_EvalHAllPairs6)->Unit(benchmark::kMicrosecond);
 
-// Membrane foreshortening (issue 8): the extra precomputation (one in-plane
+// Membrane foreshortening: the extra precomputation (one in-plane
 // Ritz problem per mode pair and the quartic tensor over pairs) against the
 // number of membrane modes, 8 x 7 bending basis, 10 x 10 in-plane functions.
 // Compare with BM_BuildFibre8x7 (the fibre-wise forms of all 56 functions).

@@ -1,15 +1,11 @@
-// The study subcommands (include/flexfold/Studies.h, docs/studies.md):
+// The study subcommands (include/flexfold/studies/Studies.h, docs/studies.md):
 //   flexfold torque-sweep | frequencies | excitation | compare  STUDY.toml --out DIR
 //       [--threads N] [--shard i/n] [--merge SHARD_DIR...] [--no-render]
 // A thin layer over flexfold::runStudy / mergeStudyShards; the frequencies
 // command also draws the mode shapes (OSMesa renderer) of the cases it ran
 // or merged.
 #include "cli/Commands.h"
-// SIGINT/SIGTERM handling (issue 7) where the tree has it.
-#if __has_include("cli/Interrupt.h")
 #include "cli/Interrupt.h"
-#define FLEXFOLD_STUDY_INTERRUPT 1
-#endif
 
 #include "flexfold/studies/Studies.h"
 
@@ -147,15 +143,11 @@ void runStudyCommand(StudyKind kind, const StudyArgs& a) {
         o.threads = a.threads;
         o.shard = StudyShard::parse(a.shard);
         o.progress = &std::cerr;
-#ifdef FLEXFOLD_STUDY_INTERRUPT
         InterruptGuard guard;
         o.interrupt = guard.getFlag();
         r = runStudy(spec, o);
         guard.throwIfInterrupted(toString(kind), "finished cases are in " + a.outDir +
                                                      "; summary.json says complete: false");
-#else
-        r = runStudy(spec, o);
-#endif
     }
     for (const std::string& n : r.notes) std::cerr << toString(kind) << ": " << n << "\n";
     if (kind == StudyKind::Frequencies && !a.noRender && r.complete) {

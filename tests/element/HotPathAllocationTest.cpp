@@ -1,6 +1,5 @@
 // The plate's custom Simbody elements evaluate without heap allocation per
-// call (issue 3: "the force and constraint evaluate without heap allocation
-// per call"). This test program replaces the global operator new with a
+// call. This test program replaces the global operator new with a
 // counting one; each callback Simbody calls on the hot path is called
 // directly, through the Implementation objects the Simbody handles own,
 // with its argument arrays allocated beforehand, and the count must stay 0.

@@ -1,4 +1,4 @@
-// Membrane-consistent foreshortening (issue 8) against independent values:
+// Membrane-consistent foreshortening against independent values:
 // the fibre-wise model where the two must coincide (ν = 0 under spin about
 // the hinge line, a narrow strip), CalculiX's stiffening slopes for three
 // plates (docs/calculix.md, plus a live coarse run), CalculiX's geometrically
@@ -95,7 +95,7 @@ struct Reference {
 };
 
 // CalculiX, S8R graded 0.99, finest meshes of docs/calculix.md ("Reference
-// slopes for issue 8").
+// slopes").
 const Reference kReferences[] = {
     {"square", Axis::HingeLine, {0.19667, 0.06327, 4.92141, 0.58166}, {false, true, false, false}},
     {"square",
@@ -308,7 +308,7 @@ TEST(Membrane, NarrowStripGivesTheSameSlopesEitherWay) {
 
 // ------------------------------------------------------- CalculiX ----
 
-// The slopes of the first four modes of the three plates of issue 8 under
+// The slopes of the first four modes of the three plates of docs/membrane-foreshortening.md under
 // spin about the hinge line and the plate normal against CalculiX: within
 // 3% (bending) or 10% (torsion-like), and closer than the fibre-wise model
 // wherever the two models differ by more than 3%. Prints the table of
@@ -602,7 +602,7 @@ TEST(Membrane, FlexiblePlateLinearisationGivesTheMembraneSlope) {
     }
 }
 
-// The Kane-Ryan-Banerjee spin-up (issue 3's benchmark) with the membrane
+// The Kane-Ryan-Banerjee spin-up benchmark with the membrane
 // model: for the beam-like plate (ν = 0, one chordwise function) the
 // membrane field is the fibre-wise one, so the spin-up must give the same tip
 // history as the fibre-wise run of runSpinup, with or without the quartic

@@ -339,7 +339,7 @@ TEST(CalculixFrequency, SquareCantileverMatchesLeissa) {
     }
 }
 
-// S8R converges from above towards the converged Ritz values of issue 2
+// S8R converges from above towards the converged Ritz values of the README
 // (3.471, 8.506, 21.28, 27.20, 30.96): the error shrinks at every refinement.
 TEST(CalculixFrequency, SquareCantileverConvergesUnderMeshRefinement) {
     REQUIRE_CCX();

@@ -1,4 +1,4 @@
-// The compare-references study (issue 6) in a small configuration: its
+// The compare-references study in a small configuration: its
 // output is complete (every scenario and model, CSV and JSON agreeing with
 // the result) and self-consistent (the segment chains converge at second
 // order towards the reference they are extrapolated to; the assumed-mode

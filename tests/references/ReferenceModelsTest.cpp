@@ -1,4 +1,4 @@
-// Reference models of issue 6 against FlexiblePlate and against independent
+// Reference models against FlexiblePlate and against independent
 // values:
 //  - DormandPrince45: its order of convergence and its error control, on
 //    problems with closed-form solutions;

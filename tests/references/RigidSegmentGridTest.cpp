@@ -1,4 +1,4 @@
-// RigidSegmentGrid, the rigid-segment model of a plate (issue 6): its
+// RigidSegmentGrid, the rigid-segment model of a plate: its
 // frequencies converge to the plate's Ritz frequencies (bending, torsion and
 // chordwise modes; an independent formulation) at a measured rate; its
 // coupling force is the gradient of its energy (energy conservation of a

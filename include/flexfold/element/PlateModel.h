@@ -19,7 +19,7 @@
  *                 root chord),
  *   H2_ij(x, y) = ∫_{y_ref(x)}^{y} φ_i,y φ_j,y dy' (signed) from the chordwise
  *                 reference line (leading edge or mid-chord).
- * Membrane model (ForeshorteningModel::Membrane, issue 8): U = Σ_ij η_i η_j
+ * Membrane model (ForeshorteningModel::Membrane): U = Σ_ij η_i η_j
  * U_ij makes the membrane energy of the von Kármán strain
  * ε = sym ∇U + ½ ∇w ⊗ ∇w stationary (plane stress, U = 0 on the root edge,
  * free elsewhere); the energy left at that minimum is the quartic potential

@@ -1,6 +1,6 @@
 #pragma once
 /** @file
- * The compare-references study (issue 6): every model of the hinged plate
+ * The compare-references study: every model of the hinged plate
  * on the same scenarios, in one run, timed, and its accuracy measured
  * against a converged reference, so that accuracy can be read against cost.
  *

@@ -1,6 +1,6 @@
 #pragma once
 /** @file
- * Membrane-consistent foreshortening (issue 8): the second-order in-plane
+ * Membrane-consistent foreshortening: the second-order in-plane
  * displacement U(x, y; η) = Σ_ij η_i η_j U_ij(x, y) that makes the membrane
  * energy of the von Kármán strain
  *   ε = sym ∇U + ½ ∇w ⊗ ∇w   (components ε_xx, ε_yy, γ_xy)

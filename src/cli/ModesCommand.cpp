@@ -31,10 +31,7 @@ constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 
 void runModes(const ModesArgs& args) {
     PlateModelSpec spec = loadPlateModelFile(args.modelFile);
-    if (!args.basis.empty())
-        spec.options.basis = args.basis == "beam"    ? BasisKind::BeamFunctions
-                             : args.basis == "paper" ? BasisKind::Paper
-                                                     : BasisKind::Polynomial;
+    if (!args.basis.empty()) spec.options.basis = basisKindFromString(args.basis);
     if (args.spanwise > 0) spec.options.spanwiseFunctions = args.spanwise;
     if (args.chordwise > 0) spec.options.chordwiseFunctions = args.chordwise;
     if (args.spanwise > 0 || args.chordwise > 0) {
@@ -128,7 +125,7 @@ void addModesCommand(CLI::App& app) {
                     "number of modes to print (default: 10 or the basis size)");
     sub->add_flag("--json", args->json, "print JSON instead of a table");
     sub->add_option("--basis", args->basis, "override [basis] kind")
-        ->check(CLI::IsMember({"polynomial", "beam", "paper"}));
+        ->check(CLI::IsMember(basisKindNames()));
     sub->add_option("--spanwise", args->spanwise, "override [basis] spanwise")
         ->check(CLI::Range(1, PlateModelOptions::kMaxFunctionsPerDirection));
     sub->add_option("--chordwise", args->chordwise, "override [basis] chordwise")

@@ -1,5 +1,7 @@
 #include "flexfold/element/PlateModel.h"
 
+#include "flexfold/util/EnumNames.h"
+
 #include "element/internal/BeamFunctions.h"
 #include "element/internal/Membrane.h"
 #include "element/internal/Quadrature.h"
@@ -152,36 +154,45 @@ void Planform::validate() const {
 
 // ------------------------------------------------------ options, names ----
 
+namespace {
+// The model file's spelling; the first name of each table is the default.
+constexpr EnumName<BasisKind> kBasisNames[] = {{BasisKind::Polynomial, "polynomial"},
+                                               {BasisKind::BeamFunctions, "beam"},
+                                               {BasisKind::Paper, "paper"}};
+constexpr EnumName<ChordwiseReference> kChordwiseNames[] = {
+    {ChordwiseReference::LeadingEdge, "leading_edge"}, {ChordwiseReference::MidChord, "mid_chord"}};
+constexpr EnumName<ForeshorteningModel> kForeshorteningNames[] = {
+    {ForeshorteningModel::FibreWise, "fibre"}, {ForeshorteningModel::Membrane, "membrane"}};
+}  // namespace
+
 const char* toString(BasisKind kind) {
-    switch (kind) {
-        case BasisKind::BeamFunctions:
-            return "beam";
-        case BasisKind::Paper:
-            return "paper";
-        case BasisKind::Polynomial:
-            return "polynomial";
-    }
-    return "unknown";
+    return enumToString(kBasisNames, kind);
+}
+BasisKind basisKindFromString(const std::string& name) {
+    return enumFromString(kBasisNames, name, "basis");
+}
+std::vector<std::string> basisKindNames() {
+    return enumNames(kBasisNames);
 }
 
 const char* toString(ChordwiseReference reference) {
-    switch (reference) {
-        case ChordwiseReference::LeadingEdge:
-            return "leading_edge";
-        case ChordwiseReference::MidChord:
-            return "mid_chord";
-    }
-    return "unknown";
+    return enumToString(kChordwiseNames, reference);
+}
+ChordwiseReference chordwiseReferenceFromString(const std::string& name) {
+    return enumFromString(kChordwiseNames, name, "chordwise reference");
+}
+std::vector<std::string> chordwiseReferenceNames() {
+    return enumNames(kChordwiseNames);
 }
 
 const char* toString(ForeshorteningModel model) {
-    switch (model) {
-        case ForeshorteningModel::FibreWise:
-            return "fibre";
-        case ForeshorteningModel::Membrane:
-            return "membrane";
-    }
-    return "unknown";
+    return enumToString(kForeshorteningNames, model);
+}
+ForeshorteningModel foreshorteningModelFromString(const std::string& name) {
+    return enumFromString(kForeshorteningNames, name, "foreshortening model");
+}
+std::vector<std::string> foreshorteningModelNames() {
+    return enumNames(kForeshorteningNames);
 }
 
 void PlateModelOptions::validate() const {

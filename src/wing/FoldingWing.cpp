@@ -1,5 +1,7 @@
 #include "flexfold/wing/FoldingWing.h"
 
+#include "flexfold/util/EnumNames.h"
+
 #include "util/Require.h"
 #include "wing/internal/ScheduleMotion.h"
 
@@ -112,8 +114,24 @@ double AngleSchedule::getMaxAngle() const {
     return *std::max_element(angles_.begin(), angles_.end());
 }
 
+namespace {
+constexpr EnumName<AngleSchedule::Profile> kProfileNames[] = {
+    {AngleSchedule::Profile::Quintic, "quintic"}, {AngleSchedule::Profile::Cosine, "cosine"}};
+constexpr EnumName<HingeActuation::Mode> kHingeModeNames[] = {
+    {HingeActuation::Mode::Free, "free"},
+    {HingeActuation::Mode::Locked, "locked"},
+    {HingeActuation::Mode::Prescribed, "prescribed"},
+    {HingeActuation::Mode::Servo, "servo"}};
+}  // namespace
+
 const char* toString(AngleSchedule::Profile p) {
-    return p == AngleSchedule::Profile::Quintic ? "quintic" : "cosine";
+    return enumToString(kProfileNames, p);
+}
+AngleSchedule::Profile angleProfileFromString(const std::string& name) {
+    return enumFromString(kProfileNames, name, "angle profile");
+}
+std::vector<std::string> angleProfileNames() {
+    return enumNames(kProfileNames);
 }
 
 // =========================================================== HingeActuation ==
@@ -146,17 +164,13 @@ HingeActuation HingeActuation::servo(const AngleSchedule& command, double k, dou
 }
 
 const char* toString(HingeActuation::Mode m) {
-    switch (m) {
-        case HingeActuation::Mode::Free:
-            return "free";
-        case HingeActuation::Mode::Locked:
-            return "locked";
-        case HingeActuation::Mode::Prescribed:
-            return "prescribed";
-        case HingeActuation::Mode::Servo:
-            return "servo";
-    }
-    return "?";
+    return enumToString(kHingeModeNames, m);
+}
+HingeActuation::Mode hingeModeFromString(const std::string& name) {
+    return enumFromString(kHingeModeNames, name, "hinge mode");
+}
+std::vector<std::string> hingeModeNames() {
+    return enumNames(kHingeModeNames);
 }
 
 void HingeActuation::validate(const std::string& what) const {

@@ -72,7 +72,7 @@ ScenarioHinge readHinge(const toml::table& root, const std::string& file, const 
                            {"mode", "angle_deg", "rate_deg_s", "times_s", "angles_deg", "profile",
                             "stiffness_N_m_rad", "damping_N_m_s_rad", "torque", "stops"});
     HingeActuation& a = h.actuation;
-    const std::string mode = r.getString("mode", "free", {"free", "locked", "prescribed", "servo"});
+    const std::string mode = r.getString("mode", toString(a.mode), hingeModeNames());
     const Range angleRange = Range::closed(-180, 180);
     auto forbid = [&](const std::string& key, const std::string& why) {
         if (r.has(key)) r.fail(key, why);
@@ -92,12 +92,10 @@ ScenarioHinge readHinge(const toml::table& root, const std::string& file, const 
                               "damping_N_m_s_rad", "torque"})
             forbid(k, "not used by mode = \"locked\" (allowed: angle_deg, stops)");
     } else {
-        a.mode =
-            mode == "prescribed" ? HingeActuation::Mode::Prescribed : HingeActuation::Mode::Servo;
+        a.mode = hingeModeFromString(mode);
         forbid("rate_deg_s", "not used by mode = \"" + mode + "\" (the schedule gives the rate)");
-        const std::string profile = r.getString("profile", "quintic", {"quintic", "cosine"});
-        const AngleSchedule::Profile prof =
-            profile == "quintic" ? AngleSchedule::Profile::Quintic : AngleSchedule::Profile::Cosine;
+        const AngleSchedule::Profile prof = angleProfileFromString(
+            r.getString("profile", toString(AngleSchedule().getProfile()), angleProfileNames()));
         if (r.has("times_s") || r.has("angles_deg")) {
             if (r.has("angle_deg"))
                 r.fail("angle_deg", "give either angle_deg (a constant) or times_s + angles_deg");

@@ -103,14 +103,19 @@ enum class BasisKind {
     Polynomial
 };
 
-/** "beam", "paper" or "polynomial" (the model-file spelling). */
+/** "beam", "paper" or "polynomial" (the model-file spelling); fromString
+ * throws std::invalid_argument for any other name. */
 const char* toString(BasisKind kind);
+BasisKind basisKindFromString(const std::string& name);
+std::vector<std::string> basisKindNames();
 
 /** Which line the chordwise foreshortening H2 is measured from. */
 enum class ChordwiseReference { LeadingEdge, MidChord };
 
 /** "leading_edge" or "mid_chord" (the model-file spelling). */
 const char* toString(ChordwiseReference reference);
+ChordwiseReference chordwiseReferenceFromString(const std::string& name);
+std::vector<std::string> chordwiseReferenceNames();
 
 /** How the second-order in-plane displacement U (foreshortening) is found. */
 enum class ForeshorteningModel {
@@ -126,6 +131,8 @@ enum class ForeshorteningModel {
 
 /** "fibre" or "membrane" (the model-file spelling). */
 const char* toString(ForeshorteningModel model);
+ForeshorteningModel foreshorteningModelFromString(const std::string& name);
+std::vector<std::string> foreshorteningModelNames();
 
 struct PlateModelOptions {
     /** Largest number of 1-D functions per direction. */

@@ -84,8 +84,11 @@ private:
     Profile profile_ = Profile::Quintic;
 };
 
-/** "quintic", "cosine" (the file spelling). */
+/** "quintic", "cosine" (the file spelling); fromString throws
+ * std::invalid_argument for any other name. */
 const char* toString(AngleSchedule::Profile p);
+AngleSchedule::Profile angleProfileFromString(const std::string& name);
+std::vector<std::string> angleProfileNames();
 
 /** How one hinge is driven. */
 struct HingeActuation {
@@ -122,7 +125,10 @@ struct HingeActuation {
     void validate(const std::string& what) const;
 };
 
+/** "free", "locked", "prescribed", "servo" (the file spelling). */
 const char* toString(HingeActuation::Mode m);
+HingeActuation::Mode hingeModeFromString(const std::string& name);
+std::vector<std::string> hingeModeNames();
 
 /** A rigid panel: planform (in its own frame P_k, plate convention) and the
  * lamina's thickness [m] and density [kg/m³]. */

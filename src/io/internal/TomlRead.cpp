@@ -625,10 +625,8 @@ PlateModelSpec readPlateModelSpec(const toml::table& root, const std::string& fi
                   "chordwise_reference", "foreshortening", "in_plane_spanwise",
                   "in_plane_chordwise", "membrane_modes"});
     PlateModelOptions& o = spec.options;
-    const std::string kind = bs.getString("kind", "polynomial", {"polynomial", "beam", "paper"});
-    o.basis = kind == "beam"    ? BasisKind::BeamFunctions
-              : kind == "paper" ? BasisKind::Paper
-                                : BasisKind::Polynomial;
+    // Defaults are those of the default-constructed options.
+    o.basis = basisKindFromString(bs.getString("kind", toString(o.basis), basisKindNames()));
     const int maxFn = PlateModelOptions::kMaxFunctionsPerDirection;
     o.spanwiseFunctions = bs.getInt("spanwise", o.spanwiseFunctions, 1, maxFn);
     o.chordwiseFunctions = bs.getInt("chordwise", o.chordwiseFunctions, 1, maxFn);
@@ -643,13 +641,10 @@ PlateModelSpec readPlateModelSpec(const toml::table& root, const std::string& fi
     };
     o.quadratureOrderSpan = order("quadrature_span", o.spanwiseFunctions, "spanwise");
     o.quadratureOrderChord = order("quadrature_chord", o.chordwiseFunctions, "chordwise");
-    const std::string ref =
-        bs.getString("chordwise_reference", "leading_edge", {"leading_edge", "mid_chord"});
-    o.chordwiseReference =
-        ref == "mid_chord" ? ChordwiseReference::MidChord : ChordwiseReference::LeadingEdge;
-    const std::string fs = bs.getString("foreshortening", "fibre", {"fibre", "membrane"});
-    o.foreshortening =
-        fs == "membrane" ? ForeshorteningModel::Membrane : ForeshorteningModel::FibreWise;
+    o.chordwiseReference = chordwiseReferenceFromString(bs.getString(
+        "chordwise_reference", toString(o.chordwiseReference), chordwiseReferenceNames()));
+    o.foreshortening = foreshorteningModelFromString(
+        bs.getString("foreshortening", toString(o.foreshortening), foreshorteningModelNames()));
     o.inPlaneSpanwiseFunctions =
         bs.getInt("in_plane_spanwise", o.inPlaneSpanwiseFunctions, 1, maxFn);
     o.inPlaneChordwiseFunctions =

@@ -1,6 +1,7 @@
 #include "flexfold/element/PlateModel.h"
 
 #include "flexfold/util/EnumNames.h"
+#include "util/Require.h"
 
 #include "element/internal/BeamFunctions.h"
 #include "element/internal/Membrane.h"
@@ -26,12 +27,7 @@ constexpr int kMaxFn = PlateModelOptions::kMaxFunctionsPerDirection;
  * are accepted by evalMode/evalH1/evalH2. */
 constexpr double kPointTolerance = 1e-9;
 
-std::string fmt(double v) {
-    std::ostringstream os;
-    os.precision(10);
-    os << v;
-    return os.str();
-}
+using internal::formatNumber;
 
 [[noreturn]] void fail(const std::string& what) {
     throw std::invalid_argument(what);
@@ -39,8 +35,8 @@ std::string fmt(double v) {
 
 void requirePositive(const char* who, const char* name, double v, const char* unit) {
     if (!(v > 0) || !std::isfinite(v))
-        fail(std::string(who) + ": " + name + " = " + fmt(v) + (unit[0] ? " " : "") + unit +
-             " is out of range; allowed: a finite value > 0");
+        fail(std::string(who) + ": " + name + " = " + formatNumber(v) + (unit[0] ? " " : "") +
+             unit + " is out of range; allowed: a finite value > 0");
 }
 
 }  // namespace
@@ -61,7 +57,7 @@ void Material::validate() const {
     requirePositive("Material", "density_kg_m3", density_kg_m3, "kg/m^3");
     requirePositive("Material", "thickness_m", thickness_m, "m");
     if (!(poissonRatio > -1.0 && poissonRatio < 0.5))
-        fail("Material: poissonRatio = " + fmt(poissonRatio) +
+        fail("Material: poissonRatio = " + formatNumber(poissonRatio) +
              " is out of range; allowed: -1 < nu < 0.5");
 }
 
@@ -82,11 +78,11 @@ Planform Planform::fromTipChord(double span_m, double rootChord_m, double tipCho
     requirePositive("Planform", "span_m", span_m, "m");
     requirePositive("Planform", "rootChord_m", rootChord_m, "m");
     if (!(tipChord_m > 0) || !std::isfinite(tipChord_m))
-        fail("Planform: tipChord_m = " + fmt(tipChord_m) +
+        fail("Planform: tipChord_m = " + formatNumber(tipChord_m) +
              " m is out of range; allowed: a finite value > 0 (a tip chord <= 0 means the "
              "leading and trailing edges cross)");
     if (!(std::abs(leadingEdgeSweep_rad) < 0.5 * kPi))
-        fail("Planform: leadingEdgeSweep_rad = " + fmt(leadingEdgeSweep_rad) +
+        fail("Planform: leadingEdgeSweep_rad = " + formatNumber(leadingEdgeSweep_rad) +
              " rad is out of range; allowed: -pi/2 < sweep < pi/2");
     Planform p;
     p.span_m = span_m;
@@ -135,10 +131,10 @@ void Planform::validate() const {
     requirePositive("Planform", "span_m", span_m, "m");
     requirePositive("Planform", "rootChord_m", rootChord_m, "m");
     if (!(std::abs(leadingEdgeSweep_rad) < 0.5 * kPi))
-        fail("Planform: leadingEdgeSweep_rad = " + fmt(leadingEdgeSweep_rad) +
+        fail("Planform: leadingEdgeSweep_rad = " + formatNumber(leadingEdgeSweep_rad) +
              " rad is out of range; allowed: -pi/2 < sweep < pi/2");
     if (!(std::abs(trailingEdgeSweep_rad) < 0.5 * kPi))
-        fail("Planform: trailingEdgeSweep_rad = " + fmt(trailingEdgeSweep_rad) +
+        fail("Planform: trailingEdgeSweep_rad = " + formatNumber(trailingEdgeSweep_rad) +
              " rad is out of range; allowed: -pi/2 < sweep < pi/2");
     const double ct = tipChord();
     if (!(ct > 0)) {
@@ -146,9 +142,9 @@ void Planform::validate() const {
         fail(
             "Planform: tip chord = root chord + span (tan(trailing-edge sweep) - "
             "tan(leading-edge sweep)) = " +
-            fmt(ct) + " m is out of range; allowed: > 0 (the leading and trailing edges " +
-            "cross at x = " + fmt(-rootChord_m / dc) + " m, inside the span " + fmt(span_m) +
-            " m)");
+            formatNumber(ct) + " m is out of range; allowed: > 0 (the leading and trailing edges " +
+            "cross at x = " + formatNumber(-rootChord_m / dc) + " m, inside the span " +
+            formatNumber(span_m) + " m)");
     }
 }
 
@@ -484,10 +480,11 @@ struct PlateModel::Impl {
     void checkPoint(const char* who, const Planform& pf, double x, double y) const {
         if (!std::isfinite(x) || !std::isfinite(y) || !pf.contains(x, y, kPointTolerance)) {
             const double xc = std::min(std::max(x, 0.0), pf.span_m);
-            fail(std::string("PlateModel::") + who + ": point (x, y) = (" + fmt(x) + ", " + fmt(y) +
-                 ") m is outside the planform; allowed: 0 <= x <= " + fmt(pf.span_m) +
-                 " m and y_LE(x) <= y <= y_TE(x) (at this x: " + fmt(pf.leadingEdgeY(xc)) +
-                 " <= y <= " + fmt(pf.trailingEdgeY(xc)) + " m), tolerance 1e-9 relative");
+            fail(std::string("PlateModel::") + who + ": point (x, y) = (" + formatNumber(x) + ", " +
+                 formatNumber(y) +
+                 ") m is outside the planform; allowed: 0 <= x <= " + formatNumber(pf.span_m) +
+                 " m and y_LE(x) <= y <= y_TE(x) (at this x: " + formatNumber(pf.leadingEdgeY(xc)) +
+                 " <= y <= " + formatNumber(pf.trailingEdgeY(xc)) + " m), tolerance 1e-9 relative");
         }
     }
     /** Component alpha (0 = x, 1 = y) of the membrane U_ij at (x, y). */
@@ -735,7 +732,8 @@ void PlateModel::Impl::solve() {
     for (int i = 0; i < n; ++i) {
         if (!(omega2(i) > 0) || !std::isfinite(omega2(i)))
             throw std::runtime_error("PlateModel: Ritz eigenvalue " + std::to_string(i) + " = " +
-                                     fmt(omega2(i)) + " is not positive (ill-conditioned basis)");
+                                     formatNumber(omega2(i)) +
+                                     " is not positive (ill-conditioned basis)");
         // Re-normalise against Mb (the solver's normalisation is already close).
         const double nrm = std::sqrt(V.col(i).dot(Mb * V.col(i)));
         V.col(i) /= nrm;
@@ -1051,7 +1049,7 @@ void checkMembraneEta(const char* who, const Eigen::VectorXd& eta, bool membrane
     for (int i = 0; i < n; ++i)
         if (!std::isfinite(eta(i)))
             fail(std::string("PlateModel::") + who + ": eta(" + std::to_string(i) +
-                 ") = " + fmt(eta(i)) + " is not finite; allowed: finite values");
+                 ") = " + formatNumber(eta(i)) + " is not finite; allowed: finite values");
 }
 }  // namespace
 
@@ -1088,8 +1086,8 @@ Eigen::VectorXd PlateModel::solveStatic(const Eigen::VectorXd& Q) const {
              " is out of range; allowed: 1.." + std::to_string(I.n) + " (number of modes)");
     for (int i = 0; i < n; ++i)
         if (!std::isfinite(Q(i)))
-            fail("PlateModel::solveStatic: load Q(" + std::to_string(i) + ") = " + fmt(Q(i)) +
-                 " is not finite; allowed: finite values");
+            fail("PlateModel::solveStatic: load Q(" + std::to_string(i) +
+                 ") = " + formatNumber(Q(i)) + " is not finite; allowed: finite values");
     return Q.cwiseQuotient(I.omega2.head(n));
 }
 

@@ -1,4 +1,5 @@
 #include "flexfold/references/CalculixDriver.h"
+#include "util/Require.h"
 
 #include <algorithm>
 #include <cerrno>
@@ -28,11 +29,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-std::string fmt(double v) {
-    std::ostringstream s;
-    s << std::setprecision(10) << v;
-    return s.str();
-}
+using internal::formatNumber;
 
 [[noreturn]] void bad(const std::string& what) {
     throw std::invalid_argument("CalculixDriver: " + what);
@@ -60,31 +57,33 @@ struct Geometry {
 Geometry checkedGeometry(const Planform& p) {
     const auto finite = [](double v) { return std::isfinite(v); };
     if (!finite(p.rootChord_m) || p.rootChord_m <= 0)
-        bad("root chord " + fmt(p.rootChord_m) + " m must be > 0");
-    if (!finite(p.span_m) || p.span_m <= 0) bad("span " + fmt(p.span_m) + " m must be > 0");
+        bad("root chord " + formatNumber(p.rootChord_m) + " m must be > 0");
+    if (!finite(p.span_m) || p.span_m <= 0)
+        bad("span " + formatNumber(p.span_m) + " m must be > 0");
     const double lim = 0.5 * kPi;
     if (!finite(p.leadingEdgeSweep_rad) || std::abs(p.leadingEdgeSweep_rad) >= lim)
-        bad("leading-edge sweep " + fmt(p.leadingEdgeSweep_rad) + " rad must be in (-pi/2, pi/2)");
+        bad("leading-edge sweep " + formatNumber(p.leadingEdgeSweep_rad) +
+            " rad must be in (-pi/2, pi/2)");
     if (!finite(p.trailingEdgeSweep_rad) || std::abs(p.trailingEdgeSweep_rad) >= lim)
-        bad("trailing-edge sweep " + fmt(p.trailingEdgeSweep_rad) +
+        bad("trailing-edge sweep " + formatNumber(p.trailingEdgeSweep_rad) +
             " rad must be in (-pi/2, pi/2)");
     Geometry g{p.span_m, p.rootChord_m, std::tan(p.leadingEdgeSweep_rad),
                std::tan(p.trailingEdgeSweep_rad)};
     if (!(g.chord(g.a) > 0))
-        bad("tip chord " + fmt(g.chord(g.a)) + " m must be > 0 (the edges cross)");
+        bad("tip chord " + formatNumber(g.chord(g.a)) + " m must be > 0 (the edges cross)");
     return g;
 }
 
 void checkMaterial(const Material& m) {
     const auto finite = [](double v) { return std::isfinite(v); };
     if (!finite(m.youngsModulus_Pa) || m.youngsModulus_Pa <= 0)
-        bad("Young's modulus " + fmt(m.youngsModulus_Pa) + " Pa must be > 0");
+        bad("Young's modulus " + formatNumber(m.youngsModulus_Pa) + " Pa must be > 0");
     if (!finite(m.poissonRatio) || m.poissonRatio <= -1 || m.poissonRatio >= 0.5)
-        bad("Poisson's ratio " + fmt(m.poissonRatio) + " must be in (-1, 0.5)");
+        bad("Poisson's ratio " + formatNumber(m.poissonRatio) + " must be in (-1, 0.5)");
     if (!finite(m.density_kg_m3) || m.density_kg_m3 <= 0)
-        bad("density " + fmt(m.density_kg_m3) + " kg/m^3 must be > 0");
+        bad("density " + formatNumber(m.density_kg_m3) + " kg/m^3 must be > 0");
     if (!finite(m.thickness_m) || m.thickness_m <= 0)
-        bad("thickness " + fmt(m.thickness_m) + " m must be > 0");
+        bad("thickness " + formatNumber(m.thickness_m) + " m must be > 0");
 }
 
 void checkModes(int numModes) {
@@ -143,8 +142,8 @@ Location locate(const Geometry& g, const FeMeshOptions& o, double x, double y, c
     const double tol = 1e-9 * std::max(g.a, g.c0);
     if (!std::isfinite(x) || !std::isfinite(y) || x < -tol || x > g.a + tol ||
         y < g.yLE(std::clamp(x, 0.0, g.a)) - tol || y > g.yTE(std::clamp(x, 0.0, g.a)) + tol)
-        bad(std::string(what) + " (" + fmt(x) + ", " + fmt(y) +
-            ") m lies outside the planform (x in [0, " + fmt(g.a) +
+        bad(std::string(what) + " (" + formatNumber(x) + ", " + formatNumber(y) +
+            ") m lies outside the planform (x in [0, " + formatNumber(g.a) +
             "], y between the leading and trailing edges)");
     double s, t;
     g.unmap(std::clamp(x, 0.0, g.a), y, s, t);
@@ -335,7 +334,7 @@ int runCcx(const std::string& exe, const fs::path& dir, double timeout_s) {
             kill(-pid, SIGKILL);
             waitpid(pid, &status, 0);
             throw std::runtime_error("CalculixDriver: ccx exceeded the timeout of " +
-                                     fmt(timeout_s) +
+                                     formatNumber(timeout_s) +
                                      " s and was killed; deck and output kept in " + dir.string() +
                                      "\n" + tail(dir / "ccx.log", 15));
         }
@@ -428,9 +427,9 @@ void FeMeshOptions::validate() const {
         bad("chordwise element count " + std::to_string(chordwiseElements) +
             " must be in [2, 400]");
     if (!(spanwiseGrading >= 0 && spanwiseGrading < 1))
-        bad("spanwise grading " + fmt(spanwiseGrading) + " must be in [0, 1)");
+        bad("spanwise grading " + formatNumber(spanwiseGrading) + " must be in [0, 1)");
     if (!(chordwiseGrading >= 0 && chordwiseGrading < 1))
-        bad("chordwise grading " + fmt(chordwiseGrading) + " must be in [0, 1)");
+        bad("chordwise grading " + formatNumber(chordwiseGrading) + " must be in [0, 1)");
     if (element != ShellElementType::S8R && element != ShellElementType::S4)
         bad("unknown shell element type (allowed: S8R, S4)");
 }
@@ -538,11 +537,12 @@ void CalculixDriver::writeDeck(std::ostream& out, DeckKind kind, const Planform&
     checkMaterial(material);
     if (kind == DeckKind::Frequency || kind == DeckKind::SpinFrequency) checkModes(numModes);
     if (!std::isfinite(omega_rad_s) || omega_rad_s < 0)
-        bad("spin rate " + fmt(omega_rad_s) + " rad/s must be finite and >= 0");
+        bad("spin rate " + formatNumber(omega_rad_s) + " rad/s must be finite and >= 0");
     if (axis != SpinAxis::HingeLine && axis != SpinAxis::PlateNormal)
         bad("unknown spin axis (allowed: HingeLine, PlateNormal)");
     for (const FePointLoad& p : loads)
-        if (!std::isfinite(p.forceZ_N)) bad("point load " + fmt(p.forceZ_N) + " N must be finite");
+        if (!std::isfinite(p.forceZ_N))
+            bad("point load " + formatNumber(p.forceZ_N) + " N must be finite");
     const FeMesh mesh = buildMesh(planform, meshOptions);
     DeckSpec spec{kind, numModes, axis, omega_rad_s, loads};
     writeDeckImpl(out, g, material, mesh, spec);
@@ -551,7 +551,7 @@ void CalculixDriver::writeDeck(std::ostream& out, DeckKind kind, const Planform&
 // ------------------------------------------------------------- driver ------
 CalculixDriver::CalculixDriver(const CalculixOptions& options) : options_(options) {
     if (!std::isfinite(options_.timeout_s) || options_.timeout_s <= 0)
-        bad("timeout " + fmt(options_.timeout_s) + " s must be > 0");
+        bad("timeout " + formatNumber(options_.timeout_s) + " s must be > 0");
 }
 
 std::string CalculixDriver::findExecutable(const std::string& configured) {
@@ -704,7 +704,7 @@ FeFrequencyResult CalculixDriver::calcFrequenciesUnderSpin(const Planform& planf
     checkMaterial(material);
     checkModes(numModes);
     if (!std::isfinite(omega_rad_s) || omega_rad_s < 0)
-        bad("spin rate " + fmt(omega_rad_s) + " rad/s must be finite and >= 0");
+        bad("spin rate " + formatNumber(omega_rad_s) + " rad/s must be finite and >= 0");
     if (axis != SpinAxis::HingeLine && axis != SpinAxis::PlateNormal)
         bad("unknown spin axis (allowed: HingeLine, PlateNormal)");
     const FeMesh mesh = buildMesh(planform, meshOptions);
@@ -722,7 +722,7 @@ FeStiffeningResult CalculixDriver::calcStiffeningSlopes(
     if (spinRatios.empty()) bad("at least one spin ratio Omega/omega_1 is needed");
     for (double q : spinRatios)
         if (!std::isfinite(q) || q <= 0 || q > 5)
-            bad("spin ratio Omega/omega_1 " + fmt(q) + " must be in (0, 5]");
+            bad("spin ratio Omega/omega_1 " + formatNumber(q) + " must be in (0, 5]");
     // Extra modes give the shape matching room when modes cross.
     const int extra = std::min(200, numModes + std::max(2, numModes / 2));
     FeStiffeningResult res;
@@ -804,7 +804,8 @@ FeStaticResult CalculixDriver::calcStaticDeflection(const Planform& planform,
     checkMaterial(material);
     if (loads.empty()) bad("at least one point load is needed");
     for (const FePointLoad& p : loads)
-        if (!std::isfinite(p.forceZ_N)) bad("point load " + fmt(p.forceZ_N) + " N must be finite");
+        if (!std::isfinite(p.forceZ_N))
+            bad("point load " + formatNumber(p.forceZ_N) + " N must be finite");
     const FeMesh mesh = buildMesh(planform, meshOptions);
     std::vector<Location> where;
     for (const SimTK::Vec2& p : outputPoints)
@@ -815,7 +816,7 @@ FeStaticResult CalculixDriver::calcStaticDeflection(const Planform& planform,
     if (d.blocks.empty() || !(std::abs(d.blockTimes.back() - 1.0) < 1e-9))
         throw std::runtime_error(
             "CalculixDriver: ccx did not complete the static step (last printed step time " +
-            (d.blockTimes.empty() ? std::string("none") : fmt(d.blockTimes.back())) +
+            (d.blockTimes.empty() ? std::string("none") : formatNumber(d.blockTimes.back())) +
             ", expected 1)");
     FeStaticResult r;
     r.mesh = mesh;

@@ -23,9 +23,7 @@ namespace {
 
 const double kDeg = SimTK::Pi / 180.0;
 
-std::string num(double v) {
-    return internal::formatNumber(v);
-}
+using internal::formatNumber;
 
 std::string readWholeFile(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
@@ -168,8 +166,8 @@ StudySpec parseStudyText(const std::string& text, const std::string& fileName,
         sp.base.reportInterval_s = top.getDouble("report_interval_s", Range::positive(), "s");
     if (sp.base.reportInterval_s > sp.base.duration_s)
         top.fail(top.has("report_interval_s") ? "report_interval_s" : "duration_s",
-                 "the report interval " + num(sp.base.reportInterval_s) +
-                     " s is longer than the run (" + num(sp.base.duration_s) +
+                 "the report interval " + formatNumber(sp.base.reportInterval_s) +
+                     " s is longer than the run (" + formatNumber(sp.base.duration_s) +
                      " s); allowed: report_interval_s <= duration_s");
     {
         const PlateModelOptions& o = sp.base.wing.outerPlate.options;
@@ -228,22 +226,23 @@ StudySpec parseStudyText(const std::string& text, const std::string& fileName,
             sp.driveEnd_s = r.getDouble("end_s", std::min(30.0, T), Range::positive(), "s");
             if (sp.driveEnd_s > T)
                 r.fail("end_s", "after the end of the run; allowed: 0 < end_s <= duration_s = " +
-                                    num(T) + " s");
+                                    formatNumber(T) + " s");
             sp.windowStart_s =
                 r.getDouble("window_start_s", sp.driveEnd_s, Range::nonNegative(), "s");
             if (!(sp.windowStart_s < T) &&
                 !r.has("window_start_s"))  // the default: no value in the file to name
                 throw std::invalid_argument(
                     fileName + ": [torque] window_start_s is not set and its default, end_s = " +
-                    num(sp.driveEnd_s) + " s" + (r.has("end_s") ? "" : " (min(30 s, duration_s))") +
+                    formatNumber(sp.driveEnd_s) + " s" +
+                    (r.has("end_s") ? "" : " (min(30 s, duration_s))") +
                     ", is not before the end of the run; set window_start_s (allowed: 0 <= "
                     "window_start_s < duration_s = " +
-                    num(T) + " s) or end_s < duration_s");
+                    formatNumber(T) + " s) or end_s < duration_s");
             if (!(sp.windowStart_s < T))
                 r.fail(
                     "window_start_s",
                     "not before the end of the run; allowed: 0 <= window_start_s < duration_s = " +
-                        num(T) + " s");
+                        formatNumber(T) + " s");
             sp.divergenceLimit_m =
                 r.getDouble("divergence_limit_m", sp.base.wing.outerPlate.planform.span_m,
                             Range::positive(), "m");
@@ -286,7 +285,7 @@ StudySpec parseStudyText(const std::string& text, const std::string& fileName,
                     r.fail("window_start_s",
                            "not before the end of the run; allowed: 0 <= window_start_s < "
                            "duration_s = " +
-                               num(T) + " s");
+                               formatNumber(T) + " s");
                 sp.divergenceLimit_m =
                     r.getDouble("divergence_limit_m", sp.base.wing.outerPlate.planform.span_m,
                                 Range::positive(), "m");
@@ -331,7 +330,7 @@ StudySpec parseStudyText(const std::string& text, const std::string& fileName,
                 r.fail(
                     "window_start_s",
                     "not before the end of the run; allowed: 0 <= window_start_s < duration_s = " +
-                        num(T) + " s");
+                        formatNumber(T) + " s");
             sp.divergenceLimit_m =
                 r.getDouble("divergence_limit_m", sp.base.wing.outerPlate.planform.span_m,
                             Range::positive(), "m");
@@ -459,14 +458,14 @@ std::vector<StudyCase> makeStudyCases(const StudySpec& spec) {
             std::string what;
             if (spec.kind == StudyKind::TorqueSweep)
                 what = cases[i].frequency_Hz != cases[k].frequency_Hz
-                           ? "[torque] frequencies_Hz " + num(cases[k].frequency_Hz) + " and " +
-                                 num(cases[i].frequency_Hz)
-                           : "[torque] amplitudes_N_m " + num(cases[k].amplitude_N_m) + " and " +
-                                 num(cases[i].amplitude_N_m);
+                           ? "[torque] frequencies_Hz " + formatNumber(cases[k].frequency_Hz) +
+                                 " and " + formatNumber(cases[i].frequency_Hz)
+                           : "[torque] amplitudes_N_m " + formatNumber(cases[k].amplitude_N_m) +
+                                 " and " + formatNumber(cases[i].amplitude_N_m);
             else
                 what = std::string("[") + toString(spec.kind) + "] fold_angles_deg " +
-                       num(cases[k].foldAngle_rad / kDeg) + " and " +
-                       num(cases[i].foldAngle_rad / kDeg);
+                       formatNumber(cases[k].foldAngle_rad / kDeg) + " and " +
+                       formatNumber(cases[i].foldAngle_rad / kDeg);
             throw std::invalid_argument(spec.fileName + ": " + what + " give the same case '" +
                                         cases[i].id + "' (cases " + std::to_string(k + 1) +
                                         " and " + std::to_string(i + 1) +

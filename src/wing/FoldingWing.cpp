@@ -16,9 +16,7 @@ using namespace SimTK;
 
 namespace {
 
-std::string num(double v) {
-    return internal::formatNumber(v);
-}
+using internal::formatNumber;
 
 bool finite(double v) {
     return std::isfinite(v);
@@ -53,13 +51,13 @@ AngleSchedule::AngleSchedule(std::vector<double> times_s, std::vector<double> an
     for (size_t k = 0; k < times_.size(); ++k) {
         if (!finite(times_[k]) || !finite(angles_[k]))
             throw std::invalid_argument("AngleSchedule: waypoint " + std::to_string(k) +
-                                        " (t = " + num(times_[k]) +
-                                        " s, angle = " + num(angles_[k]) + " rad) is not finite");
+                                        " (t = " + formatNumber(times_[k]) + " s, angle = " +
+                                        formatNumber(angles_[k]) + " rad) is not finite");
         if (k > 0 && !(times_[k] > times_[k - 1]))
             throw std::invalid_argument("AngleSchedule: times must increase strictly; t[" +
-                                        std::to_string(k) + "] = " + num(times_[k]) +
+                                        std::to_string(k) + "] = " + formatNumber(times_[k]) +
                                         " s is not after t[" + std::to_string(k - 1) +
-                                        "] = " + num(times_[k - 1]) + " s");
+                                        "] = " + formatNumber(times_[k - 1]) + " s");
     }
 }
 
@@ -176,14 +174,16 @@ std::vector<std::string> hingeModeNames() {
 void HingeActuation::validate(const std::string& what) const {
     const std::string p = what + ": ";
     if (mode == Mode::Locked && !finite(lockedAngle_rad))
-        throw std::invalid_argument(p + "locked angle " + num(lockedAngle_rad) +
+        throw std::invalid_argument(p + "locked angle " + formatNumber(lockedAngle_rad) +
                                     " rad is not finite");
     if (mode == Mode::Servo) {
         if (!(servoStiffness_N_m_rad > 0) || !finite(servoStiffness_N_m_rad))
-            throw std::invalid_argument(p + "servo stiffness " + num(servoStiffness_N_m_rad) +
+            throw std::invalid_argument(p + "servo stiffness " +
+                                        formatNumber(servoStiffness_N_m_rad) +
                                         " N m/rad is out of range; allowed: > 0");
         if (!(servoDamping_N_m_s_rad >= 0) || !finite(servoDamping_N_m_s_rad))
-            throw std::invalid_argument(p + "servo damping " + num(servoDamping_N_m_s_rad) +
+            throw std::invalid_argument(p + "servo damping " +
+                                        formatNumber(servoDamping_N_m_s_rad) +
                                         " N m s/rad is out of range; allowed: >= 0");
     }
     if ((mode == Mode::Locked || mode == Mode::Prescribed) && torque)
@@ -193,14 +193,16 @@ void HingeActuation::validate(const std::string& what) const {
         throw std::invalid_argument(p + "initial angle and rate must be finite");
     if (hasStops) {
         if (!finite(lowerStop_rad) || !finite(upperStop_rad) || !(lowerStop_rad < upperStop_rad))
-            throw std::invalid_argument(p + "stops [" + num(lowerStop_rad) + ", " +
-                                        num(upperStop_rad) +
+            throw std::invalid_argument(p + "stops [" + formatNumber(lowerStop_rad) + ", " +
+                                        formatNumber(upperStop_rad) +
                                         "] rad: allowed: finite, lower < upper");
         if (!(stopStiffness_N_m_rad > 0) || !finite(stopStiffness_N_m_rad))
-            throw std::invalid_argument(p + "stop stiffness " + num(stopStiffness_N_m_rad) +
+            throw std::invalid_argument(p + "stop stiffness " +
+                                        formatNumber(stopStiffness_N_m_rad) +
                                         " N m/rad is out of range; allowed: > 0");
         if (!(stopDissipation_s_rad >= 0) || !finite(stopDissipation_s_rad))
-            throw std::invalid_argument(p + "stop dissipation " + num(stopDissipation_s_rad) +
+            throw std::invalid_argument(p + "stop dissipation " +
+                                        formatNumber(stopDissipation_s_rad) +
                                         " s/rad is out of range; allowed: >= 0");
         // The hinge's range: for a prescribed or locked hinge the stops are
         // only this check (the Motion or the Weld holds the angle).
@@ -216,9 +218,10 @@ void HingeActuation::validate(const std::string& what) const {
             range = mode == Mode::Servo ? "servo command range" : "schedule range";
         }
         if (lo < lowerStop_rad - 1e-12 || hi > upperStop_rad + 1e-12)
-            throw std::invalid_argument(p + range + " [" + num(lo) + ", " + num(hi) +
-                                        "] rad is outside the stops [" + num(lowerStop_rad) + ", " +
-                                        num(upperStop_rad) + "] rad");
+            throw std::invalid_argument(p + range + " [" + formatNumber(lo) + ", " +
+                                        formatNumber(hi) + "] rad is outside the stops [" +
+                                        formatNumber(lowerStop_rad) + ", " +
+                                        formatNumber(upperStop_rad) + "] rad");
     }
 }
 
@@ -227,10 +230,10 @@ void HingeActuation::validate(const std::string& what) const {
 void RigidPanel::validate() const {
     planform.validate();
     if (!(thickness_m > 0) || !finite(thickness_m))
-        throw std::invalid_argument("RigidPanel: thickness " + num(thickness_m) +
+        throw std::invalid_argument("RigidPanel: thickness " + formatNumber(thickness_m) +
                                     " m is out of range; allowed: > 0");
     if (!(density_kg_m3 > 0) || !finite(density_kg_m3))
-        throw std::invalid_argument("RigidPanel: density " + num(density_kg_m3) +
+        throw std::invalid_argument("RigidPanel: density " + formatNumber(density_kg_m3) +
                                     " kg/m^3 is out of range; allowed: > 0");
 }
 
@@ -285,10 +288,10 @@ void FoldingWingGeometry::validate() const {
                                                        : outerPlate->getPlanform().rootChord_m;
         if (std::abs(next - tip) > 1e-6 * tip)
             throw std::invalid_argument(
-                "FoldingWingGeometry: the root chord " + num(next) + " m of " +
+                "FoldingWingGeometry: the root chord " + formatNumber(next) + " m of " +
                 (k + 1 < innerPanels.size() ? "inner panel " + std::to_string(k + 1)
                                             : std::string("the outer plate")) +
-                " differs from the tip chord " + num(tip) + " m of inner panel " +
+                " differs from the tip chord " + formatNumber(tip) + " m of inner panel " +
                 std::to_string(k) +
                 "; allowed: equal to 1e-6 relative (the panels meet along the whole hinge line)");
     }
@@ -373,8 +376,9 @@ FoldingWing::FoldingWing(GeneralForceSubsystem& forces, MobilizedBody& parent,
                          const FoldingWingOptions& options)
     : impl_(std::make_shared<Impl>()) {
     if (!X_PW.p().isFinite() || !X_PW.R().asMat33().isFinite())
-        throw std::invalid_argument("FoldingWing: the root frame X_PW (origin " + num(X_PW.p()[0]) +
-                                    ", " + num(X_PW.p()[1]) + ", " + num(X_PW.p()[2]) +
+        throw std::invalid_argument("FoldingWing: the root frame X_PW (origin " +
+                                    formatNumber(X_PW.p()[0]) + ", " + formatNumber(X_PW.p()[1]) +
+                                    ", " + formatNumber(X_PW.p()[2]) +
                                     " m) is not finite; allowed: a finite transform");
     geometry.validate();
     if (!parent.isInSubsystem())

@@ -20,9 +20,7 @@ namespace {
 
 const double kDeg = SimTK::Pi / 180.0;
 
-std::string num(double v) {
-    return internal::formatNumber(v);
-}
+using internal::formatNumber;
 
 using internal::checkKeysAndAngleUnits;
 using internal::readNumberArray;
@@ -58,7 +56,7 @@ TimeSignal readSignal(const toml::table& root, const std::string& file, const st
     s.end_s =
         r.getDouble("end_s", std::numeric_limits<double>::infinity(), Range::nonNegative(), "s");
     if (r.has("end_s") && !(s.end_s > s.start_s))
-        r.fail("end_s", "must be after start_s = " + num(s.start_s) + " s");
+        r.fail("end_s", "must be after start_s = " + formatNumber(s.start_s) + " s");
     return s;
 }
 
@@ -108,9 +106,9 @@ ScenarioHinge readHinge(const toml::table& root, const std::string& file, const 
                     r.fail("times_s",
                            "times must increase strictly (element " + std::to_string(k + 1) + ")");
             if (t.back() > duration)
-                r.fail("times_s",
-                       "the last waypoint " + num(t.back()) +
-                           " s is after the end of the run (duration_s = " + num(duration) + " s)");
+                r.fail("times_s", "the last waypoint " + formatNumber(t.back()) +
+                                      " s is after the end of the run (duration_s = " +
+                                      formatNumber(duration) + " s)");
             for (double& x : q) x *= kDeg;
             a.schedule = AngleSchedule(t, q, prof);
         } else {
@@ -161,10 +159,10 @@ ScenarioHinge readHinge(const toml::table& root, const std::string& file, const 
                 what = r.has("angles_deg") ? "angles_deg" : "angle_deg";
         }
         if (lo < a.lowerStop_rad - 1e-12 || hi > a.upperStop_rad + 1e-12) {
-            const std::string msg = "the angle range [" + num(lo / kDeg) + ", " + num(hi / kDeg) +
-                                    "] deg is outside the hinge stops [" +
-                                    num(a.lowerStop_rad / kDeg) + ", " +
-                                    num(a.upperStop_rad / kDeg) + "] deg of [" + path + ".stops]";
+            const std::string msg =
+                "the angle range [" + formatNumber(lo / kDeg) + ", " + formatNumber(hi / kDeg) +
+                "] deg is outside the hinge stops [" + formatNumber(a.lowerStop_rad / kDeg) + ", " +
+                formatNumber(a.upperStop_rad / kDeg) + "] deg of [" + path + ".stops]";
             if (r.has(what)) r.fail(what, msg);
             throw std::invalid_argument(file + ": [" + path + "] " + msg);
         }
@@ -202,8 +200,8 @@ ScenarioSpec readScenarioDocument(const toml::table& root, const std::string& fi
     sp.reportInterval_s =
         top.getDouble("report_interval_s", std::min(0.01, sp.duration_s), Range::positive(), "s");
     if (sp.reportInterval_s > sp.duration_s)
-        top.fail("report_interval_s",
-                 "longer than the run; allowed: <= duration_s = " + num(sp.duration_s) + " s");
+        top.fail("report_interval_s", "longer than the run; allowed: <= duration_s = " +
+                                          formatNumber(sp.duration_s) + " s");
     sp.initialDeflection = top.getString("initial_deflection", "rest", {"rest", "static"});
 
     // The model file (its own errors name the model file).
@@ -232,7 +230,7 @@ ScenarioSpec readScenarioDocument(const toml::table& root, const std::string& fi
         sp.maxStep_s = r.getDouble("max_step_s", 0.0, Range::nonNegative(), "s");
         if (sp.maxStep_s > sp.duration_s)
             r.fail("max_step_s", "longer than the run; allowed: 0 (unlimited) or <= duration_s = " +
-                                     num(sp.duration_s) + " s");
+                                     formatNumber(sp.duration_s) + " s");
         sp.maxEnergyGrowth = r.getDouble("max_energy_growth", 0.5, Range::closed(0.0, 1e6), "");
     }
     {
@@ -280,10 +278,10 @@ ScenarioSpec readScenarioDocument(const toml::table& root, const std::string& fi
             const double x = r.getDouble("x_m", Range::closed(0, pf.span_m), "m");
             const double y = r.getDouble("y_m", Range::any(), "m");
             if (!pf.contains(x, y, 1e-9))
-                r.fail("y_m", "the point (" + num(x) + ", " + num(y) +
-                                  ") m is outside the outer plate (at x = " + num(x) +
-                                  " m the chord runs from y = " + num(pf.leadingEdgeY(x)) + " to " +
-                                  num(pf.trailingEdgeY(x)) + " m)");
+                r.fail("y_m", "the point (" + formatNumber(x) + ", " + formatNumber(y) +
+                                  ") m is outside the outer plate (at x = " + formatNumber(x) +
+                                  " m the chord runs from y = " + formatNumber(pf.leadingEdgeY(x)) +
+                                  " to " + formatNumber(pf.trailingEdgeY(x)) + " m)");
             sp.pointLoadPoint_m = Vec2(x, y);
             const std::vector<double> d =
                 r.has("direction") ? readNumberArray(root, r, "direction", Range::any(), "", 3, 3)
@@ -312,9 +310,9 @@ ScenarioSpec readScenarioDocument(const toml::table& root, const std::string& fi
         f.antialiasing = r.getInt("antialiasing", 2, 1, 4);
         f.fps = r.getDouble("fps", 20.0, Range{0.0, 240.0, true, false}, "1/s");
         if (f.enabled && 1.0 / f.fps > sp.duration_s)
-            r.fail("fps", "the frame interval 1/fps = " + num(1.0 / f.fps) +
-                              " s is longer than the run (duration_s = " + num(sp.duration_s) +
-                              " s)");
+            r.fail("fps", "the frame interval 1/fps = " + formatNumber(1.0 / f.fps) +
+                              " s is longer than the run (duration_s = " +
+                              formatNumber(sp.duration_s) + " s)");
         f.camera = r.getString("camera", "fold", {"fold", "isometric", "front", "side", "top"});
         f.colorRange_mm = r.getDouble("color_range_mm", 0.0, Range::nonNegative(), "mm");
         f.colorMap = r.getString("color_map", "coolwarm", {"coolwarm", "bluewhitered", "viridis"});

@@ -17,9 +17,7 @@ namespace {
 
 const double kDeg = SimTK::Pi / 180.0;
 
-std::string num(double v) {
-    return internal::formatNumber(v);
-}
+using internal::formatNumber;
 
 using internal::checkKeysAndAngleUnits;
 using internal::readNumberArray;
@@ -69,8 +67,8 @@ FoldingWingFileSpec readWingDocument(const toml::table& root, const std::string&
     const double tip = p.planform.tipChord(), outerRoot = w.outerPlate.planform.rootChord_m;
     if (std::abs(tip - outerRoot) > 1e-6 * tip)
         throw std::invalid_argument(
-            file + ": [outer.planform] root_chord_m = " + num(outerRoot) +
-            ": must equal the inner panel's tip chord " + num(tip) +
+            file + ": [outer.planform] root_chord_m = " + formatNumber(outerRoot) +
+            ": must equal the inner panel's tip chord " + formatNumber(tip) +
             " m (to 1e-6 relative), so that the panels meet along the whole fold hinge");
     w.innerPanels.push_back(p);
     return w;

@@ -1,46 +1,112 @@
 // The plate's custom Simbody elements evaluate without heap allocation per
-// call. This test program replaces the global operator new with a
-// counting one; each callback Simbody calls on the hot path is called
-// directly, through the Implementation objects the Simbody handles own,
-// with its argument arrays allocated beforehand, and the count must stay 0.
-// The direct calls are checked against what Simbody itself computed in the
-// same state, so they are the real calls with real arguments; a positive
-// control shows that the counter sees allocations at all.
+// call. This test program counts every heap allocation: it replaces
+// the global operator new, and it interposes malloc, calloc, realloc and the
+// aligned allocators (Eigen allocates with malloc, not new) over glibc's
+// __libc_* entry points; the executable's definitions also serve the shared
+// libraries (Simbody, the flexfold libraries). Under AddressSanitizer, whose
+// runtime owns malloc, only operator new is counted (the test says so).
+// Each callback Simbody calls on the hot path is called directly, through
+// the Implementation objects the Simbody handles own, with its argument
+// arrays allocated beforehand, and the counts must stay 0. The direct calls
+// are checked against what Simbody itself computed in the same state, so
+// they are the real calls with real arguments; positive controls show that
+// the counters see a new, an Eigen dynamic temporary and Simbody's own
+// allocations.
 #include "element/internal/PlateElements.h"
 #include "flexfold/element/FlexiblePlate.h"
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
+
 #include <atomic>
+#include <cerrno>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <new>
 #include <vector>
 
+#include <malloc.h>
+
+#if defined(__SANITIZE_ADDRESS__)
+#define FLEXFOLD_COUNT_MALLOC 0
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define FLEXFOLD_COUNT_MALLOC 0
+#endif
+#endif
+#ifndef FLEXFOLD_COUNT_MALLOC
+#define FLEXFOLD_COUNT_MALLOC 1
+#endif
+
 namespace {
 std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
+std::atomic<long> g_news{0};     // operator new calls
+std::atomic<long> g_mallocs{0};  // malloc-family calls (operator new's included)
 
-void* countedAlloc(std::size_t n) {
-    if (g_counting.load(std::memory_order_relaxed))
-        g_allocations.fetch_add(1, std::memory_order_relaxed);
+inline void countIf(std::atomic<long>& counter) {
+    if (g_counting.load(std::memory_order_relaxed)) counter.fetch_add(1, std::memory_order_relaxed);
+}
+
+void* countedNew(std::size_t n) {
+    countIf(g_news);
     return std::malloc(n ? n : 1);
 }
 }  // namespace
 
+#if FLEXFOLD_COUNT_MALLOC
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void* __libc_memalign(std::size_t, std::size_t);
+
+void* malloc(std::size_t n) noexcept {
+    countIf(g_mallocs);
+    return __libc_malloc(n);
+}
+void* calloc(std::size_t k, std::size_t n) noexcept {
+    countIf(g_mallocs);
+    return __libc_calloc(k, n);
+}
+void* realloc(void* p, std::size_t n) noexcept {
+    countIf(g_mallocs);
+    return __libc_realloc(p, n);
+}
+void* memalign(std::size_t alignment, std::size_t n) noexcept {
+    countIf(g_mallocs);
+    return __libc_memalign(alignment, n);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t n) noexcept {
+    countIf(g_mallocs);
+    return __libc_memalign(alignment, n);
+}
+int posix_memalign(void** out, std::size_t alignment, std::size_t n) noexcept {
+    if (alignment < sizeof(void*) || (alignment & (alignment - 1)) != 0) return EINVAL;
+    countIf(g_mallocs);
+    void* p = __libc_memalign(alignment, n);
+    if (!p) return ENOMEM;
+    *out = p;
+    return 0;
+}
+}  // extern "C"
+#endif
+
 void* operator new(std::size_t n) {
-    if (void* p = countedAlloc(n)) return p;
+    if (void* p = countedNew(n)) return p;
     throw std::bad_alloc();
 }
 void* operator new[](std::size_t n) {
-    if (void* p = countedAlloc(n)) return p;
+    if (void* p = countedNew(n)) return p;
     throw std::bad_alloc();
 }
 void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-    return countedAlloc(n);
+    return countedNew(n);
 }
 void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
-    return countedAlloc(n);
+    return countedNew(n);
 }
 void operator delete(void* p) noexcept {
     std::free(p);
@@ -62,14 +128,27 @@ using flexfold::internal::PlateElasticForce;
 using flexfold::internal::PlateForeshorteningConstraint;
 using flexfold::internal::PlateLoadForce;
 
-/** Counts the allocations made while f runs. */
+/** Heap allocations made while f runs: operator new calls, and malloc-family
+ * calls (operator new's among them; -1 when they cannot be counted). */
+struct Allocations {
+    long news = 0, mallocs = 0;
+    long total() const { return news + (mallocs > 0 ? mallocs : 0); }
+};
 template <class F>
-long allocationsDuring(F&& f) {
-    g_allocations = 0;
+Allocations allocationsDuring(F&& f) {
+    g_news = 0;
+    g_mallocs = 0;
     g_counting = true;
     f();
     g_counting = false;
-    return g_allocations.load();
+    return {g_news.load(), FLEXFOLD_COUNT_MALLOC ? g_mallocs.load() : -1};
+}
+
+void reportMallocCounting() {
+    if (!FLEXFOLD_COUNT_MALLOC)
+        std::printf(
+            "HotPathAllocation: built with AddressSanitizer, whose runtime owns malloc: only "
+            "operator new is counted here (the normal build counts malloc too)\n");
 }
 
 // The handles' getImplementation() is protected; a pointer to it formed in a
@@ -139,9 +218,27 @@ struct Fixture {
 
 TEST(HotPathAllocation, CounterSeesAllocations) {
     std::vector<double>* v = nullptr;
-    const long n = allocationsDuring([&] { v = new std::vector<double>(100); });
+    const Allocations a = allocationsDuring([&] { v = new std::vector<double>(100); });
     delete v;
-    EXPECT_GE(n, 2);  // the vector object and its buffer
+    EXPECT_GE(a.news, 2);  // the vector object and its buffer
+    if (FLEXFOLD_COUNT_MALLOC) EXPECT_GE(a.mallocs, 2);
+}
+
+// Eigen's dynamic temporaries come from malloc (Eigen::internal::
+// aligned_malloc), not from operator new: the malloc counter sees them.
+TEST(HotPathAllocation, CounterSeesAnEigenDynamicTemporary) {
+    reportMallocCounting();
+    if (!FLEXFOLD_COUNT_MALLOC) GTEST_SKIP() << "malloc is not counted under AddressSanitizer";
+    volatile int size = 40;
+    const Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(size, 0.0, 1.0);
+    volatile double sink = 0;
+    const Allocations a = allocationsDuring([&] {
+        const Eigen::VectorXd y = 2.0 * x + x.cwiseAbs2();  // one heap temporary
+        sink = y.sum();
+    });
+    EXPECT_GT(sink, 0.0);
+    EXPECT_EQ(a.news, 0);
+    EXPECT_GE(a.mallocs, 1);
 }
 
 TEST(HotPathAllocation, ForceElementsDoNotAllocate) {
@@ -163,13 +260,14 @@ TEST(HotPathAllocation, ForceElementsDoNotAllocate) {
         bodyForces.setToZero();
         mobilityForces.setToZero();
         double energy = 0;
-        const long n = allocationsDuring([&] {
+        const Allocations n = allocationsDuring([&] {
             for (int rep = 0; rep < 10; ++rep) {
                 impl.calcForce(s, bodyForces, particleForces, mobilityForces);
                 energy += impl.calcPotentialEnergy(s);
             }
         });
-        EXPECT_EQ(n, 0) << (isElastic ? "elastic force" : "plate load");
+        EXPECT_EQ(n.news, 0) << (isElastic ? "elastic force" : "plate load");
+        EXPECT_LE(n.mallocs, 0) << (isElastic ? "elastic force" : "plate load");
         // The calls did real work.
         EXPECT_GT(mobilityForces.normInf(), 0.0);
         if (isElastic) EXPECT_GT(energy, 0.0);
@@ -220,7 +318,7 @@ TEST(HotPathAllocation, ForeshorteningConstraintDoesNotAllocate) {
     Array_<SpatialVec, ConstrainedBodyIndex> F_A(nb, SpatialVec(Vec3(0), Vec3(0)));
     for (int i = 0; i < m; ++i) lambda[i] = 0.1 * (i + 1);
 
-    const long n = allocationsDuring([&] {
+    const Allocations n = allocationsDuring([&] {
         for (int rep = 0; rep < 10; ++rep) {
             impl->calcPositionErrors(s, X_AB, noQ, perr);
             impl->calcPositionDotErrors(s, V_AB, noQ, pverr);
@@ -228,14 +326,18 @@ TEST(HotPathAllocation, ForeshorteningConstraintDoesNotAllocate) {
             impl->addInPositionConstraintForces(s, lambda, F_A, noQ);
         }
     });
-    EXPECT_EQ(n, 0);
+    EXPECT_EQ(n.news, 0);
+    EXPECT_LE(n.mallocs, 0);
 
     // The counter sees allocations made inside shared libraries: Simbody's
     // own constrained realize(Acceleration) allocates (its G M^-1 G^T
     // temporaries and QTZ factorization).
     State s2 = s;
     fx.hinge.setRate(s2, fx.hinge.getRate(s2) + 1e-9);
-    EXPECT_GT(allocationsDuring([&] { fx.system.realize(s2, Stage::Acceleration); }), 0);
+    const Allocations simbody =
+        allocationsDuring([&] { fx.system.realize(s2, Stage::Acceleration); });
+    EXPECT_GT(simbody.news, 0);
+    if (FLEXFOLD_COUNT_MALLOC) EXPECT_GE(simbody.mallocs, simbody.news);
 
     // They are the calls Simbody makes: the errors equal Simbody's own
     // (position and velocity errors as violated above; acceleration errors

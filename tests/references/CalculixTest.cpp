@@ -1,12 +1,17 @@
 // Tests of the CalculiX (ccx) driver: the deck it writes, its error paths,
 // and ccx's results against independent values (Leissa's plate frequencies,
 // Euler-Bernoulli beam frequencies and Southwell coefficients, the elastica,
-// Maxwell-Betti reciprocity). Tests that run ccx skip when it is missing.
+// Maxwell-Betti reciprocity). Tests that run ccx skip when it is missing
+// (fail in CI: FLEXFOLD_REQUIRE_TOOL).
 #include "flexfold/references/CalculixDriver.h"
+
+#include "support/TestSupport.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <functional>
 #include <sstream>
@@ -19,11 +24,9 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-#define REQUIRE_CCX()                                                          \
-    do {                                                                       \
-        if (!CalculixDriver::isAvailable())                                    \
-            GTEST_SKIP() << "ccx (Debian package calculix-ccx) not installed"; \
-    } while (0)
+#define REQUIRE_CCX()                                    \
+    FLEXFOLD_REQUIRE_TOOL(CalculixDriver::isAvailable(), \
+                          "ccx (Debian package calculix-ccx) not installed")
 
 Material aluminium(double h, double nu) {
     Material m;
@@ -328,14 +331,22 @@ TEST(CalculixFrequency, SquareCantileverMatchesLeissa) {
     FeMeshOptions s4;
     s4.element = ShellElementType::S4;
     s4.spanwiseElements = s4.chordwiseElements = 16;
+    // The README: 8 x 8 S8R within 0.75 % of Leissa (largest: mode 1, +0.753 %);
+    // 16 x 16 S4 within 1.5 % (largest: mode 5, +1.26 %).
     for (const FeMeshOptions& o : {s8r, s4}) {
+        const bool isS4 = o.element == ShellElementType::S4;
         const FeFrequencyResult r = driver.calcFrequencies(p, m, 5, o);
+        double worst = 0;
         for (int i = 0; i < 5; ++i) {
             EXPECT_TRUE(r.isOutOfPlane(i));
-            EXPECT_NEAR(lambdaOf(r.omega_rad_s[i], p, m) / leissa[i], 1.0, 0.015)
-                << "mode " << i + 1 << (o.element == ShellElementType::S4 ? " S4" : " S8R");
+            const double e = lambdaOf(r.omega_rad_s[i], p, m) / leissa[i] - 1;
+            worst = std::max(worst, std::abs(e));
+            EXPECT_NEAR(e, 0.0, isS4 ? 0.015 : 0.00755)
+                << "mode " << i + 1 << (isS4 ? " S4" : " S8R");
             EXPECT_NEAR(r.frequencies_Hz[i], r.omega_rad_s[i] / (2 * kPi), 1e-12);
         }
+        std::printf("square CFFF %s: within %.3f %% of Leissa\n", isS4 ? "S4 16x16" : "S8R 8x8",
+                    100 * worst);
     }
 }
 
@@ -450,10 +461,18 @@ TEST(CalculixSpin, BeamStiffeningSlopesFlapwiseAndLagwise) {
     const FeStiffeningResult normal =
         driver.calcStiffeningSlopes(p, m, 2, o, SpinAxis::PlateNormal);
     const FeStiffeningResult hinge = driver.calcStiffeningSlopes(p, m, 2, o, SpinAxis::HingeLine);
-    EXPECT_NEAR(normal.slope[0] / K1, 1.0, 0.03);
-    EXPECT_NEAR(normal.slope[1] / K2, 1.0, 0.03);
-    EXPECT_NEAR(hinge.slope[0] / (K1 - 1), 1.0, 0.03);
-    EXPECT_NEAR(hinge.slope[1] / (K2 - 1), 1.0, 0.03);
+    std::printf(
+        "strip slopes: normal %.5f, %.5f (Southwell %.5f, %.5f); hinge line %.5f, %.5f "
+        "(%.5f, %.5f)\n",
+        normal.slope[0], normal.slope[1], K1, K2, hinge.slope[0], hinge.slope[1], K1 - 1, K2 - 1);
+    // The README's figures, 1.1927 and 0.1928, to their digits; each slope
+    // within twice its measured deviation from beam theory.
+    EXPECT_NEAR(normal.slope[0], 1.1927, 0.5e-4);
+    EXPECT_NEAR(hinge.slope[0], 0.1928, 0.5e-4);
+    EXPECT_NEAR(normal.slope[0] / K1, 1.0, 1e-3);
+    EXPECT_NEAR(normal.slope[1] / K2, 1.0, 1e-5);
+    EXPECT_NEAR(hinge.slope[0] / (K1 - 1), 1.0, 6e-3);
+    EXPECT_NEAR(hinge.slope[1] / (K2 - 1), 1.0, 1e-4);
     for (const FeStiffeningResult* r : {&normal, &hinge}) {
         ASSERT_EQ(r->spinRates_rad_s.size(), std::size_t(3));
         EXPECT_NEAR(r->spinRates_rad_s[2], 0.2 * r->omega0_rad_s[0], 1e-12);

@@ -361,8 +361,8 @@ TEST(CompareReferencesCli, FrequencyStudyWritesItsFiles) {
 // the direct model are the same second-order equations (to the central
 // differences); the linear models lose stiffness as ω1² = ω0² − Ω² (k1 = −1).
 TEST(CompareReferences, SpinFrequenciesAgreeWithCalculixAndTheDirectModel) {
-    if (!flexfold::CalculixDriver::isAvailable())
-        GTEST_SKIP() << "ccx (Debian package calculix-ccx) not installed";
+    FLEXFOLD_REQUIRE_TOOL(flexfold::CalculixDriver::isAvailable(),
+                          "ccx (Debian package calculix-ccx) not installed");
     CompareReferencesOptions o;
     o.scenarios = {"spin-frequencies"};
     o.ritzFunctions = {6};

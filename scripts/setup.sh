@@ -12,6 +12,7 @@ PACKAGES=(
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev
   gnuplot-nox ffmpeg calculix-ccx
   clang libclang-rt-14-dev
+  xvfb xauth x11-apps
 )
 SUDO=""
 if [ "$(id -u)" != 0 ]; then SUDO="sudo"; fi

@@ -17,6 +17,8 @@
 #include <memory>
 #include <string>
 
+#include <unistd.h>
+
 namespace flexfold {
 namespace cli {
 
@@ -46,9 +48,14 @@ void runCampbellCommand(const CampbellArgs& a) {
     o.validate();  // bad options are refused before the model is built
     const PlateModelSpec spec = loadPlateModelFile(a.modelFile);
     const auto model = std::make_shared<PlateModel>(spec.planform, spec.material, spec.options);
-    o.progress = [](int done, int total) {
-        std::fprintf(stderr, "\rcampbell: %d/%d linearisations", done, total);
-        if (done == total) std::fputc('\n', stderr);
+    // On a terminal the line is rewritten in place; to a file or pipe, one line each.
+    const bool terminal = ::isatty(STDERR_FILENO) == 1;
+    o.progress = [terminal](int done, int total) {
+        std::fprintf(
+            stderr,
+            terminal ? "\rcampbell: %d/%d linearisations" : "campbell: %d/%d linearisations\n",
+            done, total);
+        if (terminal && done == total) std::fputc('\n', stderr);
     };
     InterruptGuard guard;  // SIGINT/SIGTERM: stop, write the points done, exit 130/143
     o.interrupt = guard.getFlag();
@@ -60,7 +67,7 @@ void runCampbellCommand(const CampbellArgs& a) {
     const std::string png = (dir / "campbell.png").string();
     writeCampbellCsv(r, csv);
     if (!r.complete) {
-        std::fputc('\n', stderr);
+        if (terminal) std::fputc('\n', stderr);
         guard.throwIfInterrupted(
             "campbell", r.stopReason + "; the points done are in " + csv + " (marked partial)");
     }

@@ -434,6 +434,49 @@ TEST(PlateModel, Section4OuterPlateFrequenciesConverge) {
     }
 }
 
+// The README's plate-model table, each figure to the digits printed there
+// (within half a unit of its last digit): the square CFFF plate with the
+// beam basis 6 x 6 and the polynomial basis 12 x 12, the narrow plate with
+// nu = 0 (polynomial 8 x 3) and the Southwell coefficient of the narrow
+// plate with nu = 0.3 (8 x 3, both bases). Prints each row.
+TEST(PlateModel, ReadmeTableToThePrintedDigits) {
+    auto expectDigits = [](const char* what, double value, double printed, int decimals) {
+        const double halfUnit = 0.5 * std::pow(10.0, -decimals) * (1 + 1e-9);
+        std::printf("%s: %.*f (README %.*f)\n", what, decimals + 2, value, decimals, printed);
+        EXPECT_NEAR(value, printed, halfUnit) << what;
+    };
+    const PlateModel beam6(Planform::rectangle(0.3, 0.3), material(0.3),
+                           options(BasisKind::BeamFunctions, 6, 6));
+    const double beamRow[5] = {3.4917, 8.5246, 21.429, 27.331, 31.111};
+    const int beamDecimals[5] = {4, 4, 3, 3, 3};
+    for (int i = 0; i < 5; ++i)
+        expectDigits("square CFFF, beam 6x6, lambda", beam6.getLambda(i), beamRow[i],
+                     beamDecimals[i]);
+    const PlateModel poly12(Planform::rectangle(1.0, 1.0), material(0.3),
+                            options(BasisKind::Polynomial, 12, 12));
+    const double polyRow[5] = {3.47114, 8.50706, 21.2858, 27.1990, 30.9576};
+    const int polyDecimals[5] = {5, 5, 4, 4, 4};
+    for (int i = 0; i < 5; ++i)
+        expectDigits("square CFFF, polynomial 12x12, lambda", poly12.getLambda(i), polyRow[i],
+                     polyDecimals[i]);
+    const PlateModel narrow(Planform::rectangle(1.0, 0.1), material(0.0),
+                            options(BasisKind::Polynomial, 8, 3));
+    const double narrowRow[3] = {3.51602, 22.0345, 61.6973};
+    const int narrowDecimals[3] = {5, 4, 4};
+    for (int i = 0; i < 3; ++i)
+        expectDigits("narrow plate nu 0, polynomial 8x3, lambda", narrow.getLambda(i), narrowRow[i],
+                     narrowDecimals[i]);
+    const double southwell[2] = {1.1993, 1.1980};
+    int k = 0;
+    for (BasisKind kind : {BasisKind::Polynomial, BasisKind::BeamFunctions}) {
+        const PlateModel pm(Planform::rectangle(1.0, 0.1), material(0.3), options(kind, 8, 3));
+        const ModalData md = pm.calcModalData(3);
+        expectDigits(kind == BasisKind::Polynomial ? "Southwell coefficient, polynomial"
+                                                   : "Southwell coefficient, beam",
+                     -2.0 * md.F[2](0, 0) / md.Mff(0, 0), southwell[k++], 4);
+    }
+}
+
 // ------------------------------------------------ quadrature convergence ----
 
 TEST(PlateModel, DefaultQuadratureIsConverged) {

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -138,6 +139,50 @@ TEST(ModelFile, ExampleModelFilesLoad) {
         flexfold::loadPlateModelFile(dir + "square-aluminium-cantilever.toml");
     EXPECT_DOUBLE_EQ(al.material.density_kg_m3, 2700);
     EXPECT_DOUBLE_EQ(al.planform.span_m, al.planform.rootChord_m);
+}
+
+// The README's table of the paper's plates (`flexfold modes MODEL.toml`):
+// the example model files' first six frequencies [Hz] and the Section 4
+// plate's lambda, each to the digits printed there (half a unit of the last).
+TEST(ModelFile, ExamplePlatesGiveTheReadmeFrequencies) {
+    const std::string dir = std::string(FLEXFOLD_SOURCE_DIR) + "/examples/models/";
+    struct Row {
+        const char* file;
+        bool lambda;
+        double value[6];
+        int decimals[6];
+    };
+    const Row rows[] = {
+        {"section4-outer-plate.toml",
+         false,
+         {21.986, 31.785, 54.330, 91.632, 131.54, 144.44},
+         {3, 3, 3, 3, 2, 2}},
+        {"section4-outer-plate.toml",
+         true,
+         {3.6520, 5.2796, 9.0244, 15.221, 21.850, 23.992},
+         {4, 4, 4, 3, 3, 3}},
+        {"section3-outer-plate.toml",
+         false,
+         {21.030, 32.220, 61.306, 114.85, 131.49, 148.54},
+         {3, 3, 3, 2, 2, 2}},
+    };
+    for (const Row& row : rows) {
+        const PlateModelSpec spec = flexfold::loadPlateModelFile(dir + row.file);
+        const flexfold::PlateModel pm(spec.planform, spec.material, spec.options);
+        std::printf("%s, %s:", row.file, row.lambda ? "lambda" : "Hz");
+        for (int i = 0; i < 6; ++i) {
+            const double v = row.lambda ? pm.getLambda(i) : pm.getNaturalFrequency_Hz(i);
+            std::printf(" %.*f", row.decimals[i] + 1, v);
+            EXPECT_NEAR(v, row.value[i], 0.5 * std::pow(10.0, -row.decimals[i]) * (1 + 1e-9))
+                << row.file << (row.lambda ? " lambda " : " f ") << i + 1;
+        }
+        std::printf("\n");
+    }
+    // "The paper's 3.49 Hz is the Section 3 plate's lambda_1 = 3.493".
+    const PlateModelSpec s3 = flexfold::loadPlateModelFile(dir + "section3-outer-plate.toml");
+    const flexfold::PlateModel pm3(s3.planform, s3.material, s3.options);
+    std::printf("section3-outer-plate.toml: lambda_1 = %.4f\n", pm3.getLambda(0));
+    EXPECT_NEAR(pm3.getLambda(0), 3.493, 0.5e-3);
 }
 
 // Other readers pick the plate tables out of a larger document.

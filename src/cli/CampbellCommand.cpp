@@ -50,15 +50,9 @@ void runCampbellCommand(const CampbellArgs& a) {
     const auto model = std::make_shared<PlateModel>(spec.planform, spec.material, spec.options);
     // On a terminal the line is rewritten in place; to a file or pipe, one line each.
     const bool terminal = ::isatty(STDERR_FILENO) == 1;
-    o.progress = [terminal](int done, int total) {
-        std::fprintf(
-            stderr,
-            terminal ? "\rcampbell: %d/%d linearisations" : "campbell: %d/%d linearisations\n",
-            done, total);
-        if (terminal && done == total) std::fputc('\n', stderr);
-    };
+    o.control.onProgress = makeProgressPrinter(std::cerr, terminal);
     InterruptGuard guard;  // SIGINT/SIGTERM: stop, write the points done, exit 130/143
-    o.interrupt = guard.getFlag();
+    o.control.stopFlag = guard.getFlag();
     const CampbellResult r = runCampbell(model, o);
 
     std::filesystem::create_directories(a.outDir);
@@ -67,7 +61,7 @@ void runCampbellCommand(const CampbellArgs& a) {
     const std::string png = (dir / "campbell.png").string();
     writeCampbellCsv(r, csv);
     if (!r.complete) {
-        if (terminal) std::fputc('\n', stderr);
+        if (terminal) std::cerr << '\n';
         guard.throwIfInterrupted(
             "campbell", r.stopReason + "; the points done are in " + csv + " (marked partial)");
     }

@@ -66,13 +66,15 @@ void runCompareCommand(CompareArgs a) {
     auto elapsed = [&] {
         return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     };
-    auto progress = [&](const std::string& what, int done, int total) {
-        std::fprintf(stderr, "compare-references: [%d/%d] %s (%.1f s)\n", done, total, what.c_str(),
+    // One line per run, whether to a terminal or a file.
+    auto progress = [elapsed](const ProgressReport& p) {
+        std::fprintf(stderr, "compare-references: [%d/%d] %s%s (%.1f s)\n", int(p.done),
+                     int(p.total), p.task == "limits" ? "limits: " : "", p.detail.c_str(),
                      elapsed());
     };
-    o.progress = progress;
+    o.control.onProgress = progress;
     ForeshorteningLimitsOptions lo;
-    lo.progress = progress;
+    lo.control.onProgress = progress;
     if (!a.limitsTimes.empty()) lo.spinupTimes_s = a.limitsTimes;
     // Check everything before the first run.
     if (!a.limitsOnly) o.validate();

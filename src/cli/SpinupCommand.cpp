@@ -46,21 +46,14 @@ void runSpinupCommand(const SpinupArgs& a) {
     o.accuracy = a.accuracy;
     o.reportInterval_s = a.reportInterval;
     o.validate();
-    double nextReport = 0;
     // On a terminal the line is rewritten in place; to a file or pipe, one line each.
     const bool terminal = ::isatty(STDERR_FILENO) == 1;
-    o.progress = [&nextReport, terminal](double t, double tEnd) {
-        if (t + 1e-12 < nextReport && t < tEnd) return;
-        nextReport += 1.0;
-        std::fprintf(stderr, terminal ? "\rspinup: t = %6.2f / %g s" : "spinup: t = %6.2f / %g s\n",
-                     t, tEnd);
-        if (terminal && t >= tEnd) std::fputc('\n', stderr);
-    };
+    o.control.onProgress = makeProgressPrinter(std::cerr, terminal);
     InterruptGuard guard;  // SIGINT/SIGTERM: stop, write the samples so far, exit 130/143
-    o.interrupt = guard.getFlag();
+    o.control.stopFlag = guard.getFlag();
     const SpinupResult r = runSpinup(o);
     if (r.diverged)
-        std::fprintf(stderr, "%sspinup: stopped: %s\n", terminal ? "\n" : "", r.stopReason.c_str());
+        std::cerr << (terminal ? "\n" : "") << "spinup: stopped: " << r.stopReason << "\n";
 
     std::filesystem::create_directories(a.outDir);
     const std::filesystem::path dir = std::filesystem::absolute(a.outDir);
@@ -68,7 +61,7 @@ void runSpinupCommand(const SpinupArgs& a) {
     const std::string png = (dir / "spinup.png").string();
     writeSpinupCsv(r, csv);
     if (r.interrupted) {
-        if (terminal) std::fputc('\n', stderr);
+        if (terminal) std::cerr << '\n';
         guard.throwIfInterrupted(
             "spinup", r.stopReason + "; the samples so far are in " + csv + " (marked partial)");
     }

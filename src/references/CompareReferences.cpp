@@ -699,7 +699,7 @@ CompareReferencesResult runCompareReferences(const CompareReferencesOptions& o) 
                  (ccx ? int(o.calculixMeshes.size()) : 0);
     if (has("fold")) total += nSeg + 2 * nMod + 3;
     auto step = [&](const std::string& what) {
-        if (o.progress) o.progress(what, done, total);
+        o.control.progress("compare-references", done, total, what);
         ++done;
     };
     const KaneBeam beam;
@@ -1162,7 +1162,7 @@ CompareReferencesResult runCompareReferences(const CompareReferencesOptions& o) 
         forEachModeRun(modes, run);
         addRatios(res, "fold", o.targetError);
     }
-    if (o.progress) o.progress("done", total, total);
+    o.control.progress("compare-references", total, total, "done");
     return res;
 }
 
@@ -1333,7 +1333,7 @@ ForeshorteningLimitsResult runForeshorteningLimits(const ForeshorteningLimitsOpt
         so.accuracy = o.accuracy;
         so.numModes = o.numModes;
         auto progress = [&](const std::string& what) {
-            if (o.progress) o.progress("limits: T_s = " + num(Ts) + " s, " + what, done, total);
+            o.control.progress("limits", done, total, "T_s = " + num(Ts) + " s, " + what);
             ++done;
         };
         progress(std::to_string(segs[0]) + " segments");
@@ -1375,7 +1375,7 @@ ForeshorteningLimitsResult runForeshorteningLimits(const ForeshorteningLimitsOpt
         res.flexiblePlateAt.push_back(at(res.flexiblePlateCoefficient));
         res.directAt.push_back(at(res.directCoefficient));
     }
-    if (o.progress) o.progress("limits: done", total, total);
+    o.control.progress("limits", total, total, "done");
     return res;
 }
 

@@ -66,7 +66,7 @@ CampbellResult runCampbell(std::shared_ptr<const PlateModel> model,
         CampbellCurve c;
         c.fidelity = fid;
         for (double Omega : r.spinRate_rad_s) {
-            if (options.interrupt && *options.interrupt) break;
+            if (options.control.stopRequested()) break;
             MultibodySystem system;
             SimbodyMatterSubsystem matter(system);
             GeneralForceSubsystem forces(system);
@@ -81,10 +81,13 @@ CampbellResult runCampbell(std::shared_ptr<const PlateModel> model,
             const LinearizationResult lin = linearize(system, s, {&plate});
             c.frequencies_Hz.push_back(lin.frequencies_Hz);
             c.growthRate_1_s.push_back(lin.growthRate);
-            if (options.progress) options.progress(++done, total);
+            ++done;
+            options.control.progress(
+                "campbell", done, total,
+                std::to_string(done) + "/" + std::to_string(total) + " linearisations");
         }
         r.curves.push_back(std::move(c));
-        if (options.interrupt && *options.interrupt) break;
+        if (options.control.stopRequested()) break;
     }
     if (done < total) {
         // Interrupted: keep the spin rates done in every curve computed.
@@ -96,7 +99,7 @@ CampbellResult runCampbell(std::shared_ptr<const PlateModel> model,
             c.growthRate_1_s.resize(n);
         }
         r.complete = false;
-        r.stopReason = "interrupted by a signal after " + std::to_string(done) + " of " +
+        r.stopReason = options.control.stopReason() + " after " + std::to_string(done) + " of " +
                        std::to_string(total) + " linearisations";
     }
     return r;

@@ -79,6 +79,7 @@ TEST(CliEnvironment, ProgressToAFileIsOneLineEach) {
     EXPECT_EQ(r.err.find('\r'), std::string::npos) << "carriage return in: " << r.err;
     const auto lines = std::count(r.err.begin(), r.err.end(), '\n');
     EXPECT_GE(lines, 3) << r.err;
-    EXPECT_THAT(r.err, HasSubstr("spinup: t =   1.00 / 3 s\n"));
+    EXPECT_THAT(r.err, HasSubstr("flexfold spinup:   5%  t = 0.15 s of 3 s"));
+    EXPECT_THAT(r.err, HasSubstr("flexfold spinup: 100%  t = 3.00 s of 3 s"));
     std::filesystem::remove_all(out);
 }

@@ -63,7 +63,8 @@ CompareReferencesOptions smallOptions() {
 TEST(CompareReferences, SmallStudyIsCompleteAndSelfConsistent) {
     CompareReferencesOptions o = smallOptions();
     int calls = 0, lastTotal = 0;
-    o.progress = [&](const std::string&, int done, int total) {
+    o.control.onProgress = [&](const flexfold::ProgressReport& p) {
+        const int done = int(p.done), total = int(p.total);
         EXPECT_LE(done, total);
         ++calls;
         lastTotal = total;

@@ -79,10 +79,11 @@ TEST(SpinStudies, CampbellSlopesAreTheBeamValues) {
     o.axis = SpinAxis::HingeLine;
     o.fidelities = {Fidelity::Linear, Fidelity::Nonlinear};
     int calls = 0;
-    o.progress = [&](int done, int total) {
+    o.control.onProgress = [&](const flexfold::ProgressReport& p) {
         ++calls;
-        EXPECT_EQ(done, calls);
-        EXPECT_EQ(total, 8);
+        EXPECT_EQ(p.task, "campbell");
+        EXPECT_EQ(int(p.done), calls);
+        EXPECT_EQ(int(p.total), 8);
     };
     const CampbellResult hinge = flexfold::runCampbell(model, o);
     EXPECT_EQ(calls, 8);
@@ -104,7 +105,7 @@ TEST(SpinStudies, CampbellSlopesAreTheBeamValues) {
 
     o.axis = SpinAxis::PlateNormal;
     o.fidelities = {Fidelity::Nonlinear};
-    o.progress = nullptr;
+    o.control.onProgress = nullptr;
     const CampbellResult normal = flexfold::runCampbell(model, o);
     EXPECT_NEAR(flexfold::calcStiffeningSlope(normal, 0), 1.193, 0.02 * 1.193);
 

@@ -250,21 +250,22 @@ TEST(Interrupt, SigintStopsCampbellAndKeepsThePointsDone) {
     EXPECT_EQ(code, 130) << err;
     EXPECT_THAT(err, HasSubstr("campbell: interrupted by SIGINT"));
     EXPECT_THAT(err, HasSubstr("of 20000 linearisations"));
-    EXPECT_GE(expectMarkedCsv(out + "/campbell.csv", "interrupted by a signal after"), 0);
+    EXPECT_GE(expectMarkedCsv(out + "/campbell.csv", "interrupted by SIGINT after"), 0);
     EXPECT_FALSE(fs::exists(out + "/campbell.png"));  // no plot of a partial result
     expectNoTemporaryFiles(out);
 }
 
 TEST(Interrupt, SigintStopsSpinupAndKeepsTheSamples) {
     const std::string out = scratch() + "/spinup";
-    const Child c = spawn({"spinup", "--duration", "10000", "--out", out}, "spinup.err");
-    ASSERT_TRUE(waitForOutput(c, "spinup: t =", 300)) << readFile(c.errPath);
+    // Progress comes every 5% of the duration: the first line after ~100 s simulated.
+    const Child c = spawn({"spinup", "--duration", "2000", "--out", out}, "spinup.err");
+    ASSERT_TRUE(waitForOutput(c, "flexfold spinup:", 300)) << readFile(c.errPath);
     ASSERT_EQ(::kill(c.pid, SIGINT), 0);
     const int code = waitExit(c, 300);
     const std::string err = readFile(c.errPath);
     EXPECT_EQ(code, 130) << err;
     EXPECT_THAT(err, HasSubstr("spinup: interrupted by SIGINT"));
-    EXPECT_GE(expectMarkedCsv(out + "/spinup.csv", "interrupted by a signal at t = "), 1);
+    EXPECT_GE(expectMarkedCsv(out + "/spinup.csv", "interrupted by SIGINT at t = "), 1);
     EXPECT_FALSE(fs::exists(out + "/spinup.png"));
     expectNoTemporaryFiles(out);
 }

@@ -61,6 +61,7 @@
  */
 #include "flexfold/references/KaneSpinup.h"
 #include "flexfold/studies/Campbell.h"
+#include "flexfold/util/RunControl.h"
 
 #include <functional>
 #include <memory>
@@ -118,8 +119,9 @@ struct CompareReferencesOptions {
     double reportInterval_s = 0.01;  ///< (0, 1], and at most the duration of each selected run
     double targetError = 0.01;       ///< the matched accuracy, (0, 0.5]
     int repeats = 1;                 ///< timed runs per model (median), [1, 50]
-    /** Called before each model run: (what, index, total). May be empty. */
-    std::function<void(const std::string& what, int done, int total)> progress;
+    /** Progress before each model run (task "compare-references": done and
+     * total runs, detail: what runs next). */
+    RunControl control;
     /** Throws std::invalid_argument naming the bad value and its range. */
     void validate() const;
 };
@@ -197,7 +199,7 @@ struct ForeshorteningLimitsOptions {
     int numModes = 4;                      ///< [3, 12]
     double accuracy = 1e-7;                ///< (0, 0.01]
     double durationFraction = 0.8;         ///< run to this × T_s, (0, 2]
-    std::function<void(const std::string& what, int done, int total)> progress;
+    RunControl control;                    ///< progress before each run (task "limits")
     void validate() const;
 };
 

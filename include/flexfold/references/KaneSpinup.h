@@ -18,6 +18,7 @@
 #include "flexfold/element/FlexiblePlate.h"
 #include "flexfold/element/PlateModel.h"
 #include "flexfold/util/Gnuplot.h"
+#include "flexfold/util/RunControl.h"
 
 #include <csignal>
 #include <functional>
@@ -59,11 +60,10 @@ struct SpinupOptions {
     double duration_s = 20;                   ///< (0, 1e4]
     double accuracy = 1e-6;                   ///< integrator accuracy, (0, 0.1]
     double reportInterval_s = 0.01;           ///< (0, duration]
-    /** Called after each report with (t, duration); may be empty. */
-    std::function<void(double t, double duration)> progress;
-    /** Non-zero (a signal arrived): stop at the next report; the result has
-     * interrupted = true. May be null. */
-    const volatile std::sig_atomic_t* interrupt = nullptr;
+    /** Progress every 5% of the duration (task "spinup", simulated seconds);
+     * a stop request ends the run at the next report, with interrupted =
+     * true in the result. */
+    RunControl control;
     /** Throws std::invalid_argument naming the bad value and its range. */
     void validate() const;
 };
@@ -85,7 +85,7 @@ struct SpinupResult {
      * turned non-finite, or the integrator failed. The divergence is a
      * result of the study, not an error. */
     bool diverged = false;
-    /** The run was stopped by a signal (options.interrupt) at endTime_s. */
+    /** The run was stopped by a stop request (options.control) at endTime_s. */
     bool interrupted = false;
     double endTime_s = 0;             ///< last time reached
     std::string stopReason;           ///< empty when the run completed

@@ -24,6 +24,7 @@
 #include "flexfold/element/PlateModel.h"
 #include "flexfold/element/SpinAxis.h"
 #include "flexfold/util/Gnuplot.h"
+#include "flexfold/util/RunControl.h"
 
 #include <csignal>
 #include <functional>
@@ -45,11 +46,10 @@ struct CampbellOptions {
     int numPoints = 31;
     /** Ritz modes retained: 1..basis size (at least 3 for nonlinear). */
     int numModes = 6;
-    /** Called after each linearisation with (done, total); may be empty. */
-    std::function<void(int done, int total)> progress;
-    /** Non-zero (a signal arrived): stop before the next linearisation and
-     * return the points done so far, marked incomplete. May be null. */
-    const volatile std::sig_atomic_t* interrupt = nullptr;
+    /** Progress after each linearisation (task "campbell", done and total
+     * linearisations); a stop request ends the sweep before the next one and
+     * returns the points done so far, marked incomplete. */
+    RunControl control;
     /** Throws std::invalid_argument naming the bad value and its range. */
     void validate() const;
 };

@@ -36,10 +36,11 @@ SpinupResult runSpinupLoop(const SpinupOptions& o, double firstFrequency_rad_s,
     r.history.reserve(times.size() + 1);
     r.history.push_back(m.sample());
     r.minTipDeflection_m = r.maxTipDeflection_m = r.history[0].tipDeflection_m;
+    int nextProgress = 1;  // reports at every 5% of the duration
     for (double t : times) {
-        if (o.interrupt && *o.interrupt) {
+        if (o.control.stopRequested()) {
             r.interrupted = true;
-            r.stopReason = "interrupted by a signal at t = " + num(m.time()) + " s";
+            r.stopReason = o.control.stopReason() + " at t = " + num(m.time()) + " s";
             break;
         }
         try {
@@ -66,7 +67,12 @@ SpinupResult runSpinupLoop(const SpinupOptions& o, double firstFrequency_rad_s,
             r.maxTipDeflection_m = w;
             r.timeOfMax_s = tt;
         }
-        if (o.progress) o.progress(tt, o.duration_s);
+        while (nextProgress <= 20 && tt >= o.duration_s * nextProgress / 20.0 * (1 - 1e-12)) {
+            char b[64];
+            std::snprintf(b, sizeof b, "t = %.2f s of %g s", tt, o.duration_s);
+            o.control.progress("spinup", o.duration_s * nextProgress / 20.0, o.duration_s, b);
+            ++nextProgress;
+        }
         if (std::abs(w) > L) {
             r.diverged = true;
             r.stopReason = "|tip deflection| = " + num(std::abs(w)) +

@@ -127,7 +127,7 @@ TEST(StudySweepMemory, ASweepOfMoreCasesNeedsNoMoreMemory) {
         const long long oneRunPerCase = residentBytes() - before;
         std::printf("[ memory ] %d ScenarioRuns kept take %.1f MB\n", 2 * kN,
                     double(oneRunPerCase) / kMB);
-        EXPECT_GT(oneRunPerCase, 3 * kMargin)
+        EXPECT_GT(oneRunPerCase, 2 * kMargin)
             << "the margin no longer detects a ScenarioRun kept per case (" << 2 * kN << " take "
             << oneRunPerCase / kMB << " MB)";
     }

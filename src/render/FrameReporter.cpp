@@ -31,7 +31,8 @@ bool isFrameName(const std::string& name) {
     // frame_NNNNN.png, or its temporary frame_NNNNN.png.tmp
     std::string n = name;
     if (n.size() > 4 && n.compare(n.size() - 4, 4, ".tmp") == 0) n.resize(n.size() - 4);
-    if (n.size() != 15 || n.compare(0, 6, "frame_") != 0 || n.compare(11, 4, ".png") != 0) return false;
+    if (n.size() != 15 || n.compare(0, 6, "frame_") != 0 || n.compare(11, 4, ".png") != 0)
+        return false;
     for (int i = 6; i < 11; ++i) {
         if (!std::isdigit(static_cast<unsigned char>(n[static_cast<size_t>(i)]))) return false;
     }
@@ -64,7 +65,8 @@ int runProgram(const std::string& program, const std::vector<std::string>& args,
     posix_spawn_file_actions_t actions;
     posix_spawn_file_actions_init(&actions);
     posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-    posix_spawn_file_actions_addopen(&actions, 1, logPath.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_addopen(&actions, 1, logPath.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
+                                     0644);
     posix_spawn_file_actions_adddup2(&actions, 1, 2);
     pid_t pid = 0;
     const int rc = posix_spawn(&pid, program.c_str(), &actions, nullptr, argv.data(), environ);
@@ -124,8 +126,9 @@ double checkedInterval(double interval_s) {
 }  // namespace
 
 // ----------------------------------------------------------- reporter ----
-FrameReporter::FrameReporter(const SimTK::MultibodySystem& sys, std::shared_ptr<OffscreenRenderer> r,
-                             const std::string& dir, double interval_s)
+FrameReporter::FrameReporter(const SimTK::MultibodySystem& sys,
+                             std::shared_ptr<OffscreenRenderer> r, const std::string& dir,
+                             double interval_s)
     : SimTK::PeriodicEventReporter(checkedInterval(interval_s)),
       system(sys),
       renderer(std::move(r)),
@@ -155,7 +158,9 @@ FrameReporter& FrameReporter::setTimeCaption(const std::string& printfFormat) {
     return *this;
 }
 
-std::string FrameReporter::getFramePath(int i) const { return frameFileName(folder, i); }
+std::string FrameReporter::getFramePath(int i) const {
+    return frameFileName(folder, i);
+}
 
 std::vector<std::string> FrameReporter::getFramePaths() const {
     std::vector<std::string> paths;
@@ -236,22 +241,99 @@ bool assembleVideo(const std::string& folder, double fps, const std::string& out
     const std::string rate = fmt(fps);
     if (!outMp4.empty()) {
         const std::string tmp = outMp4 + ".tmp";
-        const std::vector<std::string> args = {
-            ffmpeg, "-hide_banner", "-loglevel", "error", "-nostdin", "-y", "-framerate", rate,
-            "-start_number", "0", "-i", pattern, "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2",
-            "-c:v", "libx264", "-pix_fmt", "yuv420p", "-crf", "20", "-preset", "medium",
-            "-movflags", "+faststart", "-f", "mp4", tmp};
+        const std::vector<std::string> args = {ffmpeg,
+                                               "-hide_banner",
+                                               "-loglevel",
+                                               "error",
+                                               "-nostdin",
+                                               "-y",
+                                               "-framerate",
+                                               rate,
+                                               "-start_number",
+                                               "0",
+                                               "-i",
+                                               pattern,
+                                               "-vf",
+                                               "pad=ceil(iw/2)*2:ceil(ih/2)*2",
+                                               "-c:v",
+                                               "libx264",
+                                               "-pix_fmt",
+                                               "yuv420p",
+                                               "-crf",
+                                               "20",
+                                               "-preset",
+                                               "medium",
+                                               "-movflags",
+                                               "+faststart",
+                                               "-f",
+                                               "mp4",
+                                               tmp};
         runFfmpeg(ffmpeg, args, tmp, outMp4);
     }
     if (!outGif.empty()) {
+        // Two passes over the frames: palettegen writes the palette of the
+        // whole run to a one-image file, then paletteuse maps the frames
+        // through it. (A single filter graph that splits the stream into
+        // palettegen and paletteuse holds every decoded frame until
+        // palettegen has seen the last one: memory grows by one RGBA frame
+        // per frame.) Both ways give the same GIF bytes.
+        const std::string scale = "scale='min(640,iw)':-1:flags=lanczos";
+        const std::string palette = outGif + ".palette.png";
+        const std::string paletteTmp = palette + ".tmp";
+        const std::vector<std::string> paletteArgs = {ffmpeg,
+                                                      "-hide_banner",
+                                                      "-loglevel",
+                                                      "error",
+                                                      "-nostdin",
+                                                      "-y",
+                                                      "-framerate",
+                                                      rate,
+                                                      "-start_number",
+                                                      "0",
+                                                      "-i",
+                                                      pattern,
+                                                      "-vf",
+                                                      scale + ",palettegen=stats_mode=diff",
+                                                      "-frames:v",
+                                                      "1",
+                                                      "-update",
+                                                      "1",
+                                                      "-c:v",
+                                                      "png",
+                                                      "-f",
+                                                      "image2",
+                                                      paletteTmp};
+        runFfmpeg(ffmpeg, paletteArgs, paletteTmp, palette);
         const std::string tmp = outGif + ".tmp";
         const std::vector<std::string> args = {
-            ffmpeg, "-hide_banner", "-loglevel", "error", "-nostdin", "-y", "-framerate", rate,
-            "-start_number", "0", "-i", pattern, "-vf",
-            "scale='min(640,iw)':-1:flags=lanczos,split[s0][s1];[s0]palettegen=stats_mode=diff[p];"
-            "[s1][p]paletteuse=dither=bayer:bayer_scale=4",
-            "-loop", "0", "-f", "gif", tmp};
-        runFfmpeg(ffmpeg, args, tmp, outGif);
+            ffmpeg,
+            "-hide_banner",
+            "-loglevel",
+            "error",
+            "-nostdin",
+            "-y",
+            "-framerate",
+            rate,
+            "-start_number",
+            "0",
+            "-i",
+            pattern,
+            "-i",
+            palette,
+            "-lavfi",
+            "[0:v]" + scale + "[s];[s][1:v]paletteuse=dither=bayer:bayer_scale=4",
+            "-loop",
+            "0",
+            "-f",
+            "gif",
+            tmp};
+        try {
+            runFfmpeg(ffmpeg, args, tmp, outGif);
+        } catch (...) {
+            std::remove(palette.c_str());
+            throw;
+        }
+        std::remove(palette.c_str());
     }
     return true;
 }
@@ -259,7 +341,8 @@ bool assembleVideo(const std::string& folder, double fps, const std::string& out
 // -------------------------------------------------------- contact sheet ----
 Image makeContactSheet(const std::vector<std::string>& framePaths, int columns,
                        int thumbnailWidth_px, const std::string& outPath) {
-    if (framePaths.empty()) throw std::invalid_argument("makeContactSheet: the list of frames is empty");
+    if (framePaths.empty())
+        throw std::invalid_argument("makeContactSheet: the list of frames is empty");
     if (columns < 1) {
         throw std::invalid_argument("makeContactSheet: columns = " + std::to_string(columns) +
                                     " is not allowed (>= 1)");
@@ -279,7 +362,8 @@ Image makeContactSheet(const std::vector<std::string>& framePaths, int columns,
                                                             firstFrame.height / firstFrame.width)));
     Image sheet(cols * tw + (cols + 1) * gap, rows * th + (rows + 1) * gap, {236, 237, 240});
     for (int i = 0; i < n; ++i) {
-        const Image frame = i == 0 ? firstFrame : Image::readPng(framePaths[static_cast<size_t>(i)]);
+        const Image frame =
+            i == 0 ? firstFrame : Image::readPng(framePaths[static_cast<size_t>(i)]);
         const Image thumb = frame.resized(tw, th);
         const int x0 = gap + (i % cols) * (tw + gap);
         const int y0 = gap + (i / cols) * (th + gap);

@@ -3,6 +3,7 @@
 // linear model, a quasi-static Galerkin solution of the rotating beam
 // written here), their files, and the `flexfold campbell` / `flexfold spinup`
 // subcommands (JSON parsed, bad arguments refused with exit code 2).
+#include "flexfold/io/ModelFile.h"
 #include "flexfold/references/KaneSpinup.h"
 #include "flexfold/studies/Campbell.h"
 #include "support/TestSupport.h"
@@ -161,6 +162,69 @@ TEST(SpinStudies, CampbellLinearModelLosesStabilityAboveOmega0AboutTheHingeLine)
     EXPECT_GT(nl.frequencies_Hz[2][0], nl.frequencies_Hz[0][0] * 1.05);
 }
 
+// The README's Campbell table: the paper's Section 3 outer plate
+// (examples/models/section3-outer-plate.toml) spinning about its hinge line,
+// 6 modes, at Ω/ω0 = 0, 0.5, ..., 3 (`flexfold campbell
+// examples/models/section3-outer-plate.toml --points 7`), every cell to the
+// digits printed there (half a unit of the third decimal). Prints the table.
+TEST(SpinStudies, CampbellTableOfTheReadme) {
+    const flexfold::PlateModelSpec spec = flexfold::loadPlateModelFile(
+        std::string(FLEXFOLD_SOURCE_DIR) + "/examples/models/section3-outer-plate.toml");
+    const auto model =
+        std::make_shared<flexfold::PlateModel>(spec.planform, spec.material, spec.options);
+    CampbellOptions o;
+    o.axis = SpinAxis::HingeLine;
+    o.fidelities = {Fidelity::Linear, Fidelity::Nonlinear};
+    o.maxSpinRatio = 3;
+    o.numPoints = 7;
+    o.numModes = 6;
+    const CampbellResult r = flexfold::runCampbell(model, o);  // no progress callback
+    EXPECT_TRUE(r.complete) << r.stopReason;
+    ASSERT_EQ(r.curves.size(), 2u);
+    ASSERT_EQ(r.spinRate_rad_s.size(), 7u);
+    // README: one row per (fidelity, root); kUnstable: a real root with
+    // growth > 0 (frequency 0); kNeutral: Ω = ω0 exactly, the root at 0.
+    constexpr double kUnstable = -1, kNeutral = -2;
+    struct Row {
+        const char* name;
+        int curve, root;
+        double f[7];
+    };
+    const Row rows[] = {
+        {"linear f1", 0, 0, {21.030, 18.212, kNeutral, kUnstable, kUnstable, kUnstable, kUnstable}},
+        {"linear f2", 0, 1, {32.220, 30.456, 24.411, 6.563, kUnstable, kUnstable, kUnstable}},
+        {"nonlinear f1", 1, 0, {21.030, 21.531, 22.890, 24.813, 27.047, 29.454, 31.972}},
+        {"nonlinear f2", 1, 1, {32.220, 32.467, 33.176, 34.270, 35.669, 37.310, 39.149}},
+    };
+    const double halfUnit = 0.5e-3 * (1 + 1e-9);
+    std::printf("| Omega/omega0 | 0 | 0.5 | 1.0 | 1.5 | 2.0 | 2.5 | 3.0 |\n");
+    for (const Row& row : rows) {
+        std::printf("| %s |", row.name);
+        for (int i = 0; i < 7; ++i) {
+            const double f =
+                r.curves[size_t(row.curve)].frequencies_Hz[size_t(i)].at(size_t(row.root));
+            const double g =
+                r.curves[size_t(row.curve)].growthRate_1_s[size_t(i)].at(size_t(row.root));
+            if (f == 0 && g > 0)
+                std::printf(" unstable (growth %.0f /s) |", g);
+            else
+                std::printf(" %.3f |", f);
+            const std::string at = std::string(row.name) + " at ratio " + std::to_string(0.5 * i);
+            if (row.f[i] == kUnstable) {
+                EXPECT_EQ(f, 0.0) << at;
+                EXPECT_GT(g, 1.0) << at;
+            } else if (row.f[i] == kNeutral) {
+                EXPECT_LT(f, halfUnit) << at;  // printed 0.000
+                EXPECT_LT(std::abs(g), 1e-2 * r.omega0_rad_s) << at;
+            } else {
+                EXPECT_NEAR(f, row.f[i], halfUnit) << at;
+                EXPECT_LT(g, 1e-6 * r.omega0_rad_s) << at;
+            }
+        }
+        std::printf("\n");
+    }
+}
+
 TEST(SpinStudies, CampbellRefusesBadOptions) {
     auto model = narrowPlate();
     CampbellOptions o;
@@ -281,7 +345,11 @@ TEST(SpinStudies, NonlinearSpinupStaysBoundedAndFollowsTheQuasiStaticDeflection)
     double wMid = 0;
     for (const auto& s : r.history)
         if (std::abs(s.t_s - 7.5) < 1e-9) wMid = s.tipDeflection_m;
-    EXPECT_NEAR(wMid / wqs, 1.0, 0.015)
+    // The README: quasi-static -0.5595 m, simulated -0.5610 m (4 digits each).
+    std::printf("spin-up at Ts/2: simulated %.4f m, quasi-static %.4f m\n", wMid, wqs);
+    EXPECT_NEAR(wqs, -0.5595, 0.5e-4);
+    EXPECT_NEAR(wMid, -0.5610, 0.5e-4);
+    EXPECT_NEAR(wMid / wqs, 1.0, 0.005)
         << "simulated " << wMid << " m, quasi-static " << wqs << " m";
     // At the end of the spin-up α = 0: the quasi-static deflection is 0, and
     // what remains is a small free vibration about the steady spin.
@@ -294,6 +362,60 @@ TEST(SpinStudies, NonlinearSpinupStaysBoundedAndFollowsTheQuasiStaticDeflection)
     EXPECT_NEAR(r.history.back().hubRate_rad_s, 6, 1e-9);
 }
 
+// The README's Kane-Ryan-Banerjee table (`flexfold spinup --omega-s W
+// --modes N`: report interval 0.01 s, accuracy 1e-6): the minimum tip
+// deflection for 3, 4 and 6 modes to the five decimals printed, its time
+// (every mode count) and the maximum (3 modes) to the digits printed, the
+// spread of 3 and 4 modes about 6 (the "converged to 0.12 %" figure), and
+// the time at which the linear fidelity diverges (3 modes) to the tenth of
+// a second.
+TEST(SpinStudies, KaneSpinupTableOfTheReadme) {
+    struct Row {
+        double omegaS;
+        double minTip[3];  // 3, 4, 6 modes
+        double timeOfMin, maxTip, maxTipHalfUnit, linearDivergence;
+    };
+    const Row rows[] = {{4, {-0.40080, -0.40077, -0.40080}, 6.95, 0.00405, 0.5e-5, 13.4},
+                        {6, {-0.57591, -0.57588, -0.57601}, 6.77, 0.0038, 0.5e-4, 9.2},
+                        {10, {-0.86588, -0.86610, -0.86686}, 6.47, 0.0065, 0.5e-4, 7.1}};
+    const int modes[3] = {3, 4, 6};
+    double spread = 0;
+    for (const Row& row : rows) {
+        double minTip[3];
+        for (int k = 0; k < 3; ++k) {
+            SpinupOptions o;
+            o.profile.finalRate_rad_s = row.omegaS;
+            o.fidelity = Fidelity::Nonlinear;
+            o.numModes = modes[k];
+            const SpinupResult r = flexfold::runSpinup(o);
+            ASSERT_FALSE(r.diverged) << r.stopReason;
+            minTip[k] = r.minTipDeflection_m;
+            std::printf(
+                "Kane spin-up Omega_s = %g, %d modes: min tip %.5f m at %.2f s, max tip %.5f m\n",
+                row.omegaS, modes[k], r.minTipDeflection_m, r.timeOfMin_s, r.maxTipDeflection_m);
+            EXPECT_NEAR(r.minTipDeflection_m, row.minTip[k], 0.5e-5 * (1 + 1e-6))
+                << "Omega_s " << row.omegaS << ", " << modes[k] << " modes";
+            EXPECT_NEAR(r.timeOfMin_s, row.timeOfMin, 0.005 + 1e-9)
+                << "Omega_s " << row.omegaS << ", " << modes[k] << " modes";
+            if (modes[k] == 3)
+                EXPECT_NEAR(r.maxTipDeflection_m, row.maxTip, row.maxTipHalfUnit * (1 + 1e-6))
+                    << "Omega_s " << row.omegaS;
+        }
+        for (int k = 0; k < 2; ++k) spread = std::max(spread, std::abs(minTip[k] / minTip[2] - 1));
+        SpinupOptions o;
+        o.profile.finalRate_rad_s = row.omegaS;
+        o.fidelity = Fidelity::Linear;
+        o.numModes = 3;
+        const SpinupResult lin = flexfold::runSpinup(o);
+        std::printf("Kane spin-up Omega_s = %g, linear 3 modes: |tip| > L at t = %.2f s\n",
+                    row.omegaS, lin.endTime_s);
+        EXPECT_TRUE(lin.diverged);
+        EXPECT_NEAR(lin.endTime_s, row.linearDivergence, 0.05 + 1e-9) << "Omega_s " << row.omegaS;
+    }
+    std::printf("Kane spin-up: 3 and 4 modes within %.3f %% of 6 modes\n", 100 * spread);
+    EXPECT_LT(spread, 1.25e-3);
+}
+
 TEST(SpinStudies, LinearSpinupDivergesAndStopsCleanly) {
     SpinupOptions o;
     o.profile.finalRate_rad_s = 6;
@@ -304,8 +426,10 @@ TEST(SpinStudies, LinearSpinupDivergesAndStopsCleanly) {
     EXPECT_TRUE(r.diverged);
     EXPECT_THAT(r.stopReason, HasSubstr("exceeds the beam length"));
     EXPECT_LT(r.endTime_s, 20);
-    // It diverges once Ω passes ω1 ≈ 3.8 rad/s (t ≈ 6.4 s for Ωs = 6).
-    EXPECT_GT(r.endTime_s, 6.0);
+    // It diverges after Ω passes ω1 ≈ 3.8 rad/s (t ≈ 8.5 s for Ωs = 6): |tip| > L
+    // at 9.17 s, seen at the next report (KaneSpinupTableOfTheReadme holds the
+    // README's 9.2 s).
+    EXPECT_NEAR(r.endTime_s, 9.17, 0.05);
     EXPECT_LT(r.minTipDeflection_m, -10.0);
     EXPECT_NEAR(r.history.back().t_s, r.endTime_s, 1e-12);
     // The CSV is complete up to the stop.

@@ -59,19 +59,20 @@ int main(int argc, char** argv) {
 
         // Wing hinge on the fuselage's +y side: F's x (span) along the
         // fuselage's y, F's y (hinge line, leading edge forward) along its −x,
-        // F's z up. The Pin turns about its frames' z, put on F's y.
+        // F's z up. The Pin turns about the z axis of its frames (P): P's z is
+        // put on F's y, and the plate frame is given on the hinge body by
+        // X_PF = R_FP⁻¹ (the hinge body itself carries no mass).
         const Rotation R_BF(Pi / 2, ZAxis);
         const Rotation R_FP(UnitVec3(0, 1, 0), ZAxis);
         const Vec3 p_BF(0.2, half[1], 0);  // hinge line from 0.2 m forward of the centre, aft
         MobilizedBody::Pin hinge(fuselage, Transform(R_BF * R_FP, p_BF),
-                                 Body::Rigid(MassProperties(0, Vec3(0), Inertia(0))),
-                                 Transform(R_FP));
+                                 Body::Rigid(MassProperties(0, Vec3(0), Inertia(0))), Transform());
         Force::MobilityLinearSpring(forces, hinge, 0, 0.5 /*N m/rad*/, 0);
 
         flexfold::FlexiblePlateOptions po;
         po.fidelity = fidelity;
         po.numModes = 4;
-        flexfold::FlexiblePlate wing(forces, hinge, model, po);
+        flexfold::FlexiblePlate wing(forces, hinge, Transform(~R_FP), model, po);
 
         State s = system.realizeTopology();
         system.realize(s, Stage::Model);

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 namespace flexfold {
@@ -46,17 +47,59 @@ std::vector<double> rowMajor(const Eigen::MatrixXd& M) {
 }
 }  // namespace
 
-FlexiblePlate::FlexiblePlate(GeneralForceSubsystem& forces, MobilizedBody& frame,
+namespace {
+std::string transformText(const Transform& X) {
+    std::string t;
+    char b[40];
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 4; ++j) {
+            std::snprintf(b, sizeof b, "%s%.6g", (i || j) ? (j ? ", " : "; ") : "",
+                          j < 3 ? X.R()[i][j] : X.p()[i]);
+            t += b;
+        }
+    return "[" + t + "]";
+}
+
+void checkFrameOnBody(const Transform& X_BF) {
+    bool finite = true;
+    for (int i = 0; i < 3; ++i) {
+        finite = finite && std::isfinite(X_BF.p()[i]);
+        for (int j = 0; j < 3; ++j) finite = finite && std::isfinite(X_BF.R()[i][j]);
+    }
+    if (!finite)
+        throw std::invalid_argument("FlexiblePlate: X_BF = " + transformText(X_BF) +
+                                    " (rows [R | p]) is not finite; the plate frame on its body "
+                                    "must be a finite rigid transform");
+    const Mat33& R = X_BF.R().asMat33();
+    const Mat33 RtR = ~R * R;
+    double err = 0;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) err = std::max(err, std::abs(RtR(i, j) - (i == j ? 1 : 0)));
+    if (err > 1e-9 || det(R) < 0)
+        throw std::invalid_argument("FlexiblePlate: the rotation of X_BF = " + transformText(X_BF) +
+                                    " (rows [R | p]) is not a proper orthonormal matrix "
+                                    "(|RᵀR − I| = " +
+                                    std::to_string(err) + "); build it with SimTK::Rotation");
+}
+}  // namespace
+
+FlexiblePlate::FlexiblePlate(GeneralForceSubsystem& forces, MobilizedBody& body,
                              std::shared_ptr<const PlateModel> model,
+                             const FlexiblePlateOptions& options)
+    : FlexiblePlate(forces, body, Transform(), std::move(model), options) {}
+
+FlexiblePlate::FlexiblePlate(GeneralForceSubsystem& forces, MobilizedBody& body,
+                             const Transform& X_BF, std::shared_ptr<const PlateModel> model,
                              const FlexiblePlateOptions& options) {
     if (!model) throw std::invalid_argument("FlexiblePlate: the plate model is null");
-    if (!frame.isInSubsystem())
+    if (!body.isInSubsystem())
         throw std::invalid_argument(
-            "FlexiblePlate: the frame MobilizedBody is not part of a matter subsystem");
-    SimbodyMatterSubsystem& matter = frame.updMatterSubsystem();
+            "FlexiblePlate: the host MobilizedBody is not part of a matter subsystem");
+    SimbodyMatterSubsystem& matter = body.updMatterSubsystem();
     if (&matter.getSystem() != static_cast<const System*>(&forces.getMultibodySystem()))
         throw std::invalid_argument(
-            "FlexiblePlate: the frame body belongs to another System than the force subsystem");
+            "FlexiblePlate: the host body belongs to another System than the force subsystem");
+    checkFrameOnBody(X_BF);
     if (options.fidelity != Fidelity::Rigid && options.fidelity != Fidelity::Linear &&
         options.fidelity != Fidelity::Nonlinear)
         throw std::invalid_argument(
@@ -73,7 +116,8 @@ FlexiblePlate::FlexiblePlate(GeneralForceSubsystem& forces, MobilizedBody& frame
     d->options = options;
     d->forces = &forces;
     d->matter = &matter;
-    d->frame = frame.getMobilizedBodyIndex();
+    d->host = body.getMobilizedBodyIndex();
+    d->X_BF = X_BF;
 
     const ModalData md = model->calcModalData(options.numModes);
     if (options.membraneEnergy) {
@@ -93,10 +137,10 @@ FlexiblePlate::FlexiblePlate(GeneralForceSubsystem& forces, MobilizedBody& frame
         EquivalentMechanism::build(md, options.dampingRatio, false);
         d->n = 0;
         MobilizedBody::Weld lamina(
-            frame, Transform(),
+            body, X_BF,
             Body::Rigid(laminaMassProperties(md.mass_kg, md.firstMoment, md.secondMoment)),
             Transform());
-        d->lamina = lamina.getMobilizedBodyIndex();
+        d->lamina = d->frame = lamina.getMobilizedBodyIndex();
         data_ = d;
         return;
     }
@@ -118,12 +162,14 @@ FlexiblePlate::FlexiblePlate(GeneralForceSubsystem& forces, MobilizedBody& frame
         }
     }
 
+    // The lamina's body frame is F: the carriers are mobilized on it, so their
+    // coordinates are F's (and the foreshortening constraint's ancestor is F).
     MobilizedBody::Weld lamina(
-        frame, Transform(),
+        body, X_BF,
         Body::Rigid(laminaMassProperties(m.remainderMass_kg, m.remainderFirstMoment,
                                          m.remainderSecondMoment)),
         Transform());
-    d->lamina = lamina.getMobilizedBodyIndex();
+    d->lamina = d->frame = lamina.getMobilizedBodyIndex();
 
     const Body::Rigid carrierBody(MassProperties(m.carrierMass_kg, Vec3(0), Inertia(0)));
     int off = 0;
@@ -134,7 +180,7 @@ FlexiblePlate::FlexiblePlate(GeneralForceSubsystem& forces, MobilizedBody& frame
         d->station.push_back(p);
         if (nonlinear && it != m.inPlaneCarriers.end()) {
             // In-plane carrier: x, y (constrained to d(η)) and ζ.
-            MobilizedBody::Translation c(frame, Transform(p), carrierBody, Transform());
+            MobilizedBody::Translation c(lamina, Transform(p), carrierBody, Transform());
             d->carriers.push_back(c.getMobilizedBodyIndex());
             d->zOff.push_back(off + 2);
             off += 3;
@@ -143,10 +189,11 @@ FlexiblePlate::FlexiblePlate(GeneralForceSubsystem& forces, MobilizedBody& frame
             off += 1;
             // Slider moves along the common x axis of its frames: turn it onto F's z.
             const Rotation R_FM(-Pi / 2, YAxis);
-            MobilizedBody::Slider c(frame, Transform(R_FM, p), carrierBody, Transform(R_FM));
+            MobilizedBody::Slider c(lamina, Transform(R_FM, p), carrierBody, Transform(R_FM));
             d->carriers.push_back(c.getMobilizedBodyIndex());
         }
     }
+    d->numQ = off;
     for (int r = 0; r < nj; ++r) {
         d->inPlane.push_back(m.inPlaneCarriers[r]);
         d->inPlaneQOff.push_back(d->qOff[m.inPlaneCarriers[r]]);
@@ -168,6 +215,12 @@ const PlateModel& FlexiblePlate::getPlateModel() const {
 const EquivalentMechanism& FlexiblePlate::getMechanism() const {
     return data_->mech;
 }
+const MobilizedBody& FlexiblePlate::getBody() const {
+    return data_->matter->getMobilizedBody(data_->host);
+}
+const Transform& FlexiblePlate::getFrameOnBody() const {
+    return data_->X_BF;
+}
 const MobilizedBody& FlexiblePlate::getFrame() const {
     return data_->matter->getMobilizedBody(data_->frame);
 }
@@ -176,6 +229,55 @@ const std::vector<MobilizedBodyIndex>& FlexiblePlate::getCarrierBodies() const {
 }
 MobilizedBodyIndex FlexiblePlate::getLaminaBody() const {
     return data_->lamina;
+}
+
+int FlexiblePlate::getNumQ() const {
+    return data_->numQ;
+}
+int FlexiblePlate::getNumU() const {
+    return data_->numQ;  // q̇ = u for the Slider and Translation carriers
+}
+QIndex FlexiblePlate::getFirstQIndex(const State& s) const {
+    requireModel(s, "getFirstQIndex");
+    return data_->numQ ? QIndex(data_->firstCarrierQ(s)) : QIndex();
+}
+UIndex FlexiblePlate::getFirstUIndex(const State& s) const {
+    requireModel(s, "getFirstUIndex");
+    return data_->numQ ? UIndex(data_->firstCarrierU(s)) : UIndex();
+}
+std::vector<QIndex> FlexiblePlate::getQIndices(const State& s) const {
+    std::vector<QIndex> q;
+    if (data_->numQ == 0) return q;
+    const int q0 = getFirstQIndex(s);
+    for (int i = 0; i < data_->numQ; ++i) q.push_back(QIndex(q0 + i));
+    return q;
+}
+std::vector<UIndex> FlexiblePlate::getUIndices(const State& s) const {
+    std::vector<UIndex> u;
+    if (data_->numQ == 0) return u;
+    const int u0 = getFirstUIndex(s);
+    for (int i = 0; i < data_->numQ; ++i) u.push_back(UIndex(u0 + i));
+    return u;
+}
+bool FlexiblePlate::ownsQ(const State& s, QIndex q) const {
+    if (data_->numQ == 0 || !q.isValid()) return false;
+    const int q0 = getFirstQIndex(s);
+    return q >= q0 && q < q0 + data_->numQ;
+}
+bool FlexiblePlate::ownsU(const State& s, UIndex u) const {
+    if (data_->numQ == 0 || !u.isValid()) return false;
+    const int u0 = getFirstUIndex(s);
+    return u >= u0 && u < u0 + data_->numQ;
+}
+void FlexiblePlate::setUndeformed(State& s) const {
+    requireModel(s, "setUndeformed");
+    const int nq = data_->numQ;
+    if (nq == 0) return;
+    const int q0 = data_->firstCarrierQ(s), u0 = data_->firstCarrierU(s);
+    for (int i = 0; i < nq; ++i) {
+        s.updQ()[q0 + i] = 0;
+        s.updU()[u0 + i] = 0;
+    }
 }
 
 namespace {

@@ -1,12 +1,19 @@
 #pragma once
 /** @file
  * FlexiblePlate: an assumed-mode flexible plate attached to any Simbody
- * MobilizedBody (its floating frame F), built from ordinary Simbody parts.
+ * MobilizedBody B at a frame F fixed on it (X_BF, identity by default: the
+ * plate's floating frame), built from ordinary Simbody parts.
  *
  * The plate's kinetic energy T = ½ ∫ m |v + ω×(r + U + w e_z) + U̇ + ẇ e_z|² dA
  * (w = Σ φ_j η_j, U the second-order foreshortening) is reproduced by the
  * equivalent mechanism of EquivalentMechanism.h: a rigid remainder lamina
- * welded to F plus N point-mass carriers, exactly to second order in η.
+ * welded to B at X_BF (its body frame is F) plus N point-mass carriers
+ * mobilized on the lamina, exactly to second order in η.
+ *
+ * Plate frame F (docs/notation.md): origin at the root leading edge, x along
+ * the span, y along the root chord (aft), z the plate normal; the planform
+ * lies in F's x-y plane. The plate adds generalized coordinates (its
+ * carriers' q and u) to the System: see getNumQ() and getQIndices().
  *
  *  - Fidelity::Rigid: the whole plate is one rigid lamina welded to F.
  *  - Fidelity::Linear: carriers on Slider mobilizers along F's z (ζ = S η),
@@ -44,7 +51,17 @@ const char* toString(Fidelity f);
 
 struct FlexiblePlateOptions {
     Fidelity fidelity = Fidelity::Nonlinear;
-    int numModes = 6;  ///< Ritz modes retained, 1..PlateModel::getNumModes()
+    /** Ritz modes retained: 1..min(PlateModel::getNumModes(), kMaxPlateModes)
+     * in rigid and linear fidelity. The nonlinear fidelity needs at least 3
+     * for a plate: its foreshortening constraint holds three carriers that
+     * must span a triangle (the constructor refuses fewer with a message
+     * saying so; a beam-like basis, whose collinear carriers reproduce the
+     * foreshortening moments, may do with fewer). The Kane spin-up converges
+     * to 0.1 % with 3 modes (docs/spin-studies.md); retain the modes whose
+     * frequencies the motion reaches. Explicit integrators run at the
+     * stability limit of the highest retained mode: use accuracy 1e-6 or
+     * tighter (looser is not cheaper; docs/composing.md, section 5). */
+    int numModes = 6;
     /** Modal damping ratio per Ritz mode (one value for all, or one per
      * mode, or empty for none); each in [0, 10). */
     std::vector<double> dampingRatio;
@@ -64,11 +81,16 @@ using TimeFunction = std::function<double(double)>;
 
 class FlexiblePlate {
 public:
-    /** Attaches the plate to frame (its floating frame F). Throws
-     * std::invalid_argument for bad options (numModes out of range, the
-     * frame body belonging to another System than forces) and when the
+    /** Attaches the plate to `body` B with its plate frame F at X_BF on B
+     * (the transform of F in B's body frame). Throws std::invalid_argument
+     * for a non-finite or non-orthonormal X_BF, bad options (numModes out of
+     * range, the body belonging to another System than forces) and when the
      * nonlinear mechanism cannot be built (see EquivalentMechanism::build). */
-    FlexiblePlate(SimTK::GeneralForceSubsystem& forces, SimTK::MobilizedBody& frame,
+    FlexiblePlate(SimTK::GeneralForceSubsystem& forces, SimTK::MobilizedBody& body,
+                  const SimTK::Transform& X_BF, std::shared_ptr<const PlateModel> model,
+                  const FlexiblePlateOptions& options = FlexiblePlateOptions());
+    /** Same, with F = B's body frame (X_BF = identity). */
+    FlexiblePlate(SimTK::GeneralForceSubsystem& forces, SimTK::MobilizedBody& body,
                   std::shared_ptr<const PlateModel> model,
                   const FlexiblePlateOptions& options = FlexiblePlateOptions());
 
@@ -76,11 +98,40 @@ public:
     int getNumModes() const;
     const PlateModel& getPlateModel() const;
     const EquivalentMechanism& getMechanism() const;
+    /** The host MobilizedBody B the plate was attached to. */
+    const SimTK::MobilizedBody& getBody() const;
+    /** X_BF: the plate frame F in B's body frame. */
+    const SimTK::Transform& getFrameOnBody() const;
+    /** The MobilizedBody whose body frame is the plate frame F: the lamina,
+     * welded to B at X_BF (so getFrame().getBodyTransform(s) is X_GF). */
     const SimTK::MobilizedBody& getFrame() const;
-    /** The carrier bodies (empty in rigid fidelity). */
+    /** The carrier bodies (empty in rigid fidelity), children of the lamina. */
     const std::vector<SimTK::MobilizedBodyIndex>& getCarrierBodies() const;
-    /** The rigid lamina welded to F (the remainder, or the whole plate). */
+    /** The rigid lamina welded to B at X_BF (the remainder, or the whole plate). */
     SimTK::MobilizedBodyIndex getLaminaBody() const;
+
+    // ---------------------------------------------------- coordinates ----
+    /** The plate's own generalized coordinates. State::getNQ() and getNU()
+     * count them with the host model's: n carrier coordinates in linear
+     * fidelity, n + 6 in nonlinear (three carriers move in the plane too,
+     * held by the foreshortening constraint), none in rigid fidelity. They
+     * are contiguous (q and u have the same count; q̇ = u) and are set
+     * consistently only through setModalAmplitudes / setModalRates /
+     * setUndeformed: a loop that sets every q of a System (for example to
+     * random values) must skip those for which ownsQ() is true, or reset the
+     * plate afterwards. Index queries need the State realised to Model. */
+    int getNumQ() const;
+    int getNumU() const;
+    /** First q (u) index of the plate's coordinates; invalid if it has none. */
+    SimTK::QIndex getFirstQIndex(const SimTK::State& state) const;
+    SimTK::UIndex getFirstUIndex(const SimTK::State& state) const;
+    std::vector<SimTK::QIndex> getQIndices(const SimTK::State& state) const;
+    std::vector<SimTK::UIndex> getUIndices(const SimTK::State& state) const;
+    /** True when q (u) is one of this plate's coordinates. */
+    bool ownsQ(const SimTK::State& state, SimTK::QIndex q) const;
+    bool ownsU(const SimTK::State& state, SimTK::UIndex u) const;
+    /** Sets the plate to rest, undeformed: η = 0, η̇ = 0 (all its q and u). */
+    void setUndeformed(SimTK::State& state) const;
 
     // ---------------------------------------------------------- loads ----
     /** Generalized force Q(t) on Ritz mode `mode` (0-based): virtual work
@@ -118,7 +169,8 @@ public:
     /** Bending strain energy ½ ηᵀ K η [J]. */
     double calcStrainEnergy(const SimTK::State& state) const;
     /** Deformed surface for drawing: nu×nv grid over the planform (mapped
-     * coordinates, row-major in v), points in Ground and deflection w [m]. */
+     * coordinates, row-major in v), points in Ground and deflection w [m].
+     * In rigid fidelity: the flat planform on F, w = 0. */
     void calcSurfaceGrid(const SimTK::State& state, int nu, int nv,
                          std::vector<SimTK::Vec3>& points_G,
                          std::vector<double>& deflection_m) const;

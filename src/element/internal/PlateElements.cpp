@@ -61,6 +61,7 @@ std::shared_ptr<const PlateData::GridCache> PlateData::getGrid(int nu, int nv) c
             pf.mapToPlane(double(iu) / (nu - 1), double(iv) / (nv - 1), x, y);
             g->x[p] = x;
             g->y[p] = y;
+            if (n == 0) continue;  // rigid fidelity: the flat planform
             std::vector<FieldValue> fv(n);
             model->evalModes(n, x, y, fv.data());
             for (int i = 0; i < n; ++i) g->phi[size_t(p) * n + i] = fv[i].w;

@@ -22,6 +22,10 @@ struct PlateData {
     int n = 0;
     SimTK::GeneralForceSubsystem* forces = nullptr;
     const SimTK::SimbodyMatterSubsystem* matter = nullptr;
+    /** The host body B and the plate frame on it. */
+    SimTK::MobilizedBodyIndex host;
+    SimTK::Transform X_BF;
+    /** The body whose frame is F: the lamina (welded to B at X_BF). */
     SimTK::MobilizedBodyIndex frame;
     SimTK::MobilizedBodyIndex lamina;
     std::vector<SimTK::MobilizedBodyIndex> carriers;
@@ -29,6 +33,8 @@ struct PlateData {
      * consecutively, so their coordinates are contiguous. zOff[k] is ζ_k's
      * offset (Slider: its q; Translation: its third q). */
     std::vector<int> qOff, zOff;
+    /** Number of carrier coordinates (q = u), 0 in rigid fidelity. */
+    int numQ = 0;
     /** In-plane (Translation) carriers: carrier index and its q offset. */
     std::vector<int> inPlane, inPlaneQOff;
     /** Carrier k's station in F (its origin when all its q are 0; z = 0). */

@@ -18,8 +18,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <memory>
 #include <random>
 #include <string>
@@ -308,20 +311,36 @@ TEST(Membrane, NarrowStripGivesTheSameSlopesEitherWay) {
 
 // ------------------------------------------------------- CalculiX ----
 
+// The README's table: fibre-wise and membrane slopes (5 decimals), in the
+// order of kReferences.
+const double kReadmeFibre[6][4] = {
+    {0.19801, 0.10220, 5.04648, 0.54515}, {1.20044, 5.01643, 7.32952, 15.55516},
+    {0.19463, 0.18066, 0.14798, 0.12097}, {1.20835, 4.72072, 14.91163, 32.68348},
+    {0.19574, 0.16714, 0.12647, 0.13991}, {1.36709, 5.18985, 17.27070, 38.43113}};
+const double kReadmeMembrane[6][4] = {
+    {0.19736, 0.06363, 4.93347, 0.57174}, {1.19752, 2.05584, 6.15355, 4.37468},
+    {0.19455, 0.18473, 0.15658, 0.14548}, {1.18955, 1.81620, 3.15621, 5.20240},
+    {0.19988, 0.20408, 0.28615, 0.53676}, {1.27606, 2.42965, 4.88852, 8.70285}};
+
 // The slopes of the first four modes of the three plates of docs/membrane-foreshortening.md under
-// spin about the hinge line and the plate normal against CalculiX: within
-// 3% (bending) or 10% (torsion-like), and closer than the fibre-wise model
-// wherever the two models differ by more than 3%. Prints the table of
-// docs/membrane-foreshortening.md.
+// spin about the hinge line and the plate normal against CalculiX (the
+// recorded finest-mesh values of docs/calculix.md; LiveCalculixReference-
+// SlopesAreReproduced reruns them): every slope of the README's table to
+// its five decimals; the membrane model within the README's 1.7 % of
+// CalculiX (torsion-like modes 0.85 %), and closer than the fibre-wise
+// model wherever the two models differ by more than 3 %. Prints the table
+// of docs/membrane-foreshortening.md.
 TEST(Membrane, StiffeningSlopesAgreeWithCalculix) {
     std::printf(
         "| plate | axis | mode | fibre-wise | membrane | CalculiX | fibre err | membrane err |\n");
+    double worst = 0, worstTorsion = 0;
     for (const std::string name : {"square", "wide", "swept"}) {
         const Planform pf = plateByName(name);
         const PlateModel fib(pf, material(0.3), options(ForeshorteningModel::FibreWise));
         const PlateModel mem(pf, material(0.3), options(ForeshorteningModel::Membrane));
         const ModalData a = fib.calcModalData(6), b = mem.calcModalData(6);
-        for (const Reference& ref : kReferences) {
+        for (size_t r = 0; r < std::size(kReferences); ++r) {
+            const Reference& ref = kReferences[r];
             if (name != ref.plate) continue;
             for (int i = 0; i < 4; ++i) {
                 const double kf = slope(a, i, ref.axis), km = slope(b, i, ref.axis), ke = ref.k[i];
@@ -329,21 +348,28 @@ TEST(Membrane, StiffeningSlopesAgreeWithCalculix) {
                 const char* axis = ref.axis == Axis::HingeLine ? "hinge line" : "plate normal";
                 std::printf("| %s | %s | %d | %.5f | %.5f | %.5f | %+.1f%% | %+.2f%% |\n",
                             name.c_str(), axis, i + 1, kf, km, ke, 100 * ef, 100 * em);
-                const double tol = ref.torsionLike[i] ? 0.10 : 0.03;
-                EXPECT_LT(std::abs(em), tol) << name << " " << axis << " mode " << i + 1;
+                const std::string where = name + " " + axis + " mode " + std::to_string(i + 1);
+                EXPECT_NEAR(kf, kReadmeFibre[r][i], 0.5e-5 * (1 + 1e-9)) << where;
+                EXPECT_NEAR(km, kReadmeMembrane[r][i], 0.5e-5 * (1 + 1e-9)) << where;
+                worst = std::max(worst, std::abs(em));
+                if (ref.torsionLike[i]) worstTorsion = std::max(worstTorsion, std::abs(em));
                 if (std::abs(km - kf) > 0.03 * std::abs(ke))
-                    EXPECT_LT(std::abs(em), std::abs(ef))
-                        << name << " " << axis << " mode " << i + 1;
+                    EXPECT_LT(std::abs(em), std::abs(ef)) << where;
             }
         }
     }
+    std::printf("membrane against CalculiX: within %.3f %% (torsion-like modes %.3f %%)\n",
+                100 * worst, 100 * worstTorsion);
+    EXPECT_LT(worst, 0.0175);          // "within 1.7%"
+    EXPECT_LT(worstTorsion, 0.00855);  // "torsion within 0.85%"
 }
 
 // A live, coarse CalculiX run (8 x 8 graded, about 1 s): the square plate's
-// bending and torsion slopes about the hinge line.
+// bending and torsion slopes about the hinge line, within twice their
+// measured deviation from the membrane model.
 TEST(Membrane, LiveCoarseCalculixRunAgrees) {
-    if (!flexfold::CalculixDriver::isAvailable())
-        GTEST_SKIP() << "ccx (Debian package calculix-ccx) not installed";
+    FLEXFOLD_REQUIRE_TOOL(flexfold::CalculixDriver::isAvailable(),
+                          "ccx (Debian package calculix-ccx) not installed");
     const flexfold::CalculixDriver ccx;
     const auto fe = ccx.calcStiffeningSlopes(squarePlate(), material(0.3), 2,
                                              flexfold::FeMeshOptions::graded(8, 8),
@@ -351,27 +377,104 @@ TEST(Membrane, LiveCoarseCalculixRunAgrees) {
     const PlateModel mem(squarePlate(), material(0.3), options(ForeshorteningModel::Membrane));
     const PlateModel fib(squarePlate(), material(0.3), options(ForeshorteningModel::FibreWise));
     const ModalData b = mem.calcModalData(2), a = fib.calcModalData(2);
-    EXPECT_NEAR(slope(b, 0, Axis::HingeLine) / fe.slope[0], 1.0, 0.03);
-    EXPECT_NEAR(slope(b, 1, Axis::HingeLine) / fe.slope[1], 1.0, 0.10);
+    // Measured (docs/calculix.md: 8 x 8 graded 0.19836, 0.06489): -0.50 % and
+    // -1.94 %; asserted at twice that.
+    std::printf("live coarse ccx: k1 %.5f (membrane %.5f), k2 %.5f (membrane %.5f)\n", fe.slope[0],
+                slope(b, 0, Axis::HingeLine), fe.slope[1], slope(b, 1, Axis::HingeLine));
+    EXPECT_NEAR(slope(b, 0, Axis::HingeLine) / fe.slope[0], 1.0, 0.0101);
+    EXPECT_NEAR(slope(b, 1, Axis::HingeLine) / fe.slope[1], 1.0, 0.039);
     EXPECT_GT(slope(a, 1, Axis::HingeLine) / fe.slope[1], 1.4)
         << "the fibre-wise torsion slope is far too stiff";
+}
+
+// The full CalculiX comparison rerun: the recorded reference slopes of
+// docs/calculix.md (kReferences: S8R graded 0.99 at the finest meshes there,
+// square 32 x 32, wide 24 x 32, swept 24 x 40, spin ratios 0.1 and 0.2) and
+// the corner-twist deflections (12 x 12 graded, linear and NLGEOM) that
+// StiffeningSlopesAgreeWithCalculix and CornerTwistHardensLikeCalculixNlgeom
+// compare with are reproduced by a live ccx run to their printed digits.
+// About 1-3 min of ccx (labelled slow). Prints the figures and the time.
+TEST(Membrane, LiveCalculixReferencesAreReproduced) {
+    FLEXFOLD_REQUIRE_TOOL(flexfold::CalculixDriver::isAvailable(),
+                          "ccx (Debian package calculix-ccx) not installed");
+    const auto t0 = std::chrono::steady_clock::now();
+    const flexfold::CalculixDriver ccx;
+    for (const Reference& ref : kReferences) {
+        const std::string name = ref.plate;
+        const flexfold::FeMeshOptions mesh =
+            name == "square" ? flexfold::FeMeshOptions::graded(32, 32)
+            : name == "wide" ? flexfold::FeMeshOptions::graded(24, 32)
+                             : flexfold::FeMeshOptions::graded(24, 40);
+        const auto fe =
+            ccx.calcStiffeningSlopes(plateByName(name), material(0.3), 4, mesh,
+                                     ref.axis == Axis::HingeLine ? flexfold::SpinAxis::HingeLine
+                                                                 : flexfold::SpinAxis::PlateNormal);
+        const char* axis = ref.axis == Axis::HingeLine ? "hinge line" : "plate normal";
+        std::printf("live ccx %s %s:", name.c_str(), axis);
+        for (int i = 0; i < 4; ++i) {
+            std::printf(" %.5f (recorded %.5f)", fe.slope[size_t(i)], ref.k[i]);
+            EXPECT_NEAR(fe.slope[size_t(i)], ref.k[i], 0.5e-5 * (1 + 1e-9))
+                << name << " " << axis << " mode " << i + 1;
+        }
+        std::printf("\n");
+    }
+    // Corner twist of the square, +F at (a, 0), -F at (a, a), w at (a, 0) [mm].
+    const double a = 0.3;
+    const double rows[][3] = {{0.4, 1.3377, 1.3165},
+                              {0.8, 2.6753, 2.5287},
+                              {1.2, 4.0130, 3.6011},
+                              {1.6, 5.3507, 4.5470},
+                              {2.0, 6.6884, 5.3912}};
+    for (const auto& row : rows) {
+        const std::vector<flexfold::FePointLoad> loads{{a, 0, row[0]}, {a, a, -row[0]}};
+        const std::vector<SimTK::Vec2> at{{a, 0}};
+        const flexfold::FeMeshOptions mesh = flexfold::FeMeshOptions::graded(12, 12);
+        const double lin =
+            1e3 * ccx.calcStaticDeflection(squarePlate(), material(0.3), mesh, loads, at, false)
+                      .displacementZ_m[0];
+        const double nl =
+            1e3 * ccx.calcStaticDeflection(squarePlate(), material(0.3), mesh, loads, at, true)
+                      .displacementZ_m[0];
+        std::printf(
+            "live ccx corner twist F = %.1f N: linear %.4f mm (recorded %.4f), NLGEOM "
+            "%.4f mm (recorded %.4f)\n",
+            row[0], lin, row[1], nl, row[2]);
+        EXPECT_NEAR(lin, row[1], 0.5e-4 * (1 + 1e-9)) << "F = " << row[0];
+        EXPECT_NEAR(nl, row[2], 0.5e-4 * (1 + 1e-9)) << "F = " << row[0];
+    }
+    std::printf("live CalculiX reference run: %.1f s wall\n",
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
 }
 
 // Convergence with the in-plane basis: the square plate's torsion slope
 // (the most sensitive one) settles as the in-plane basis grows.
 TEST(Membrane, SlopesConvergeWithTheInPlaneBasis) {
     std::vector<double> k;
-    const int sizes[] = {4, 6, 8, 12};
+    const int sizes[] = {4, 6, 8, 10, 12};
     for (int nIn : sizes) {
         const PlateModel mem(squarePlate(), material(0.3),
                              options(ForeshorteningModel::Membrane, 8, 8, nIn, 2));
         k.push_back(slope(mem.calcModalData(2), 1, Axis::HingeLine));
     }
     const double kRef = k.back();
+    std::printf("square torsion slope, in-plane 4/6/8/10/12: %.5f %.5f %.5f %.5f %.5f\n", k[0],
+                k[1], k[2], k[3], k[4]);
     EXPECT_GT(std::abs(k[0] / kRef - 1), 0.02);  // 4 x 4 is visibly too coarse
     EXPECT_LT(std::abs(k[1] / kRef - 1), 0.005);
-    EXPECT_LT(std::abs(k[2] / kRef - 1), 0.002);
+    // docs/membrane-foreshortening.md: 8 x 8 is 0.11 % and 10 x 10 0.05 % from
+    // 12 x 12; asserted at twice that.
+    EXPECT_LT(std::abs(k[2] / kRef - 1), 0.0022);
+    EXPECT_LT(std::abs(k[3] / kRef - 1), 0.001);
     EXPECT_LT(std::abs(k[2] / kRef - 1), std::abs(k[1] / kRef - 1));
+    // The first (bending) slope is settled to five digits at 10 x 10.
+    const PlateModel m10(squarePlate(), material(0.3),
+                         options(ForeshorteningModel::Membrane, 8, 8, 10, 2));
+    const PlateModel m12(squarePlate(), material(0.3),
+                         options(ForeshorteningModel::Membrane, 8, 8, 12, 2));
+    const double k10 = slope(m10.calcModalData(2), 0, Axis::HingeLine),
+                 k12 = slope(m12.calcModalData(2), 0, Axis::HingeLine);
+    std::printf("square bending slope, in-plane 10/12: %.6f %.6f\n", k10, k12);
+    EXPECT_NEAR(k10, k12, 0.5e-5);
 }
 
 // ------------------------------------------ independent quadrature ----
@@ -555,9 +658,15 @@ TEST(Membrane, CornerTwistHardensLikeCalculixNlgeom) {
             "%.4f)\n",
             r.F, wLin / h, r.wLin_mm * 1e-3 / h, wNl / h, r.wNl_mm * 1e-3 / h, wNl / wLin,
             r.wNl_mm / r.wLin_mm);
-        EXPECT_NEAR(wLin / (r.wLin_mm * 1e-3), 1.0, 0.02) << "F = " << r.F;
-        EXPECT_NEAR(wNl / (r.wNl_mm * 1e-3), 1.0, 0.05) << "F = " << r.F;
-        EXPECT_NEAR((wNl / wLin) / (r.wNl_mm / r.wLin_mm), 1.0, 0.01) << "F = " << r.F;
+        // Measured: linear -0.60 %, nonlinear -0.40 ... -0.61 %, ratio within
+        // 0.21 %; asserted at about twice that.
+        EXPECT_NEAR(wLin / (r.wLin_mm * 1e-3), 1.0, 0.012) << "F = " << r.F;
+        EXPECT_NEAR(wNl / (r.wNl_mm * 1e-3), 1.0, 0.0125) << "F = " << r.F;
+        EXPECT_NEAR((wNl / wLin) / (r.wNl_mm / r.wLin_mm), 1.0, 0.0045) << "F = " << r.F;
+        if (r.F == 2.0) {
+            EXPECT_NEAR(wNl / h, 2.685, 0.5e-3);  // the README's figures
+            EXPECT_NEAR(r.wNl_mm * 1e-3 / h, 2.696, 0.5e-3);
+        }
     }
 }
 
@@ -652,9 +761,11 @@ TEST(Membrane, KaneSpinupIsUnchangedForTheBeamLikePlate) {
             "membrane spin-up (quartic %d): min tip %.6f m (fibre-wise %.6f m), max difference "
             "%.3g m\n",
             int(quartic), minTip, ref.minTipDeflection_m, maxDiff);
-        EXPECT_NEAR(minTip, ref.minTipDeflection_m, 1e-3 * std::abs(ref.minTipDeflection_m))
-            << "quartic " << quartic;
-        EXPECT_LT(maxDiff, 2e-3 * std::abs(ref.minTipDeflection_m)) << "quartic " << quartic;
+        // The README: the fibre-wise history to 6e-6 m (measured 6.1e-6 m, asserted
+        // at twice that), min tip -0.575859 m.
+        EXPECT_NEAR(minTip, ref.minTipDeflection_m, 2e-6) << "quartic " << quartic;
+        EXPECT_NEAR(minTip, -0.575859, 0.5e-6) << "quartic " << quartic;
+        EXPECT_LT(maxDiff, 1.25e-5) << "quartic " << quartic;
     }
 }
 

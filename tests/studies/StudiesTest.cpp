@@ -13,8 +13,10 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <algorithm>
 #include <cmath>
 #include <csignal>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -386,22 +388,67 @@ TEST_F(StudiesTest, InterruptedStudyLeavesNoPartialFileThatLooksComplete) {
     }
 }
 
+/** Progress stream that raises `signal` in `flag` when a line containing
+ * `mark` is written: an interrupt delivered at a known point of a case. */
+class RaiseOnProgressLine : public std::streambuf {
+public:
+    RaiseOnProgressLine(volatile std::sig_atomic_t& flag, int signal, std::string mark)
+        : flag_(flag), signal_(signal), mark_(std::move(mark)) {}
+    const std::string& text() const { return text_; }
+
+protected:
+    int overflow(int c) override {
+        if (c == traits_type::eof()) return traits_type::not_eof(c);
+        line_ += char(c);
+        if (c == '\n') {
+            if (line_.find(mark_) != std::string::npos) flag_ = signal_;
+            text_ += line_;
+            line_.clear();
+        }
+        return c;
+    }
+    std::streamsize xsputn(const char* s, std::streamsize n) override {
+        for (std::streamsize i = 0; i < n; ++i) overflow(static_cast<unsigned char>(s[i]));
+        return n;
+    }
+
+private:
+    volatile std::sig_atomic_t& flag_;
+    int signal_;
+    std::string mark_, line_, text_;
+};
+
 TEST_F(StudiesTest, InterruptDuringACaseMarksItPartial) {
-    // A longer case; the signal arrives while it runs.
+    // The signal arrives while the first case runs: set by the case's own
+    // 25 % progress line, so the case has started and has samples to write,
+    // and the next sample sees it.
     const flexfold::StudySpec spec = parse("duration_s = 3.0\n" + std::string(kTorque));
     volatile std::sig_atomic_t flag = 0;
+    RaiseOnProgressLine buf(flag, SIGTERM, ": 25%");
+    std::ostream progress(&buf);
     flexfold::StudyOptions o;
     o.outDir = dir_ + "/out";
     o.threads = 1;
     o.interrupt = &flag;
-    std::thread timer([&] {
-        std::this_thread::sleep_for(std::chrono::milliseconds(300));
-        flag = SIGTERM;
-    });
+    o.progress = &progress;
     const flexfold::StudyRunResult r = flexfold::runStudy(spec, o);
-    timer.join();
+    ASSERT_EQ(int(flag), SIGTERM) << "no 25 % line: " << buf.text();
     EXPECT_FALSE(r.complete);
+    EXPECT_TRUE(r.interrupted);
+    EXPECT_EQ(r.casesRun, 1) << buf.text();
+    ASSERT_EQ(r.caseIds.size(), 1u);
     expectNothingLooksComplete(o.outDir);
+    // The case that ran is on disk, marked partial; no other case started.
+    const std::string dir = o.outDir + "/cases/" + r.caseIds[0];
+    const nlohmann::json c = nlohmann::json::parse(readText(dir + "/case.json"));
+    EXPECT_FALSE(c.at("complete").get<bool>());
+    EXPECT_EQ(readText(dir + "/timeseries.csv").rfind("# partial: interrupted", 0), 0u);
+    int caseFiles = 0;
+    for (const auto& e : fs::recursive_directory_iterator(o.outDir))
+        caseFiles += e.path().filename() == "case.json";
+    EXPECT_EQ(caseFiles, 1);
+    EXPECT_EQ(buf.text().find(": start ", buf.text().find(": 25%")), std::string::npos)
+        << buf.text();
 }
 
 TEST_F(StudiesTest, InterruptedRunDoesNotCountAnotherStudysCasesAsDone) {
@@ -423,6 +470,97 @@ TEST_F(StudiesTest, InterruptedRunDoesNotCountAnotherStudysCasesAsDone) {
     const nlohmann::json s = nlohmann::json::parse(readText(o.outDir + "/summary.json"));
     EXPECT_TRUE(s.at("cases_complete").empty()) << s.at("cases_complete").dump();
     EXPECT_EQ(s.at("cases_incomplete_or_not_run").size(), 4u);
+}
+
+// ------------------------------------------------------ README tables --
+
+/** The rows of a CSV file, split at commas. */
+std::vector<std::vector<std::string>> readCsvRows(const std::string& path) {
+    std::vector<std::vector<std::string>> rows;
+    std::istringstream in(readText(path));
+    std::string line;
+    while (std::getline(in, line)) {
+        std::vector<std::string> row;
+        std::string cell;
+        std::istringstream ls(line);
+        while (std::getline(ls, cell, ',')) row.push_back(cell);
+        rows.push_back(row);
+    }
+    return rows;
+}
+
+// The README's Table 1 (`flexfold frequencies
+// examples/studies/frequencies-table1.toml`): the Section 4 wing on servo
+// hinges at fold 0, 20, 40 deg, rigid / linear / nonlinear, the first four
+// frequencies [Hz] to two decimals and lambda to three, as printed there.
+// Prints the rows.
+TEST_F(StudiesTest, Table1OfTheReadme) {
+    const flexfold::StudySpec spec = flexfold::loadStudyFile(
+        std::string(FLEXFOLD_SOURCE_DIR) + "/examples/studies/frequencies-table1.toml");
+    flexfold::StudyOptions o;
+    o.outDir = dir_ + "/table1";
+    o.threads = 2;
+    const flexfold::StudyRunResult r = flexfold::runStudy(spec, o);
+    ASSERT_TRUE(r.complete);
+    const auto rows = readCsvRows(o.outDir + "/results.csv");
+    ASSERT_FALSE(rows.empty());
+    const auto& head = rows[0];
+    auto column = [&](const std::string& name) {
+        const auto it = std::find(head.begin(), head.end(), name);
+        EXPECT_NE(it, head.end()) << name;
+        return size_t(it - head.begin());
+    };
+    struct Cell {
+        double f, lambda;  // f < 0: no such mode ("-")
+    };
+    struct Expected {
+        const char* fidelity;
+        double fold_deg;
+        Cell mode[4];
+    };
+    const Expected table[] = {
+        {"rigid", 0, {{5.30, 0.880}, {14.04, 2.332}, {-1, 0}, {-1, 0}}},
+        {"linear", 0, {{5.19, 0.862}, {13.38, 2.223}, {31.62, 5.252}, {53.69, 8.918}}},
+        {"nonlinear", 0, {{5.19, 0.862}, {13.38, 2.223}, {31.62, 5.252}, {53.69, 8.918}}},
+        {"rigid", 20, {{5.36, 0.890}, {13.35, 2.218}, {-1, 0}, {-1, 0}}},
+        {"linear", 20, {{5.25, 0.872}, {12.75, 2.119}, {31.62, 5.252}, {53.67, 8.915}}},
+        {"nonlinear", 20, {{5.25, 0.872}, {12.75, 2.119}, {31.62, 5.252}, {53.67, 8.915}}},
+        {"rigid", 40, {{5.55, 0.922}, {11.83, 1.965}, {-1, 0}, {-1, 0}}},
+        {"linear", 40, {{5.44, 0.904}, {11.34, 1.884}, {31.62, 5.252}, {53.63, 8.909}}},
+        {"nonlinear", 40, {{5.44, 0.904}, {11.34, 1.884}, {31.62, 5.252}, {53.63, 8.909}}},
+    };
+    const size_t cFid = column("fidelity"), cFold = column("fold_angle_deg");
+    int matched = 0;
+    for (const Expected& e : table)
+        for (size_t i = 1; i < rows.size(); ++i) {
+            const auto& row = rows[i];
+            if (row.size() <= cFold || row[cFid] != e.fidelity ||
+                std::abs(std::stod(row[cFold]) - e.fold_deg) > 1e-9)
+                continue;
+            ++matched;
+            std::printf("Table 1, %s, fold %g deg:", e.fidelity, e.fold_deg);
+            for (int k = 0; k < 4; ++k) {
+                const size_t cf = column("f" + std::to_string(k + 1) + "_Hz");
+                const size_t cl = column("lambda" + std::to_string(k + 1));
+                const size_t ch = column("hinge_share" + std::to_string(k + 1));
+                const bool present = cf < row.size() && !row[cf].empty();
+                if (e.mode[k].f < 0) {
+                    EXPECT_FALSE(present) << e.fidelity << " " << e.fold_deg << " mode " << k + 1;
+                    std::printf(" -");
+                    continue;
+                }
+                ASSERT_TRUE(present) << e.fidelity << " " << e.fold_deg << " mode " << k + 1;
+                const double f = std::stod(row[cf]), l = std::stod(row[cl]);
+                std::printf(" %.3f (%.4f; hinge share %.3f)", f, l,
+                            ch < row.size() && !row[ch].empty() ? std::stod(row[ch]) : -1.0);
+                EXPECT_NEAR(f, e.mode[k].f, 0.5e-2 * (1 + 1e-9))
+                    << e.fidelity << " " << e.fold_deg << " mode " << k + 1;
+                EXPECT_NEAR(l, e.mode[k].lambda, 0.5e-3 * (1 + 1e-9))
+                    << e.fidelity << " " << e.fold_deg << " mode " << k + 1;
+            }
+            std::printf("\n");
+        }
+    EXPECT_EQ(matched, 9);
 }
 
 // ------------------------------------------------------------- physics --

@@ -9,8 +9,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <random>
+#include <string>
 
 // The SimTK using-directive stays inside this namespace: at global scope
 // SimTK's generic comparison operators break Eigen's templates.
@@ -276,9 +278,12 @@ TEST(FlexiblePlate, EnergyIsConservedInUndampedNonlinearSwing) {
     const double E0 = hp.system.calcEnergy(integ.getState());
     // Energy is measured against the hanging rest state (the lowest energy
     // the system can have): E0 − E_rest is the energy actually in motion.
+    // The pin is about y, so hanging lowers the centre of mass by its
+    // distance x_c from the hinge line (y_c lies along the axis); the static
+    // sag lowers E_rest a little further, which only makes the bound stricter.
     const double g = 9.81, M = model->getMass_kg();
     const Eigen::Vector2d com = model->getCenterOfMass();
-    const double Erest = -M * g * com.norm();
+    const double Erest = -M * g * std::abs(com.x());
     const double Escale = E0 - Erest;
     const double T1 = 1.0 / model->getNaturalFrequency_Hz(0);
     const double tEnd = 200 * T1;
@@ -289,7 +294,11 @@ TEST(FlexiblePlate, EnergyIsConservedInUndampedNonlinearSwing) {
         maxDrift = std::max(maxDrift, std::abs(E - E0) / Escale);
     }
     EXPECT_NEAR(integ.getTime(), tEnd, 1e-9);
-    EXPECT_LT(maxDrift, 1e-6) << "E0 - Erest = " << Escale << " J over " << tEnd << " s";
+    std::printf("energy drift over 200 periods: %.3g of the energy in motion (%.6g J)\n", maxDrift,
+                Escale);
+    ::testing::Test::RecordProperty("max_energy_drift", std::to_string(maxDrift));
+    // Measured 3.7e-7: the README's "< 1e-6" is held at twice the measured drift.
+    EXPECT_LT(maxDrift, 7.5e-7) << "E0 - Erest = " << Escale << " J over " << tEnd << " s";
     // The hinge really swung and the plate vibrated.
     EXPECT_GT(std::abs(hp.hinge.getAngle(integ.getState())), 1e-3);
 }
@@ -358,13 +367,25 @@ double spinSlope(Fidelity fid, const Vec3& axis) {
 }
 }  // namespace
 
+// The README: 1.192 against Southwell's 1.193 (to its three decimals).
 TEST(FlexiblePlate, SteadySpinAboutPlateNormalStiffensBySouthwellCoefficient) {
-    EXPECT_NEAR(spinSlope(Fidelity::Nonlinear, Vec3(0, 0, 1)), 1.193, 0.02 * 1.193);
+    const double k = spinSlope(Fidelity::Nonlinear, Vec3(0, 0, 1));
+    std::printf("spin about the plate normal: d(w1^2)/d(Omega^2) = %.5f (Southwell 1.193)\n", k);
+    EXPECT_NEAR(k, 1.192, 0.5e-3);
+    EXPECT_NEAR(k, 1.193, 0.02 * 1.193);
 }
 
+// The README: within 2 % of 0.193 (nonlinear) and -1 (linear); measured
+// -0.51 % and < 1e-5, asserted at about twice that.
 TEST(FlexiblePlate, SteadySpinAboutHingeLineNonlinearStiffensLinearSoftens) {
-    EXPECT_NEAR(spinSlope(Fidelity::Nonlinear, Vec3(0, 1, 0)), 0.193, 0.02 * 0.193);
-    EXPECT_NEAR(spinSlope(Fidelity::Linear, Vec3(0, 1, 0)), -1.0, 0.02);
+    const double kn = spinSlope(Fidelity::Nonlinear, Vec3(0, 1, 0));
+    const double kl = spinSlope(Fidelity::Linear, Vec3(0, 1, 0));
+    std::printf(
+        "spin about the hinge line: d(w1^2)/d(Omega^2) = %.5f nonlinear (0.193), %.5f "
+        "linear (-1)\n",
+        kn, kl);
+    EXPECT_NEAR(kn, 0.193, 0.01 * 0.193);
+    EXPECT_NEAR(kl, -1.0, 2e-5);
 }
 
 TEST(FlexiblePlate, BaseAccelerationAlongSpanChangesFrequencyOnlyWhenNonlinear) {
@@ -665,8 +686,10 @@ TEST(FlexiblePlate, BadUseIsRefusedClearly) {
 TEST(FlexiblePlate, FewModesInNonlinearFidelity) {
     // One carrier cannot carry both the foreshortening's mass and its first
     // moment: refused. Two modes of a beam-like plate (collinear carriers,
-    // consistent equations) are accepted. For a genuine plate with two
-    // modes whose moments cannot be matched, the element says so.
+    // consistent equations) are accepted. A genuine plate with two modes is
+    // refused: two carriers cannot reproduce the chordwise moments of the
+    // foreshortening (six moment equations per mode pair); with three
+    // modes, three non-collinear carriers can, and it is accepted.
     auto narrow = makePlate(1.0, 0.05, 0.0, 4, 1);
     MultibodySystem sys;
     SimbodyMatterSubsystem matter(sys);
@@ -684,12 +707,14 @@ TEST(FlexiblePlate, FewModesInNonlinearFidelity) {
     EXPECT_NO_THROW(FlexiblePlate(forces, w, narrow, o));
     auto square = makePlate(0.3, 0.3, 0.3, 4, 4);
     o.numModes = 2;
-    try {
-        FlexiblePlate p(forces, w, square, o);
-        SUCCEED() << "two modes of the square plate happened to be representable";
-    } catch (const std::invalid_argument& e) {
-        EXPECT_THAT(e.what(), HasSubstr("at least 3 modes"));
-    }
+    EXPECT_THAT([&] { FlexiblePlate(forces, w, square, o); },
+                testing::ThrowsMessage<std::invalid_argument>(HasSubstr("at least 3 modes")));
+    o.numModes = 3;
+    EXPECT_NO_THROW(FlexiblePlate(forces, w, square, o));
+    // The linear fidelity has no foreshortening: two modes are fine.
+    o.numModes = 2;
+    o.fidelity = Fidelity::Linear;
+    EXPECT_NO_THROW(FlexiblePlate(forces, w, square, o));
 }
 
 TEST(FlexiblePlate, PointForceDoesTheVirtualWorkOfThePlatePoint) {

@@ -130,6 +130,11 @@ install(TARGETS ${FLEXFOLD_INSTALL_TARGETS} EXPORT flexfoldTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS flexfold RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# Documentation and the examples (sources, models, scenarios, studies, the
+# installed-package project): share/doc/flexfold, share/flexfold/examples.
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/flexfold/examples)
 install(DIRECTORY include/flexfold DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT flexfoldTargets NAMESPACE flexfold:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/flexfold)
 configure_package_config_file(cmake/flexfoldConfig.cmake.in

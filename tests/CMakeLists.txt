@@ -72,6 +72,19 @@ add_test(NAME InstalledPackageConsumer
     -P ${CMAKE_CURRENT_SOURCE_DIR}/build/InstallConsumer.cmake)
 set_tests_properties(InstalledPackageConsumer PROPERTIES TIMEOUT 900)
 
+# docs/composing.md's example: a plate fin on a 10-link pendulum chain, run
+# briefly; its printed energy balance and plate coordinates are checked.
+set(_compose_render OFF)
+if(TARGET flexfold_render)
+  set(_compose_render ON)
+endif()
+add_test(NAME ExampleComposePendulum.Runs
+  COMMAND ${CMAKE_COMMAND} -DEXAMPLE=$<TARGET_FILE:ExampleComposePendulum>
+    -DWORK_DIR=${PROJECT_BINARY_DIR}/compose-pendulum -DHAVE_RENDER=${_compose_render}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/build/ComposeExample.cmake)
+set_tests_properties(ExampleComposePendulum.Runs PROPERTIES TIMEOUT 600)
+add_dependencies(flexfold_tests ExampleComposePendulum)
+
 # The layers of docs/architecture.md: no source or header includes a header of
 # a layer above its own.
 add_test(NAME Layering.NoLayerIncludesOneAboveIt

@@ -78,7 +78,7 @@ struct GeneralizedAlphaStepper::Impl {
     Array_<EventId> repIds, evIds;
 
     long steps = 0, attempts = 0, errFails = 0, convFails = 0, newtonIters = 0, jacEvals = 0,
-         factorizations = 0, realizations = 0, reportRealizations = 0, projections = 0;
+         factorizations = 0, realizations = 0, reportStates = 0, projections = 0;
 
     void setCoefficients() {
         am = (2 * rho - 1) / (rho + 1);
@@ -253,8 +253,9 @@ struct GeneralizedAlphaStepper::Impl {
         return e / acc;
     }
 
-    // Projects trial onto the constraints; false if that fails.
-    bool project(State& s, bool countRealization) {
+    // Projects s onto the constraints (false if that fails), then realizes
+    // it through Acceleration (counted) or only through Velocity.
+    bool project(State& s, bool throughAcceleration) {
         SimTK::ProjectOptions po(constraintTolerance());
         po.setOption(SimTK::ProjectOptions::LocalOnly);
         po.setOption(SimTK::ProjectOptions::DontThrow);
@@ -276,9 +277,9 @@ struct GeneralizedAlphaStepper::Impl {
             ++projections;
             changed = true;
         }
-        if (changed || s.getSystemStage() < Stage::Acceleration) {
+        if (throughAcceleration && (changed || s.getSystemStage() < Stage::Acceleration)) {
             sys.realize(s, Stage::Acceleration);
-            if (countRealization) ++realizations;
+            ++realizations;
         }
         return true;
     }
@@ -356,9 +357,7 @@ struct GeneralizedAlphaStepper::Impl {
         sys.realize(rep, Stage::Position);
         sys.prescribeU(rep);
         project(rep, false);
-        sys.realize(rep, Stage::Acceleration);
-        ++realizations;
-        ++reportRealizations;
+        ++reportStates;
     }
 
     // Handles the scheduled events due at cur's time; false: terminate.
@@ -497,7 +496,7 @@ void GeneralizedAlphaStepper::initialize(const State& initial) {
     d.hFactored = -1;
     d.restartHistory();
     d.steps = d.attempts = d.errFails = d.convFails = d.newtonIters = d.jacEvals = d.factorizations = 0;
-    d.realizations = d.reportRealizations = d.projections = 0;
+    d.realizations = d.reportStates = d.projections = 0;
     d.h = d.hFixed > 0 ? d.hFixed : d.hInit > 0 ? d.hInit : 1e-4;
     if (d.hMax > 0) d.h = std::min(d.h, d.hMax);
     d.initialized = true;
@@ -631,7 +630,7 @@ long GeneralizedAlphaStepper::getNumNewtonIterations() const { return impl_->new
 long GeneralizedAlphaStepper::getNumJacobianEvaluations() const { return impl_->jacEvals; }
 long GeneralizedAlphaStepper::getNumFactorizations() const { return impl_->factorizations; }
 long GeneralizedAlphaStepper::getNumRealizations() const { return impl_->realizations; }
-long GeneralizedAlphaStepper::getNumReportRealizations() const { return impl_->reportRealizations; }
+long GeneralizedAlphaStepper::getNumInterpolatedReports() const { return impl_->reportStates; }
 long GeneralizedAlphaStepper::getNumProjections() const { return impl_->projections; }
 
 }  // namespace flexfold

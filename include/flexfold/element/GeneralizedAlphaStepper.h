@@ -41,7 +41,8 @@
  * Stops: a stepTo() ends exactly at its final time and at every scheduled
  * event (System::handleEvents); scheduled reports (EventReporter, e.g.
  * PeriodicEventReporter) are given an interpolated state (cubic Hermite in
- * q and u, projected, realized through Acceleration) unless interpolation
+ * q and u, prescribed, projected, realized through Velocity: a reporter
+ * that needs accelerations realizes them) unless interpolation
  * is switched off, then the step ends exactly at each report. Triggered
  * events (witness functions) are not localized: a System that has event
  * triggers is refused by initialize().
@@ -128,10 +129,10 @@ public:
     long getNumJacobianEvaluations() const;
     long getNumFactorizations() const;
     /** realize(Acceleration) calls by the stepper (Newton, Jacobians,
-     * projections, reports; a report realization is also counted in
-     * getNumReportRealizations()). */
+     * projections). */
     long getNumRealizations() const;
-    long getNumReportRealizations() const;
+    /** Reports given an interpolated state. */
+    long getNumInterpolatedReports() const;
     long getNumProjections() const;  ///< projectQ/projectU calls that changed the state
 
 private:

@@ -133,6 +133,39 @@ Camera Camera::followBody(SimTK::MobilizedBodyIndex b, const SimTK::Vec3& eyeOff
     return c;
 }
 
+Camera Camera::fixedInBody(SimTK::MobilizedBodyIndex b, const SimTK::Vec3& eye_B,
+                           const SimTK::Vec3& target_B, const SimTK::Vec3& up_B, double fov_rad) {
+    if (!b.isValid()) {
+        throw std::invalid_argument("Camera::fixedInBody: the MobilizedBodyIndex is invalid");
+    }
+    Camera c = lookAt(eye_B, target_B, up_B, fov_rad);  // the same checks, in B
+    c.kind = Kind::FixedInBody;
+    c.body = b;
+    c.targetOffset = target_B;
+    return c;
+}
+
+Camera Camera::followFace(SimTK::MobilizedBodyIndex b, const SimTK::Vec3& viewDirection_B,
+                          const SimTK::Vec3& target_B) {
+    if (!b.isValid()) {
+        throw std::invalid_argument("Camera::followFace: the MobilizedBodyIndex is invalid");
+    }
+    if (!(viewDirection_B.norm() > 0) || !std::isfinite(viewDirection_B.norm())) {
+        throw std::invalid_argument(
+            "Camera::followFace: the view direction must be finite and non-zero");
+    }
+    if (!std::isfinite(target_B.norm())) {
+        throw std::invalid_argument("Camera::followFace: the target must be finite");
+    }
+    Camera c;
+    c.kind = Kind::FollowFace;
+    c.autoFit = true;
+    c.body = b;
+    c.eyeOffset = unit(viewDirection_B);
+    c.targetOffset = target_B;
+    return c;
+}
+
 Camera Camera::lookAt(const SimTK::Vec3& eye_G, const SimTK::Vec3& target_G,
                       const SimTK::Vec3& up_G, double fov_rad) {
     checkFov(fov_rad, "Camera::lookAt");
@@ -197,7 +230,7 @@ Camera& Camera::setDistance(double d) {
     return *this;
 }
 
-SimTK::Vec3 Camera::getViewDirection() const {
+SimTK::Vec3 Camera::getViewDirection(const SimTK::Transform& X_GB) const {
     SimTK::Vec3 R, U, F;
     presetAxes(upAxis, R, U, F);
     switch (kind) {
@@ -207,23 +240,32 @@ SimTK::Vec3 Camera::getViewDirection() const {
         case Kind::Top: return U;
         case Kind::FollowBody: return unit(eyeOffset);
         case Kind::LookAt: return unit(eye - target);
+        case Kind::FixedInBody: return unit(X_GB.R() * (eye - targetOffset));
+        case Kind::FollowFace: return unit(X_GB.R() * eyeOffset);
     }
     return F;
 }
 
-SimTK::Vec3 Camera::getUpHint() const {
+SimTK::Vec3 Camera::getUpHint(const SimTK::Transform& X_GB) const {
     SimTK::Vec3 R, U, F;
     presetAxes(upAxis, R, U, F);
     switch (kind) {
         case Kind::Top: return -F;
         case Kind::LookAt: return up;
         case Kind::FollowBody: return up;
+        case Kind::FixedInBody: return X_GB.R() * up;
         default: return U;
     }
 }
 
 CameraView Camera::resolve(const SimTK::Vec3& sceneMin_G, const SimTK::Vec3& sceneMax_G,
                            double aspect, const SimTK::Vec3& followedOrigin_G) const {
+    return resolve(sceneMin_G, sceneMax_G, aspect, SimTK::Transform(followedOrigin_G));
+}
+
+CameraView Camera::resolve(const SimTK::Vec3& sceneMin_G, const SimTK::Vec3& sceneMax_G,
+                           double aspect, const SimTK::Transform& X_GB) const {
+    const SimTK::Vec3& followedOrigin_G = X_GB.p();
     if (!(aspect > 0) || !std::isfinite(aspect)) {
         throw std::invalid_argument("Camera::resolve: aspect ratio " + fmt(aspect) +
                                     " is outside the allowed range (0, inf)");
@@ -238,8 +280,8 @@ CameraView Camera::resolve(const SimTK::Vec3& sceneMin_G, const SimTK::Vec3& sce
         hi += SimTK::Vec3(0.5);
     }
     const SimTK::Vec3 centre = 0.5 * (lo + hi);
-    const SimTK::Vec3 dir = getViewDirection();
-    const SimTK::Vec3 upHint = getUpHint();
+    const SimTK::Vec3 dir = getViewDirection(X_GB);
+    const SimTK::Vec3 upHint = getUpHint(X_GB);
 
     CameraView v;
     v.verticalFieldOfView_rad = fov;
@@ -280,6 +322,18 @@ CameraView Camera::resolve(const SimTK::Vec3& sceneMin_G, const SimTK::Vec3& sce
         case Kind::FollowBody: {
             v.target_G = followedOrigin_G + targetOffset;
             const double D = autoFit ? fitDistance(v.target_G) : eyeOffset.norm();
+            v.eye_G = v.target_G + D * dir;
+            break;
+        }
+        case Kind::FixedInBody: {
+            v.target_G = X_GB * targetOffset;
+            const double D = autoFit ? fitDistance(v.target_G) : (eye - targetOffset).norm();
+            v.eye_G = v.target_G + D * dir;
+            break;
+        }
+        case Kind::FollowFace: {
+            v.target_G = X_GB * targetOffset;
+            const double D = autoFit ? fitDistance(v.target_G) : distance;
             v.eye_G = v.target_G + D * dir;
             break;
         }

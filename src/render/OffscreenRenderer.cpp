@@ -109,9 +109,10 @@ public:
     struct GridPlacement {
         double step = 1, half = 1, cb = 0, cc = 0, h = 0;
     } placement;
-    bool freezeView = false;
-    bool frozenValid = false;
+    AutomaticView autoView = AutomaticView::EveryFrame;
+    bool frozenValid = false;  // Frozen: frozenView and placement; Growing: the box
     CameraView frozenView;
+    SimTK::Vec3 grownLo{0}, grownHi{0};
 
     Impl(int w, int h, int a, const SimTK::Vec3& bg) : width(w), height(h), aa(a), bgTop(bg), bgBottom(bg) {}
 
@@ -124,11 +125,11 @@ public:
 
     Image draw(const SimTK::SimbodyMatterSubsystem* matter, const SimTK::State* state,
                const SimTK::Array_<SimTK::DecorativeGeometry>& geometry,
-               const std::vector<ShadedSurface>& surfaces, const SimTK::Vec3& followedOrigin);
+               const std::vector<ShadedSurface>& surfaces, const SimTK::Transform& X_GB);
 
 private:
     void computeScalarRange(const std::vector<ShadedSurface>& surfaces);
-    void buildGrid();
+    void buildGrid(SimTK::Vec3 lo, SimTK::Vec3 hi);
     void makeCurrent();
     void drawBackground();
     void setUpLights();
@@ -137,7 +138,13 @@ private:
     void drawLines(const internal::LineBuffer& lines);
     void drawPoints();
     void drawOverlay(const CameraView& view);
-    void drawText(const std::string& text, double x, double y, int scale, const SimTK::Vec3& color);
+    void drawText(const std::string& text, double x, double y, double scale,
+                  const SimTK::Vec3& color);
+    // Output pixels per font pixel for a wanted scale: a whole number of
+    // supersampled pixels (crisp glyphs), at least one output pixel.
+    double textScale(double wanted) const {
+        return std::max(static_cast<double>(aa), std::round(wanted * aa)) / aa;
+    }
     Image readBack();
     // Line widths and point sizes are given for images up to 600 px high
     // and grow with the image so that large frames keep visible edges.
@@ -185,17 +192,16 @@ void OffscreenRenderer::Impl::computeScalarRange(const std::vector<ShadedSurface
     lastRange = any ? SimTK::Vec2(build.scalarMin, build.scalarMax) : SimTK::Vec2(0, 0);
 }
 
-void OffscreenRenderer::Impl::buildGrid() {
+void OffscreenRenderer::Impl::buildGrid(SimTK::Vec3 lo, SimTK::Vec3 hi) {
     gridLines.clear();
     if (!grid.show) return;
     const int a = grid.normalAxis;
     const int b = (a + 1) % 3, c = (a + 2) % 3;
-    SimTK::Vec3 lo = scene.lo, hi = scene.hi;
-    if (scene.isEmpty()) {
+    if (lo[0] > hi[0]) {
         lo = SimTK::Vec3(-0.5);
         hi = SimTK::Vec3(0.5);
     }
-    if (!(freezeView && frozenValid)) {
+    if (!(autoView == AutomaticView::Frozen && frozenValid)) {
         const double extent = std::max({hi[b] - lo[b], hi[c] - lo[c], 0.2 * (hi[a] - lo[a]), 1e-3});
         placement.step = grid.spacing_m > 0 ? grid.spacing_m : niceStep(extent / 8);
         placement.half = std::ceil((0.75 * extent + 2 * placement.step) / placement.step) * placement.step;
@@ -418,11 +424,11 @@ void OffscreenRenderer::Impl::drawPoints() {
 }
 
 // Text at (x, y) = top-left corner in output pixels (y from the top).
-void OffscreenRenderer::Impl::drawText(const std::string& text, double x, double y, int scale,
+void OffscreenRenderer::Impl::drawText(const std::string& text, double x, double y, double scale,
                                        const SimTK::Vec3& color) {
     std::vector<std::pair<int, int>> pix;
     internal::layoutText(text, pix);
-    const double s = static_cast<double>(scale * aa);
+    const double s = scale * aa;
     const double H = height * aa;
     const double x0 = std::round(x * aa), y0 = std::round(y * aa);
     glColor3d(color[0], color[1], color[2]);
@@ -447,25 +453,36 @@ void OffscreenRenderer::Impl::drawOverlay(const CameraView& view) {
     glOrtho(0, width * aa, 0, height * aa, -1, 1);
     glMatrixMode(GL_MODELVIEW);
     glLoadIdentity();
-    const int k = std::max(1, static_cast<int>(std::lround(height / 320.0)));
+    // Text grows with the image: a glyph (7 font pixels) is about 4% of the
+    // image height, so captions stay legible in thumbnails and contact sheets.
+    const double k = textScale(height / 175.0);
     const double margin = 6.0 * k;
+    // Caption and screen text lines shrink (not below one pixel per font
+    // pixel) to fit the image's width.
+    auto fitted = [&](const std::string& text, double wanted) {
+        const int columns = internal::measureText(text).first;
+        const double room = (width - 2 * margin) * aa;  // supersampled pixels
+        const double fits = columns > 0 ? std::floor(room / columns) / aa : wanted;
+        return std::max(1.0, std::min(textScale(wanted), fits));
+    };
     // Labels anchored in the scene.
     for (const auto& t : scene.texts) {
         if (t.screen) continue;
         SimTK::Vec2 px;
         if (!view.project(t.anchor_G, width, height, px)) continue;
-        const int s = std::max(1, static_cast<int>(std::lround(k * t.scale)));
+        const double s = textScale(k * t.scale);
         drawText(t.text, px[0] + s, px[1] - (internal::kGlyphHeight + 1) * s, s, t.color);
     }
     // Caption and screen texts, stacked from the top-left.
     double y = margin;
     if (!caption.empty()) {
-        drawText(caption, margin, y, k, SimTK::Vec3(0.08));
-        y += internal::measureText(caption).second * k + 2 * k;
+        const double s = fitted(caption, k);
+        drawText(caption, margin, y, s, SimTK::Vec3(0.08));
+        y += internal::measureText(caption).second * s + 2 * s;
     }
     for (const auto& t : scene.texts) {
         if (!t.screen) continue;
-        const int s = std::max(1, static_cast<int>(std::lround(k * t.scale)));
+        const double s = fitted(t.text, k * t.scale);
         drawText(t.text, margin, y, s, t.color);
         y += internal::measureText(t.text).second * s + 2 * s;
     }
@@ -568,7 +585,7 @@ Image OffscreenRenderer::Impl::draw(const SimTK::SimbodyMatterSubsystem* matter,
                                     const SimTK::State* state,
                                     const SimTK::Array_<SimTK::DecorativeGeometry>& geometry,
                                     const std::vector<ShadedSurface>& surfaces,
-                                    const SimTK::Vec3& followedOrigin) {
+                                    const SimTK::Transform& X_GB) {
     // 1. Everything to primitives in Ground.
     for (const auto& s : surfaces) s.validate();
     computeScalarRange(surfaces);
@@ -579,16 +596,40 @@ Image OffscreenRenderer::Impl::draw(const SimTK::SimbodyMatterSubsystem* matter,
     }
     for (const auto& s : surfaces) internal::addSurfaceToScene(s, build, scene);
 
-    // 2. Camera, grid, clip range.
-    CameraView view = camera.resolve(scene.lo, scene.hi, static_cast<double>(width) / height,
-                                     followedOrigin);
-    if (freezeView && frozenValid && camera.getKind() != Camera::Kind::FollowBody) {
-        view.eye_G = frozenView.eye_G;
-        view.target_G = frozenView.target_G;
-        view.up_G = frozenView.up_G;
+    // 2. Camera, grid, clip range. The automatic view fits [lo, hi]: this
+    // scene's box, or with a growing view the union of every box so far.
+    SimTK::Vec3 lo = scene.lo, hi = scene.hi;
+    if (autoView == AutomaticView::Growing) {
+        if (!scene.isEmpty()) {
+            if (frozenValid) {
+                for (int k = 0; k < 3; ++k) {
+                    lo[k] = std::min(lo[k], grownLo[k]);
+                    hi[k] = std::max(hi[k], grownHi[k]);
+                }
+            }
+            grownLo = lo;
+            grownHi = hi;
+            frozenValid = true;
+        } else if (frozenValid) {
+            lo = grownLo;
+            hi = grownHi;
+        }
     }
-    buildGrid();
-    if (freezeView && !frozenValid) {
+    CameraView view = camera.resolve(lo, hi, static_cast<double>(width) / height, X_GB);
+    if (autoView == AutomaticView::Frozen && frozenValid) {
+        if (!camera.followsBody()) {
+            view.eye_G = frozenView.eye_G;
+            view.target_G = frozenView.target_G;
+            view.up_G = frozenView.up_G;
+        } else if (camera.getAutoFit()) {
+            // Still following the body, at the first frame's distance.
+            const SimTK::Vec3 d = view.eye_G - view.target_G;
+            view.eye_G = view.target_G +
+                         (frozenView.eye_G - frozenView.target_G).norm() / d.norm() * d;
+        }
+    }
+    buildGrid(lo, hi);
+    if (autoView == AutomaticView::Frozen && !frozenValid) {
         frozenView = view;
         frozenValid = true;
     }
@@ -715,10 +756,14 @@ OffscreenRenderer& OffscreenRenderer::setBackgroundGradient(const SimTK::Vec3& t
     return *this;
 }
 
-OffscreenRenderer& OffscreenRenderer::setFreezeAutomaticView(bool freeze) {
-    impl->freezeView = freeze;
+OffscreenRenderer& OffscreenRenderer::setAutomaticView(AutomaticView mode) {
+    impl->autoView = mode;
     impl->frozenValid = false;
     return *this;
+}
+
+OffscreenRenderer& OffscreenRenderer::setFreezeAutomaticView(bool freeze) {
+    return setAutomaticView(freeze ? AutomaticView::Frozen : AutomaticView::EveryFrame);
 }
 
 OffscreenRenderer& OffscreenRenderer::setCamera(const Camera& camera) {
@@ -821,6 +866,9 @@ const Camera& OffscreenRenderer::getCamera() const { return impl->camera; }
 const Lighting& OffscreenRenderer::getLighting() const { return impl->lighting; }
 const GroundGrid& OffscreenRenderer::getGroundGrid() const { return impl->grid; }
 const ScalarColoring& OffscreenRenderer::getScalarColoring() const { return impl->coloring; }
+OffscreenRenderer::AutomaticView OffscreenRenderer::getAutomaticView() const {
+    return impl->autoView;
+}
 int OffscreenRenderer::getWidth() const { return impl->width; }
 int OffscreenRenderer::getHeight() const { return impl->height; }
 int OffscreenRenderer::getAntialiasing() const { return impl->aa; }
@@ -852,8 +900,8 @@ Image OffscreenRenderer::render(const SimTK::MultibodySystem& system, const SimT
     for (const auto& src : impl->sources) src->appendSurfaces(*state, surfaces);
 
     const SimTK::SimbodyMatterSubsystem& matter = system.getMatterSubsystem();
-    SimTK::Vec3 followed(0);
-    if (impl->camera.getKind() == Camera::Kind::FollowBody) {
+    SimTK::Transform X_GB;  // the followed body's pose
+    if (impl->camera.followsBody()) {
         const SimTK::MobilizedBodyIndex b = impl->camera.getFollowedBody();
         if (b >= matter.getNumBodies()) {
             throw std::invalid_argument("OffscreenRenderer::render: the camera follows body " +
@@ -861,9 +909,9 @@ Image OffscreenRenderer::render(const SimTK::MultibodySystem& system, const SimT
                                         ", which is not in the system (allowed: 0 to " +
                                         std::to_string(matter.getNumBodies() - 1) + ")");
         }
-        followed = matter.getMobilizedBody(b).getBodyOriginLocation(*state);
+        X_GB = matter.getMobilizedBody(b).getBodyTransform(*state);
     }
-    return impl->draw(&matter, state, geometry, surfaces, followed);
+    return impl->draw(&matter, state, geometry, surfaces, X_GB);
 }
 
 Image OffscreenRenderer::renderScene(const std::vector<SimTK::DecorativeGeometry>& geometry_G,
@@ -871,7 +919,7 @@ Image OffscreenRenderer::renderScene(const std::vector<SimTK::DecorativeGeometry
     SimTK::Array_<SimTK::DecorativeGeometry> geometry;
     for (const auto& g : geometry_G) geometry.push_back(g);
     for (const auto& g : impl->extraDecorations) geometry.push_back(g);
-    return impl->draw(nullptr, nullptr, geometry, surfaces, SimTK::Vec3(0));
+    return impl->draw(nullptr, nullptr, geometry, surfaces, SimTK::Transform());
 }
 
 void OffscreenRenderer::renderToPng(const SimTK::MultibodySystem& system, const SimTK::State& state,

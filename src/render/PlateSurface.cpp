@@ -1,5 +1,7 @@
 #include "flexfold/render/PlateSurface.h"
 
+#include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -29,6 +31,13 @@ void PlateSurfaceSource::appendSurfaces(const SimTK::State& state, std::vector<S
     std::vector<double> w;
     // calcSurfaceGrid orders points u fastest (row-major in v), as makeGridSurface expects.
     plate_.calcSurfaceGrid(state, nu_, nv_, points, w);
+    const SimTK::Transform& X_GF = plate_.getFrame().getBodyTransform(state);
+    if (scale_ != 1.0) {
+        for (size_t p = 0; p < points.size(); ++p) {
+            const SimTK::Vec3 p0 = X_GF * SimTK::Vec3(x_[p], y_[p], 0);
+            points[p] = p0 + scale_ * (points[p] - p0);
+        }
+    }
     if (coloring_ == PlateColoring::StrainEnergyDensity) {
         const SimTK::Vector eta = plate_.getModalAmplitudes(state);
         const int n = eta.size();
@@ -49,7 +58,6 @@ void PlateSurfaceSource::appendSurfaces(const SimTK::State& state, std::vector<S
     if (outline_) {
         // The undeformed plate's border, on the (moving) floating frame.
         ShadedSurface o;
-        const SimTK::Transform& X_GF = plate_.getFrame().getBodyTransform(state);
         auto add = [&](int p) {
             o.vertices_G.push_back(X_GF * SimTK::Vec3(x_[p], y_[p], 0));
             return int(o.vertices_G.size()) - 1;
@@ -63,6 +71,24 @@ void PlateSurfaceSource::appendSurfaces(const SimTK::State& state, std::vector<S
             o.outlineEdges.push_back({border[k], border[(k + 1) % border.size()]});
         surfaces.push_back(std::move(o));
     }
+}
+
+PlateSurfaceSource& PlateSurfaceSource::setDeformationScale(double k) {
+    if (!(k > 0) || !std::isfinite(k)) {
+        char b[64];
+        std::snprintf(b, sizeof b, "%g", k);
+        throw std::invalid_argument(std::string("PlateSurfaceSource::setDeformationScale: scale ") +
+                                    b + " is outside the allowed range (0, inf)");
+    }
+    scale_ = k;
+    return *this;
+}
+
+std::string PlateSurfaceSource::formatDeformationScale(double k) {
+    if (k == 1.0) return "";
+    char b[64];
+    std::snprintf(b, sizeof b, "deformation x %g", k);
+    return b;
 }
 
 }  // namespace flexfold

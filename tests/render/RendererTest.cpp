@@ -3,6 +3,8 @@
 // independently of the renderer's own code).
 #include "flexfold/render/OffscreenRenderer.h"
 
+#include "flexfold/render/FrameReporter.h"
+
 #include <Simbody.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -648,6 +650,68 @@ TEST(OffscreenRenderer, BadArgumentsAreRefusedWithClearMessages) {
     c.fixedMin = 1;
     c.fixedMax = 1;
     expectThrow([&] { r.setScalarColoring(c); }, "min < max");
+}
+
+// Extent of the dark (caption) pixels in the rectangle [x0, x1) x [y0, y1).
+Blob darkPixels(const Image& img, int x0, int y0, int x1, int y1) {
+    Blob b;
+    for (int y = y0; y < y1; ++y)
+        for (int x = x0; x < x1; ++x) {
+            const Px p = img.getPixel(x, y);
+            if (p[0] + p[1] + p[2] > 300) continue;
+            ++b.count;
+            b.minX = std::min(b.minX, x);
+            b.maxX = std::max(b.maxX, x);
+            b.minY = std::min(b.minY, y);
+            b.maxY = std::max(b.maxY, y);
+        }
+    return b;
+}
+
+TEST(OffscreenRenderer, CaptionGrowsWithTheImageAndStaysLegibleInAContactSheet) {
+    // Capitals and digits: a glyph is the font's full 7 rows.
+    const std::string caption = "MODE 1: 12.34 HZ";
+    std::vector<std::string> paths;
+    for (const auto& size : std::vector<std::array<int, 2>>{{160, 120}, {480, 360}, {1280, 960}}) {
+        const int w = size[0], h = size[1];
+        OffscreenRenderer r(w, h, 2);
+        GroundGrid g;
+        g.show = false;
+        r.setGroundGrid(g);
+        r.setCaption(caption);
+        const Image img = r.renderScene({}, {});
+        const Blob text = darkPixels(img, 0, 0, w, h / 4);
+        ASSERT_GT(text.count, 0) << w;
+        const int glyphHeight = text.maxY - text.minY + 1;
+        EXPECT_GE(glyphHeight, 0.035 * h) << w << " x " << h;
+        EXPECT_LE(glyphHeight, 0.06 * h) << w << " x " << h;
+        EXPECT_LT(text.maxX, w) << w;
+        if (w == 480) {
+            paths.push_back(tempPath("caption-a.png"));
+            img.writePng(paths.back());
+            paths.push_back(tempPath("caption-b.png"));
+            img.writePng(paths.back());
+        }
+    }
+    // The mode-shape sheet's layout (flexfold render-modes): 480 x 360
+    // images as 240 px thumbnails, two columns; the caption keeps its share.
+    const Image sheet = flexfold::makeContactSheet(paths, 2, 240, tempPath("caption-sheet.png"));
+    const Blob text = darkPixels(sheet, 4, 4, 4 + 240, 4 + 180 / 4);
+    ASSERT_GT(text.count, 0);
+    EXPECT_GE(text.maxY - text.minY + 1, 0.035 * 180);
+
+    // A caption longer than the image is wide shrinks to fit (down to one
+    // pixel per font pixel).
+    OffscreenRenderer r(320, 240, 2);
+    GroundGrid g;
+    g.show = false;
+    r.setGroundGrid(g);
+    r.setCaption("fold-0-40-0  nonlinear  t = 1.25 s  x 10");  // 40 glyphs
+    const Image img = r.renderScene({}, {});
+    const Blob text2 = darkPixels(img, 0, 0, 320, 60);
+    ASSERT_GT(text2.count, 0);
+    EXPECT_LT(text2.maxX, 320 - 2);
+    EXPECT_GE(text2.maxY - text2.minY + 1, 7);
 }
 
 }  // namespace

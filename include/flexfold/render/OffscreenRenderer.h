@@ -71,9 +71,9 @@ struct GroundGrid {
      * the axis; false: at `height_m`. */
     bool autoHeight = true;
     double height_m = 0.0;
-    double spacing_m = 0.0;   ///< ≥ 0; 0 = automatic
+    double spacing_m = 0.0;  ///< ≥ 0; 0 = automatic
     SimTK::Vec3 color{0.42, 0.45, 0.50};
-    double opacity = 0.45;    ///< (0, 1]
+    double opacity = 0.45;  ///< (0, 1]
 };
 
 /** How surface scalars map to colours, and the colour bar. */
@@ -118,11 +118,21 @@ public:
     /** A vertical gradient from `top` to `bottom` (RGB in [0, 1]). */
     OffscreenRenderer& setBackgroundGradient(const SimTK::Vec3& top, const SimTK::Vec3& bottom);
     OffscreenRenderer& setCamera(const Camera& camera);
-    /** For animations: when on, the automatic choices of the next render
-     * (auto-fit eye and target, ground-grid height, spacing and extent) are
-     * kept for every later render, so the view does not drift as the scene
-     * moves. A FollowBody camera still follows its body. setCamera(),
-     * setGroundGrid(), setImageSize() or calling this again recompute them. */
+    /** How the automatic choices (auto-fit eye and target, ground-grid
+     * height, spacing and extent) carry from one render to the next. */
+    enum class AutomaticView {
+        EveryFrame,  ///< chosen afresh for each image (default)
+        Frozen,      ///< chosen on the next render and kept: the view does not drift
+        /** fitted to the union of the scene's bounding boxes of every render
+         * so far: the view only widens, so a model that moves away is never
+         * lost (and the view does not jitter with the motion). */
+        Growing,
+    };
+    /** For animations. A camera that follows a body still follows it; with
+     * Frozen its auto-fit distance is the first frame's. setCamera(),
+     * setGroundGrid(), setImageSize() or calling this again start afresh. */
+    OffscreenRenderer& setAutomaticView(AutomaticView mode);
+    /** setAutomaticView(freeze ? Frozen : EveryFrame). */
     OffscreenRenderer& setFreezeAutomaticView(bool freeze);
     OffscreenRenderer& setLighting(const Lighting& lighting);
     OffscreenRenderer& setGroundGrid(const GroundGrid& grid);
@@ -141,7 +151,8 @@ public:
     /** Extra decoration drawn every frame (body id 0 means Ground). */
     OffscreenRenderer& addDecoration(const SimTK::DecorativeGeometry& geometry);
     /** Generator called every frame, like Visualizer::addDecorationGenerator. */
-    OffscreenRenderer& addDecorationGenerator(std::shared_ptr<SimTK::DecorationGenerator> generator);
+    OffscreenRenderer& addDecorationGenerator(
+        std::shared_ptr<SimTK::DecorationGenerator> generator);
     /** Surfaces (deformed plates) drawn every frame. */
     OffscreenRenderer& addSurfaceSource(std::shared_ptr<const SurfaceSource> source);
 
@@ -149,6 +160,7 @@ public:
     const Lighting& getLighting() const;
     const GroundGrid& getGroundGrid() const;
     const ScalarColoring& getScalarColoring() const;
+    AutomaticView getAutomaticView() const;
     int getWidth() const;
     int getHeight() const;
     int getAntialiasing() const;

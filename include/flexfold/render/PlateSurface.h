@@ -5,9 +5,17 @@
  * over the planform, coloured by the deflection w [m] or by the bending
  * strain-energy density e = ½ D [(κxx + κyy)² − 2(1 − ν)(κxx κyy − κxy²)]
  * [J/m²] (κ = ∂²w), optionally with the undeformed plate's outline.
+ *
+ * Deformation scale k (as FE post-processors show it): a drawn point is
+ * X_GF·(p0 + k·(p − p0)), with p0 = (x, y, 0) the undeformed point and p
+ * the deformed one in the plate frame F, so mm-scale deflections of a
+ * metre-scale plate become visible; the colours (w, e) stay the true
+ * values. Say so in the caption (formatDeformationScale).
  */
 #include "flexfold/element/FlexiblePlate.h"
 #include "flexfold/render/ShadedSurface.h"
+
+#include <string>
 
 namespace flexfold {
 
@@ -20,15 +28,24 @@ public:
     explicit PlateSurfaceSource(const FlexiblePlate& plate, int nu = 41, int nv = 21,
                                 PlateColoring coloring = PlateColoring::Deflection,
                                 bool showUndeformedOutline = false);
-    void appendSurfaces(const SimTK::State& state, std::vector<ShadedSurface>& surfaces) const override;
+    void appendSurfaces(const SimTK::State& state,
+                        std::vector<ShadedSurface>& surfaces) const override;
+
+    /** Deformation scale k > 0 (finite; default 1, the true shape). Throws
+     * std::invalid_argument otherwise. */
+    PlateSurfaceSource& setDeformationScale(double k);
+    double getDeformationScale() const { return scale_; }
+    /** Caption text for a scale: "deformation x 10" (empty for k = 1). */
+    static std::string formatDeformationScale(double k);
 
 private:
     const FlexiblePlate& plate_;
     int nu_, nv_;
     PlateColoring coloring_;
     bool outline_;
-    std::vector<double> x_, y_;        // grid points in F (u fastest)
-    std::vector<FieldValue> modes_;    // point-major: modes_[p * n + i]
+    double scale_ = 1.0;
+    std::vector<double> x_, y_;      // grid points in F (u fastest)
+    std::vector<FieldValue> modes_;  // point-major: modes_[p * n + i]
 };
 
 }  // namespace flexfold

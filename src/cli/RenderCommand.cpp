@@ -1,8 +1,9 @@
-// `flexfold render --scenario FILE --out renders/NAME [--fidelity F]`: runs a
-// folding-wing scenario and renders it: frames (DIR/frames/), MP4 and GIF
-// (ffmpeg, when installed) and a contact sheet, besides the run's CSV and
-// summary. The same as `flexfold run FILE --out DIR`, with the frames on even
-// when the scenario's [frames] table says enabled = false.
+// `flexfold render --scenario FILE --out renders/NAME [--fidelity F] [--camera C]
+// [--deformation-scale K]`: runs a folding-wing scenario and renders it:
+// frames (DIR/frames/), MP4 and GIF (ffmpeg, when installed) and a contact
+// sheet, besides the run's CSV and summary. The same as `flexfold run FILE
+// --out DIR`, with the frames on even when the scenario's [frames] table says
+// enabled = false.
 #include "cli/Commands.h"
 #include "cli/ScenarioCommand.h"
 
@@ -23,6 +24,7 @@ void addRenderCommand(CLI::App& app) {
     sub->add_option("--out", args->outDir, "Output folder, e.g. renders/NAME")->required();
     sub->add_option("--fidelity", args->fidelity,
                     "Override the file's fidelity: rigid, linear or nonlinear");
+    addFrameOptions(*sub, *args);
     sub->callback([args] { runScenarioCommand(*args); });
 }
 

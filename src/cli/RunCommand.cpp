@@ -1,5 +1,6 @@
-// `flexfold run SCENARIO.toml --out DIR [--fidelity F] [--no-render]`: runs a
-// folding-wing scenario (include/flexfold/Scenario.h) and writes
+// `flexfold run SCENARIO.toml --out DIR [--fidelity F] [--no-render] [--camera C]
+// [--deformation-scale K]`: runs a folding-wing scenario
+// (include/flexfold/wing/Scenario.h) and writes
 // DIR/timeseries.csv, DIR/summary.json and, unless --no-render or
 // [frames] enabled = false, DIR/frames/frame_NNNNN.png, DIR/NAME.mp4,
 // DIR/NAME.gif and DIR/contact-sheet.png (NAME = the scenario file's stem).
@@ -15,6 +16,7 @@
 #ifdef FLEXFOLD_HAVE_RENDER
 #include "flexfold/render/FrameReporter.h"
 #include "flexfold/render/OffscreenRenderer.h"
+#include "flexfold/render/PlateCameras.h"
 #include "flexfold/render/PlateSurface.h"
 #endif
 
@@ -55,30 +57,24 @@ private:
     const FoldingWing& wing_;
 };
 
-Camera makeCamera(const ScenarioSpec& sp) {
-    Camera cam = Camera::isometric();
-    if (sp.frames.camera == "front")
-        cam = Camera::front();
-    else if (sp.frames.camera == "side")
-        cam = Camera::side();
-    else if (sp.frames.camera == "top")
-        cam = Camera::top();
-    else if (sp.frames.camera == "fold") {
-        // From behind the wing, inboard and above, looking at the wing's
-        // middle (the right wing extends to the right of the image): the
-        // outer plate faces the camera flat and folded. Auto-fit keeps the
-        // direction and fits the distance (frozen after the first frame).
-        const FoldingWingFileSpec& w = sp.wing;
-        const double span = w.innerPanels[0].planform.span_m + w.outerPlate.planform.span_m;
-        const SimTK::Vec3 target(0.5 * span, -0.4 * w.innerPanels[0].planform.rootChord_m,
-                                 0.05 * span);
-        const SimTK::Vec3 dir(-0.45, -1.25, 0.65);
-        cam =
-            Camera::lookAt(target + dir * span, target, SimTK::Vec3(0, 0, 1), 28 * SimTK::Pi / 180);
-        cam.setAutoFit(true).setFitMargin(1.15);
-    }
-    cam.setUpAxis(SimTK::ZAxis);
-    return cam;
+// The scenario's camera: "fold" is the folding wing's own view; every other
+// name is the render library's (flexfold/render/PlateCameras.h).
+Camera makeCamera(const ScenarioSpec& sp, const FlexiblePlate& outerPlate) {
+    if (sp.frames.camera != "fold")
+        return cameraFromName(sp.frames.camera, &outerPlate, SimTK::ZAxis);
+    // From behind the wing, inboard and above, looking at the wing's middle
+    // (the right wing extends to the right of the image): the outer plate
+    // faces the camera flat and folded. Auto-fit keeps the direction and
+    // fits the distance.
+    const FoldingWingFileSpec& w = sp.wing;
+    const double span = w.innerPanels[0].planform.span_m + w.outerPlate.planform.span_m;
+    const SimTK::Vec3 target(0.5 * span, -0.4 * w.innerPanels[0].planform.rootChord_m,
+                             0.05 * span);
+    const SimTK::Vec3 dir(-0.45, -1.25, 0.65);
+    Camera cam =
+        Camera::lookAt(target + dir * span, target, SimTK::Vec3(0, 0, 1), 28 * SimTK::Pi / 180);
+    cam.setAutoFit(true).setFitMargin(1.15);
+    return cam.setUpAxis(SimTK::ZAxis);
 }
 #endif
 
@@ -94,6 +90,8 @@ void runScenarioCommand(const ScenarioCommandArgs& a) {
     if (!a.fidelity.empty())
         spec.fidelity = fidelityFromString(a.fidelity);  // throws invalid_argument
     if (a.forceRender) spec.frames.enabled = true;
+    if (!a.camera.empty()) spec.frames.camera = a.camera;
+    if (a.deformationScale > 0) spec.frames.deformationScale = a.deformationScale;
     const bool frames = a.render && spec.frames.enabled;
 #ifndef FLEXFOLD_HAVE_RENDER
     if (frames && a.forceRender)
@@ -117,7 +115,7 @@ void runScenarioCommand(const ScenarioCommandArgs& a) {
                                                        spec.frames.antialiasing);
         renderer->setBackgroundGradient(SimTK::Vec3(0.78, 0.83, 0.90),
                                         SimTK::Vec3(0.97, 0.97, 0.98));
-        renderer->setCamera(makeCamera(spec));
+        renderer->setCamera(makeCamera(spec, run.getWing().getOuterPlate()));
         GroundGrid grid;
         grid.normalAxis = SimTK::ZAxis;
         grid.autoHeight = false;
@@ -134,14 +132,21 @@ void runScenarioCommand(const ScenarioCommandArgs& a) {
         c.label = "w [mm]";
         c.labelScale = 1000;
         renderer->setScalarColoring(c);
-        renderer->setFreezeAutomaticView(true);
-        renderer->addSurfaceSource(
-            std::make_shared<PlateSurfaceSource>(run.getWing().getOuterPlate(), 41, 25));
+        renderer->setAutomaticView(automaticViewFromName(spec.frames.automaticView));
+        auto plateSurface =
+            std::make_shared<PlateSurfaceSource>(run.getWing().getOuterPlate(), 41, 25);
+        plateSurface->setDeformationScale(spec.frames.deformationScale);
+        renderer->addSurfaceSource(plateSurface);
         renderer->addDecorationGenerator(std::make_shared<WingCaption>(run.getWing()));
         reporter = new FrameReporter(run.getSystem(), renderer, framesDir, 1.0 / spec.frames.fps);
+        const std::string scaleNote =
+            PlateSurfaceSource::formatDeformationScale(spec.frames.deformationScale);
         if (spec.frames.timeCaption)
             reporter->setTimeCaption(stemOf(a.scenarioFile) + "  " +
-                                     std::string(toString(spec.fidelity)) + "  t = %.2f s");
+                                     std::string(toString(spec.fidelity)) + "  t = %.2f s" +
+                                     (scaleNote.empty() ? "" : "  " + scaleNote));
+        else if (!scaleNote.empty())
+            renderer->setCaption(scaleNote);
         run.updSystem().addEventReporter(reporter);  // the System adopts it
     }
 #endif
@@ -215,6 +220,17 @@ void runScenarioCommand(const ScenarioCommandArgs& a) {
                                  " s; partial results in " + a.outDir);
 }
 
+void addFrameOptions(CLI::App& sub, ScenarioCommandArgs& args) {
+    sub.add_option("--camera", args.camera,
+                   "Override [frames] camera: fold, isometric, front, side, top, on-plate, "
+                   "follow-plate")
+        ->check(CLI::IsMember(
+            {"fold", "isometric", "front", "side", "top", "on-plate", "follow-plate"}));
+    sub.add_option("--deformation-scale", args.deformationScale,
+                   "Override [frames] deformation_scale: draw the deformation k times (> 0)")
+        ->check(CLI::PositiveNumber);
+}
+
 namespace {
 
 void addRunCommand(CLI::App& app) {
@@ -227,6 +243,7 @@ void addRunCommand(CLI::App& app) {
                     "Override the file's fidelity: rigid, linear or nonlinear");
     sub->add_flag(
         "--no-render", [args](std::int64_t) { args->render = false; }, "Do not render frames");
+    addFrameOptions(*sub, *args);
     sub->callback([args] { runScenarioCommand(*args); });
 }
 

@@ -302,7 +302,8 @@ ScenarioSpec readScenarioDocument(const toml::table& root, const std::string& fi
     {
         TableReader r = TableReader::optional(root, file, "frames");
         r.checkKeys({"enabled", "width_px", "height_px", "antialiasing", "fps", "camera",
-                     "color_range_mm", "color_map", "time_caption"});
+                     "automatic_view", "color_range_mm", "color_map", "time_caption",
+                     "deformation_scale"});
         ScenarioFrames& f = sp.frames;
         f.enabled = r.getBool("enabled", true);
         f.width_px = r.getInt("width_px", 640, 16, 4096);
@@ -313,7 +314,13 @@ ScenarioSpec readScenarioDocument(const toml::table& root, const std::string& fi
             r.fail("fps", "the frame interval 1/fps = " + formatNumber(1.0 / f.fps) +
                               " s is longer than the run (duration_s = " +
                               formatNumber(sp.duration_s) + " s)");
-        f.camera = r.getString("camera", "fold", {"fold", "isometric", "front", "side", "top"});
+        f.camera =
+            r.getString("camera", "fold",
+                        {"fold", "isometric", "front", "side", "top", "on-plate", "follow-plate"});
+        f.automaticView =
+            r.getString("automatic_view", "frozen", {"frozen", "growing", "every-frame"});
+        f.deformationScale =
+            r.getDouble("deformation_scale", 1.0, Range{0.0, 1e6, true, false}, "");
         f.colorRange_mm = r.getDouble("color_range_mm", 0.0, Range::nonNegative(), "mm");
         f.colorMap = r.getString("color_map", "coolwarm", {"coolwarm", "bluewhitered", "viridis"});
         f.timeCaption = r.getBool("time_caption", true);

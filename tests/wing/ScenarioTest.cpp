@@ -180,6 +180,24 @@ TEST(Scenario, FileErrorsAreReportedClearly) {
                 {"initial_deflection", "needs gravity"});
 }
 
+TEST(Scenario, FramesCameraAutomaticViewAndDeformationScale) {
+    const ScenarioSpec d = parse(scenarioText());
+    EXPECT_EQ(d.frames.camera, "fold");
+    EXPECT_EQ(d.frames.automaticView, "frozen");
+    EXPECT_EQ(d.frames.deformationScale, 1.0);
+    const ScenarioSpec sp = parse(scenarioText(
+        "", "camera = \"follow-plate\"\nautomatic_view = \"growing\"\ndeformation_scale = 25\n"));
+    EXPECT_EQ(sp.frames.camera, "follow-plate");
+    EXPECT_EQ(sp.frames.automaticView, "growing");
+    EXPECT_EQ(sp.frames.deformationScale, 25.0);
+    EXPECT_EQ(parse(scenarioText("", "camera = \"on-plate\"\n")).frames.camera, "on-plate");
+    expectError(scenarioText("", "camera = \"plate\"\n"),
+                {"camera", "plate", "on-plate", "follow-plate"});
+    expectError(scenarioText("", "automatic_view = \"grow\"\n"), {"automatic_view", "growing"});
+    expectError(scenarioText("", "deformation_scale = 0\n"), {"deformation_scale", "0"});
+    expectError(scenarioText("", "deformation_scale = -3\n"), {"deformation_scale"});
+}
+
 TEST(Scenario, WingFileErrorsAreReportedClearly) {
     const std::string good = readFile(kSource + "/examples/models/section4-wing.toml");
     std::string bad = good;

@@ -32,10 +32,16 @@ struct ScenarioFrames {
     bool enabled = true;
     int width_px = 640, height_px = 480, antialiasing = 2;
     double fps = 20;                   ///< frames per simulated second (and video rate)
-    std::string camera = "isometric";  ///< isometric, front, side, top, fold
-    double colorRange_mm = 0;          ///< fixed colour range ±value; 0: per frame
+    /** fold, isometric, front, side, top, on-plate, follow-plate
+     * (see docs/file-formats.md and flexfold/render/PlateCameras.h) */
+    std::string camera = "fold";
+    /** how the automatic view carries between frames: frozen, growing, every-frame */
+    std::string automaticView = "frozen";
+    double colorRange_mm = 0;  ///< fixed colour range ±value; 0: per frame
     std::string colorMap = "coolwarm";
     bool timeCaption = true;
+    /** drawn deformation = k × the true one (shown in the caption); > 0 */
+    double deformationScale = 1;
 };
 
 struct ScenarioSpec {

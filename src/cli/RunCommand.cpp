@@ -160,6 +160,12 @@ void runScenarioCommand(const ScenarioCommandArgs& a) {
         o.control.onProgress = makeProgressPrinter(std::cerr, ::isatty(STDERR_FILENO) != 0);
         o.control.stopFlag = guard.getFlag();
         res = run.run(o);
+        if (res.plateValidity.verdict != PlateValidityVerdict::Valid) {
+            char b[64];
+            std::snprintf(b, sizeof b, " (worst at t = %.6g s)", res.timeOfWorstValidity_s);
+            std::cerr << "flexfold run: warning: outer plate " << toString(res.plateValidity.verdict)
+                      << ": " << res.plateValidity.message << b << "\n";
+        }
     }
 
     nlohmann::json extra;

@@ -37,6 +37,19 @@ std::string ScenarioResult::toJson(const ScenarioSpec& spec) const {
     e["scale_J"] = energyScale_J;
     e["relative_residual"] = energyScale_J > 0 ? energyResidual_J / energyScale_J : 0.0;
     j["energy"] = e;
+    const PlateValidity& v = plateValidity;
+    nlohmann::ordered_json pv;
+    pv["verdict"] = toString(v.verdict);
+    pv["message"] = v.message;
+    pv["time_s"] = timeOfWorstValidity_s;
+    pv["max_deflection_m"] = v.maxDeflection_m;
+    pv["deflection_ratio"] = v.deflectionRatio;
+    pv["strain_energy_J"] = v.strainEnergy_J;
+    pv["energy_deflection_ratio"] = v.energyDeflectionRatio;
+    pv["constraint_error_m"] = v.constraintError_m;
+    pv["constraint_error_ratio"] = v.constraintErrorRatio;
+    pv["estimated_peak_error"] = v.estimatedPeakError;
+    j["plate_validity"] = pv;
     return j.dump(2) + "\n";
 }
 

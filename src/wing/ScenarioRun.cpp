@@ -219,6 +219,8 @@ ScenarioResult ScenarioRun::run(const ScenarioRunOptions& options) {
     res.dampingLoss_J = e.dampingLoss();
     res.energyResidual_J = e.residual();
     res.energyScale_J = e.scale();
+    res.plateValidity = r.getWorstValidity();
+    res.timeOfWorstValidity_s = r.getTimeOfWorstValidity();
 
     if (!options.outDir.empty()) {
         std::filesystem::create_directories(options.outDir);

@@ -2,6 +2,7 @@
 /** @file
  * What a scenario run returns and writes as OUT/summary.json.
  */
+#include "flexfold/element/PlateValidity.h"
 #include "flexfold/wing/ScenarioSpec.h"
 
 #include <string>
@@ -27,6 +28,9 @@ struct ScenarioResult {
      * quadrature and integrator error; stops' losses are in here too). */
     double energyResidual_J = 0;
     double energyScale_J = 0;  ///< for the relative residual: max(|W|, D, max KE + strain)
+    /** The outer plate's worst validity over the samples (PlateValidity.h). */
+    PlateValidity plateValidity;
+    double timeOfWorstValidity_s = 0;
     /** The summary as JSON text. */
     std::string toJson(const ScenarioSpec& spec) const;
 };

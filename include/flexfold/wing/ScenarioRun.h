@@ -29,7 +29,8 @@ namespace flexfold {
 struct ScenarioRunOptions {
     std::string outDir;  ///< "" writes no files
     /** Stop requests (polled at every sample) and progress (every 5% of the
-     * simulated time, task "run"). */
+     * simulated time, task "run"). The worst plate validity is in the result
+     * (ScenarioResult::plateValidity) for the caller to report. */
     RunControl control;
 };
 

@@ -155,7 +155,8 @@ RunSampler::RunSampler(const ScenarioSpec& spec, const MultibodySystem& system,
       system_(system),
       wing_(wing),
       rowEvery_(rowEvery),
-      health_(maxConstraintError_m, spec.maxConstraintErrorFactor, spec.maxEnergyGrowth) {
+      health_(maxConstraintError_m, spec.maxConstraintErrorFactor, spec.maxEnergyGrowth),
+      validity_(wing.getOuterPlate()) {
     const PlateModel& pm = wing.getOuterPlate().getPlateModel();
     for (int i = 0; i < spec.numModes; ++i) omega_.push_back(pm.getNaturalFrequency_rad_s(i));
     const int nh = wing.getNumHinges();
@@ -181,6 +182,8 @@ void RunSampler::begin(const RunControl& control) {
     maxW_ = tMaxW_ = lastW_ = 0;
     lastAngles_.clear();
     nextProgress_ = 1;
+    worstValidity_ = PlateValidity();
+    tWorstValidity_ = 0;
 }
 
 void RunSampler::checkStop(double t) const {
@@ -220,6 +223,11 @@ void RunSampler::sample(const State& s, bool forceRow) {
     const double constraintError = plate.calcConstraintError(s);
     health_.checkConstraintError(constraintError, t);
     health_.checkEnergyBalance(ledger_, samples_, t);
+    const PlateValidity v = validity_.check(s);
+    if (samples_ == 0 || &PlateValidityMonitor::worse(worstValidity_, v) == &v) {
+        worstValidity_ = v;
+        tWorstValidity_ = t;
+    }
     lastW_ = w;
     if (std::abs(w) > maxW_) {
         maxW_ = std::abs(w);

@@ -4,12 +4,14 @@
 // E - E0 - W_act - W_load + D and its work integrals) and TimeSeriesRecorder
 // (the CSV rows), driven by RunSampler, which a PeriodicEventReporter calls
 // at every sample time. Progress goes through the run's RunControl.
+#include "flexfold/element/PlateValidity.h"
 #include "flexfold/util/RunControl.h"
 #include "flexfold/wing/FoldingWing.h"
 #include "flexfold/wing/ScenarioSpec.h"
 
 #include "SimTKsimbody.h"
 
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -121,6 +123,9 @@ public:
     double getTimeOfMaxTipDeflection() const { return tMaxW_; }
     double getLastTipDeflection() const { return lastW_; }
     const std::vector<double>& getLastAngles_deg() const { return lastAngles_; }
+    /** The worst validity of the outer plate over the samples, and when. */
+    const PlateValidity& getWorstValidity() const { return worstValidity_; }
+    double getTimeOfWorstValidity() const { return tWorstValidity_; }
 
 private:
     const ScenarioSpec& spec_;
@@ -137,6 +142,9 @@ private:
     double maxW_ = 0, tMaxW_ = 0, lastW_ = 0;
     std::vector<double> lastAngles_;
     int nextProgress_ = 1;
+    PlateValidityMonitor validity_;
+    PlateValidity worstValidity_;
+    double tWorstValidity_ = 0;
 };
 
 }  // namespace internal

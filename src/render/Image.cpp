@@ -1,5 +1,7 @@
 #include "flexfold/render/Image.h"
 
+#include "flexfold/util/AtomicWrite.h"
+
 #include <png.h>
 
 #include <algorithm>
@@ -34,8 +36,17 @@ void pngError(png_structp png, png_const_charp msg) {
 
 void pngWarning(png_structp, png_const_charp) {}
 
-// Returns an empty string on success, else the libpng message.
-std::string writePngFile(std::FILE* fp, const Image& image) {
+void appendToString(png_structp png, png_bytep data, png_size_t length) {
+    static_cast<std::string*>(png_get_io_ptr(png))
+        ->append(reinterpret_cast<const char*>(data), length);
+}
+
+void noFlush(png_structp) {}
+
+// Encodes the image as PNG bytes appended to *out (the caller's string, so no
+// destructor runs between setjmp and a jump). Returns an empty string on
+// success, else the libpng message.
+std::string encodePng(const Image& image, std::string* out) {
     PngErrorState err;
     png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &err, pngError, pngWarning);
     if (!png) return "png_create_write_struct failed";
@@ -48,10 +59,10 @@ std::string writePngFile(std::FILE* fp, const Image& image) {
         png_destroy_write_struct(&png, &info);
         return err.message[0] ? err.message : "libpng error";
     }
-    png_init_io(png, fp);
+    png_set_write_fn(png, out, appendToString, noFlush);
     png_set_IHDR(png, info, static_cast<png_uint_32>(image.width),
-                 static_cast<png_uint_32>(image.height), 8, PNG_COLOR_TYPE_RGB,
-                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+                 static_cast<png_uint_32>(image.height), 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
+                 PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
     png_set_compression_level(png, 6);
     png_write_info(png, info);
     const std::uint8_t* base = image.rgb.data();
@@ -227,27 +238,15 @@ void Image::writePng(const std::string& path) const {
                                  "pixel buffer does not match " + std::to_string(width) + " x " +
                                  std::to_string(height));
     }
-    const std::string tmp = path + ".tmp";
-    std::FILE* fp = std::fopen(tmp.c_str(), "wb");
-    if (!fp) {
-        throw std::runtime_error("Image::writePng: cannot open '" + tmp + "' for writing (" +
-                                 std::strerror(errno) + "); '" + path + "' was not written");
-    }
-    const std::string error = writePngFile(fp, *this);
-    const bool flushed = std::fflush(fp) == 0;
-    const bool closed = std::fclose(fp) == 0;
-    if (!error.empty() || !flushed || !closed) {
-        std::remove(tmp.c_str());
-        throw std::runtime_error("Image::writePng: writing '" + tmp + "' failed (" +
-                                 (error.empty() ? std::string(std::strerror(errno)) : error) +
-                                 "); '" + path + "' was not written");
-    }
-    if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-        const std::string why = std::strerror(errno);
-        std::remove(tmp.c_str());
-        throw std::runtime_error("Image::writePng: cannot rename '" + tmp + "' to '" + path +
-                                 "' (" + why + ")");
-    }
+    // Encoded in memory, then written whole or not at all: a unique temporary
+    // name, the system's reason on failure (e.g. "No space left on device"),
+    // the temporary removed and an earlier file left untouched.
+    std::string bytes;
+    const std::string error = encodePng(*this, &bytes);
+    if (!error.empty())
+        throw std::runtime_error("Image::writePng: encoding '" + path + "' failed (" + error +
+                                 "); it was not written");
+    writeFileAtomically(path, bytes);
 }
 
 Image Image::readPng(const std::string& path) {
@@ -294,7 +293,8 @@ Image Image::resized(int newWidth, int newHeight) const {
             const Footprint& f = fx[static_cast<size_t>(x)];
             double acc[3] = {0, 0, 0};
             for (size_t k = 0; k < f.weights.size(); ++k) {
-                const std::uint8_t* p = row + static_cast<size_t>(f.first + static_cast<int>(k)) * 3;
+                const std::uint8_t* p =
+                    row + static_cast<size_t>(f.first + static_cast<int>(k)) * 3;
                 acc[0] += f.weights[k] * p[0];
                 acc[1] += f.weights[k] * p[1];
                 acc[2] += f.weights[k] * p[2];
@@ -311,7 +311,8 @@ Image Image::resized(int newWidth, int newHeight) const {
             double acc[3] = {0, 0, 0};
             for (size_t k = 0; k < f.weights.size(); ++k) {
                 const double* p =
-                    tmp.data() + (static_cast<size_t>(f.first + static_cast<int>(k)) * newWidth + x) * 3;
+                    tmp.data() +
+                    (static_cast<size_t>(f.first + static_cast<int>(k)) * newWidth + x) * 3;
                 acc[0] += f.weights[k] * p[0];
                 acc[1] += f.weights[k] * p[1];
                 acc[2] += f.weights[k] * p[2];

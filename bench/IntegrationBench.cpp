@@ -72,8 +72,8 @@ struct Outcome {
 };
 
 // Advances system from s to T with the stepper; times it.
-void integrate(const MultibodySystem& system, const State& s, double T, const IntegrationOptions& io,
-               Outcome& out) {
+void integrate(const MultibodySystem& system, const State& s, double T,
+               const IntegrationOptions& io, Outcome& out) {
     SystemStepper st(system, io);
     const int before = system.getNumRealizationsOfThisStage(Stage::Acceleration);
     const auto c0 = std::chrono::steady_clock::now();
@@ -107,7 +107,8 @@ Outcome runFold(const IntegrationOptions& io) {
     Outcome out;
     const flexfold::FoldingWing* wing = &run.getWing();
     run.updSystem().addEventReporter(new TipReporter(
-        spec.reportInterval_s, [wing](const State& s) { return wing->calcTipDeflection(s); }, &out.h));
+        spec.reportInterval_s, [wing](const State& s) { return wing->calcTipDeflection(s); },
+        &out.h));
     const State s0 = run.getInitialState();
     integrate(run.getSystem(), s0, spec.duration_s, io, out);
     return out;
@@ -130,8 +131,8 @@ Outcome runSpinup(const IntegrationOptions& io) {
     Outcome out;
     const double L = o.beam.length_m, y = 0.5 * o.beam.chord_m;
     system.addEventReporter(new TipReporter(
-        o.reportInterval_s, [&plate, L, y](const State& s) { return plate.calcDeflection(s, L, y); },
-        &out.h));
+        o.reportInterval_s,
+        [&plate, L, y](const State& s) { return plate.calcDeflection(s, L, y); }, &out.h));
     State s = system.realizeTopology();
     integrate(system, s, o.duration_s, io, out);
     return out;
@@ -139,10 +140,12 @@ Outcome runSpinup(const IntegrationOptions& io) {
 
 class HingeTorque : public Force::Custom::Implementation {
 public:
-    HingeTorque(const MobilizedBody& body, double tau0, double f) : body_(body), tau0_(tau0), f_(f) {}
-    void calcForce(const State& s, Vector_<SpatialVec>&, Vector_<Vec3>&, Vector& mobilityForces) const override {
-        body_.applyOneMobilityForce(s, MobilizerUIndex(0), tau0_ * std::sin(2 * Pi * f_ * s.getTime()),
-                                    mobilityForces);
+    HingeTorque(const MobilizedBody& body, double tau0, double f)
+        : body_(body), tau0_(tau0), f_(f) {}
+    void calcForce(const State& s, Vector_<SpatialVec>&, Vector_<Vec3>&,
+                   Vector& mobilityForces) const override {
+        body_.applyOneMobilityForce(s, MobilizerUIndex(0),
+                                    tau0_ * std::sin(2 * Pi * f_ * s.getTime()), mobilityForces);
     }
     Real calcPotentialEnergy(const State&) const override { return 0; }
 
@@ -158,8 +161,8 @@ Outcome runSwing(const IntegrationOptions& ioIn) {
     SimbodyMatterSubsystem matter(system);
     GeneralForceSubsystem forces(system);
     const Rotation R(UnitVec3(0, 1, 0), ZAxis);
-    MobilizedBody::Pin hub(matter.Ground(), Transform(R), Body::Rigid(MassProperties(0, Vec3(0), Inertia(0))),
-                           Transform(R));
+    MobilizedBody::Pin hub(matter.Ground(), Transform(R),
+                           Body::Rigid(MassProperties(0, Vec3(0), Inertia(0))), Transform(R));
     Force::Custom(forces, new HingeTorque(hub, 120, 0.25));
     flexfold::FlexiblePlateOptions po;
     po.fidelity = flexfold::Fidelity::Nonlinear;
@@ -171,7 +174,8 @@ Outcome runSwing(const IntegrationOptions& ioIn) {
         0.01, [&plate, L, y](const State& s) { return plate.calcDeflection(s, L, y); }, &out.h));
     State s = system.realizeTopology();
     IntegrationOptions io = ioIn;
-    if (io.constraintTolerance <= 0) io.constraintTolerance = 1e-2 * io.accuracy;  // as compare-references
+    if (io.constraintTolerance <= 0)
+        io.constraintTolerance = 1e-2 * io.accuracy;  // as compare-references
     integrate(system, s, 5.0, io, out);
     return out;
 }
@@ -211,13 +215,19 @@ int main(int argc, char** argv) {
     std::string csv, cases = "fold,spinup,swing";
     bool quick = false;
     for (int i = 1; i < argc; ++i) {
-        if (!std::strcmp(argv[i], "--repeats") && i + 1 < argc) repeats = std::max(1, std::atoi(argv[++i]));
-        else if (!std::strcmp(argv[i], "--csv") && i + 1 < argc) csv = argv[++i];
-        else if (!std::strcmp(argv[i], "--cases") && i + 1 < argc) cases = argv[++i];
-        else if (!std::strcmp(argv[i], "--quick")) quick = true;
+        if (!std::strcmp(argv[i], "--repeats") && i + 1 < argc)
+            repeats = std::max(1, std::atoi(argv[++i]));
+        else if (!std::strcmp(argv[i], "--csv") && i + 1 < argc)
+            csv = argv[++i];
+        else if (!std::strcmp(argv[i], "--cases") && i + 1 < argc)
+            cases = argv[++i];
+        else if (!std::strcmp(argv[i], "--quick"))
+            quick = true;
         else {
-            std::fprintf(stderr, "usage: %s [--repeats N] [--csv FILE] [--cases fold,spinup,swing] [--quick]\n",
-                         argv[0]);
+            std::fprintf(
+                stderr,
+                "usage: %s [--repeats N] [--csv FILE] [--cases fold,spinup,swing] [--quick]\n",
+                argv[0]);
             return 2;
         }
     }
@@ -238,19 +248,20 @@ int main(int argc, char** argv) {
     std::ofstream csvOut;
     if (!csv.empty()) {
         csvOut.open(csv);
-        csvOut << "case,method,rho_inf,accuracy,ok,wall_s,steps,realizations,rms_error,max_error,wall_ref_s\n";
+        csvOut << "case,method,rho_inf,accuracy,ok,wall_s,steps,realizations,rms_error,max_error,"
+                  "wall_ref_s\n";
     }
-    std::printf("%-7s %-20s %8s | %8s %7s %9s %8s | %10s %10s | %s\n", "case", "method", "accuracy", "wall_s",
-                "steps", "realize", "wall/ref", "rms/peak", "max/peak", "note");
+    std::printf("%-7s %-20s %8s | %8s %7s %9s %8s | %10s %10s | %s\n", "case", "method", "accuracy",
+                "wall_s", "steps", "realize", "wall/ref", "rms/peak", "max/peak", "note");
     for (const Case& c : all) {
         if (cases.find(c.name) == std::string::npos) continue;
         IntegrationOptions ro;
         ro.method = "rk-merson";
         ro.accuracy = 1e-9;
         const Outcome ref = c.run(ro);
-        std::printf("%-7s %-20s %8.0e | %8.3f %7ld %9ld %8s | %10s %10s | reference%s\n", c.name.c_str(),
-                    "rk-merson", 1e-9, ref.wall, ref.steps, ref.realizations, "-", "-", "-",
-                    ref.ok ? "" : (" FAILED: " + ref.why).c_str());
+        std::printf("%-7s %-20s %8.0e | %8.3f %7ld %9ld %8s | %10s %10s | reference%s\n",
+                    c.name.c_str(), "rk-merson", 1e-9, ref.wall, ref.steps, ref.realizations, "-",
+                    "-", "-", ref.ok ? "" : (" FAILED: " + ref.why).c_str());
         // The default today, timed in this run: RK-Merson at 1e-6.
         double wallDefault = 0;
         for (const Choice& ch : choices)
@@ -272,15 +283,18 @@ int main(int argc, char** argv) {
                 double rms = NAN, mx = NAN;
                 if (o.ok) errors(o.h, ref.h, rms, mx);
                 char ratio[32] = "-";
-                if (wallDefault > 0) std::snprintf(ratio, sizeof ratio, "%.3f", o.wall / wallDefault);
-                std::printf("%-7s %-20s %8.0e | %8.3f %7ld %9ld %8s | %9.4f%% %9.4f%% | %s\n", c.name.c_str(),
-                            ch.label().c_str(), acc, o.wall, o.steps, o.realizations, ratio, 100 * rms, 100 * mx,
+                if (wallDefault > 0)
+                    std::snprintf(ratio, sizeof ratio, "%.3f", o.wall / wallDefault);
+                std::printf("%-7s %-20s %8.0e | %8.3f %7ld %9ld %8s | %9.4f%% %9.4f%% | %s\n",
+                            c.name.c_str(), ch.label().c_str(), acc, o.wall, o.steps,
+                            o.realizations, ratio, 100 * rms, 100 * mx,
                             o.ok ? "" : ("FAILED: " + o.why).c_str());
                 std::fflush(stdout);
                 if (csvOut)
-                    csvOut << c.name << ',' << ch.method << ',' << (ch.method == "generalized-alpha" ? ch.rho : NAN)
-                           << ',' << acc << ',' << int(o.ok) << ',' << o.wall << ',' << o.steps << ','
-                           << o.realizations << ',' << rms << ',' << mx << ',' << ref.wall << '\n';
+                    csvOut << c.name << ',' << ch.method << ','
+                           << (ch.method == "generalized-alpha" ? ch.rho : NAN) << ',' << acc << ','
+                           << int(o.ok) << ',' << o.wall << ',' << o.steps << ',' << o.realizations
+                           << ',' << rms << ',' << mx << ',' << ref.wall << '\n';
             }
     }
     std::printf("wall/ref: wall time / the same case's RK-Merson 1e-6 wall time in this run\n");

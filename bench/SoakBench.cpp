@@ -69,10 +69,10 @@ void Soak(benchmark::State& state) {
     SimTK::GeneralForceSubsystem forces(system);
     // A Pin rotates about the z axes of its frames: put them on Ground's y.
     const SimTK::Rotation R(SimTK::UnitVec3(0, 1, 0), SimTK::ZAxis);
-    SimTK::MobilizedBody::Pin hinge(matter.Ground(), SimTK::Transform(R),
-                                    SimTK::Body::Rigid(SimTK::MassProperties(0, SimTK::Vec3(0),
-                                                                             SimTK::Inertia(0))),
-                                    SimTK::Transform(R));
+    SimTK::MobilizedBody::Pin hinge(
+        matter.Ground(), SimTK::Transform(R),
+        SimTK::Body::Rigid(SimTK::MassProperties(0, SimTK::Vec3(0), SimTK::Inertia(0))),
+        SimTK::Transform(R));
     SimTK::Force::UniformGravity(forces, matter, SimTK::Vec3(0, 0, -g));
     flexfold::FlexiblePlateOptions o;
     o.fidelity = flexfold::Fidelity::Nonlinear;

@@ -68,8 +68,7 @@ Camera makeCamera(const ScenarioSpec& sp, const FlexiblePlate& outerPlate) {
     // fits the distance.
     const FoldingWingFileSpec& w = sp.wing;
     const double span = w.innerPanels[0].planform.span_m + w.outerPlate.planform.span_m;
-    const SimTK::Vec3 target(0.5 * span, -0.4 * w.innerPanels[0].planform.rootChord_m,
-                             0.05 * span);
+    const SimTK::Vec3 target(0.5 * span, -0.4 * w.innerPanels[0].planform.rootChord_m, 0.05 * span);
     const SimTK::Vec3 dir(-0.45, -1.25, 0.65);
     Camera cam =
         Camera::lookAt(target + dir * span, target, SimTK::Vec3(0, 0, 1), 28 * SimTK::Pi / 180);
@@ -163,8 +162,9 @@ void runScenarioCommand(const ScenarioCommandArgs& a) {
         if (res.plateValidity.verdict != PlateValidityVerdict::Valid) {
             char b[64];
             std::snprintf(b, sizeof b, " (worst at t = %.6g s)", res.timeOfWorstValidity_s);
-            std::cerr << "flexfold run: warning: outer plate " << toString(res.plateValidity.verdict)
-                      << ": " << res.plateValidity.message << b << "\n";
+            std::cerr << "flexfold run: warning: outer plate "
+                      << toString(res.plateValidity.verdict) << ": " << res.plateValidity.message
+                      << b << "\n";
         }
     }
 

@@ -13,8 +13,8 @@ namespace cli {
 /** Arguments shared by `run` and `render`. */
 struct ScenarioCommandArgs {
     std::string scenarioFile, outDir, fidelity;  ///< fidelity "": the file's
-    bool render = true;        ///< frames, video and contact sheet (if [frames] enabled)
-    bool forceRender = false;  ///< `render`: frames even if [frames] enabled = false
+    bool render = true;           ///< frames, video and contact sheet (if [frames] enabled)
+    bool forceRender = false;     ///< `render`: frames even if [frames] enabled = false
     std::string camera;           ///< "": the file's [frames] camera
     double deformationScale = 0;  ///< 0: the file's [frames] deformation_scale
 };

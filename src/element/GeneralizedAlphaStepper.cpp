@@ -67,13 +67,13 @@ struct GeneralizedAlphaStepper::Impl {
     Eigen::PartialPivLU<Eigen::MatrixXd> lu;
     double hFactored = -1;
     bool haveJacobian = false, jacobianFresh = false, refreshJacobian = false;
-    long jacobianAge = 0;       // steps accepted since the iteration matrix's Jacobian
-    double hNewton = kInf;      // step above which Newton last failed with a recent Jacobian
+    long jacobianAge = 0;   // steps accepted since the iteration matrix's Jacobian
+    double hNewton = kInf;  // step above which Newton last failed with a recent Jacobian
     bool havePrev = false;
     double hPrev = 0;
     Vector vU, dq, cN, ej, emptyErr;
 
-    double h = 0;          // step the next attempt will try
+    double h = 0;  // step the next attempt will try
     double tRep = kInf, tEv = kInf;
     Array_<EventId> repIds, evIds;
 
@@ -157,12 +157,16 @@ struct GeneralizedAlphaStepper::Impl {
             const double y = isU ? cur.getU()[j] : cur.getZ()[j - nu];
             const double w = isU ? wU[j] : wZ[j - nu];
             const double d = sq * std::max(std::abs(y), 1 / std::max(w, 1e-300));
-            if (isU) trial.updU()[j] = y + d;
-            else trial.updZ()[j - nu] = y + d;
+            if (isU)
+                trial.updU()[j] = y + d;
+            else
+                trial.updZ()[j - nu] = y + d;
             evaluate();
             Fw.col(j) = (F - fN) / d;
-            if (isU) trial.updU()[j] = y;
-            else trial.updZ()[j - nu] = y;
+            if (isU)
+                trial.updU()[j] = y;
+            else
+                trial.updZ()[j - nu] = y;
         }
         const Vector& q0 = cur.getQ();
         for (int j = 0; j < nu; ++j) {
@@ -212,8 +216,10 @@ struct GeneralizedAlphaStepper::Impl {
     // realized at the new state and aNew holds its auxiliary acceleration.
     Attempt attempt(double hs, double t1, int& iterations) {
         iterations = 0;
-        if (havePrev && hPrev > 0) x = fN + (hs / hPrev) * (fN - fPrev);
-        else x = fN;
+        if (havePrev && hPrev > 0)
+            x = fN + (hs / hPrev) * (fN - fPrev);
+        else
+            x = fN;
         if (hs != hFactored) factor(hs);
         const double tol = newtonTol * acc;
         double prevNorm = 0;
@@ -249,7 +255,9 @@ struct GeneralizedAlphaStepper::Impl {
         const double c = hs * hs * std::abs(beta - 1.0 / 6);
         double e = 0;
         for (int i : freeU) e = std::max(e, wU[i] * c * std::abs(aNew[i] - a[i]));
-        for (int i = 0; i < nz; ++i) e = std::max(e, wZ[i] * hs * std::abs(beta - 1.0 / 6) * std::abs(aNew[nu + i] - a[nu + i]));
+        for (int i = 0; i < nz; ++i)
+            e = std::max(
+                e, wZ[i] * hs * std::abs(beta - 1.0 / 6) * std::abs(aNew[nu + i] - a[nu + i]));
         return e / acc;
     }
 
@@ -338,19 +346,25 @@ struct GeneralizedAlphaStepper::Impl {
                      h01 = (3 - 2 * th) * th * th, h11 = (th - 1) * th * th;
         rep.setTime(t);
         {
-            const Vector &q0 = trial.getQ(), &q1 = cur.getQ(), &qd0 = trial.getQDot(), &qd1 = cur.getQDot();
+            const Vector &q0 = trial.getQ(), &q1 = cur.getQ(), &qd0 = trial.getQDot(),
+                         &qd1 = cur.getQDot();
             Vector& q = rep.updQ();
-            for (int i = 0; i < nq; ++i) q[i] = h00 * q0[i] + hs * h10 * qd0[i] + h01 * q1[i] + hs * h11 * qd1[i];
+            for (int i = 0; i < nq; ++i)
+                q[i] = h00 * q0[i] + hs * h10 * qd0[i] + h01 * q1[i] + hs * h11 * qd1[i];
         }
         {
-            const Vector &u0 = trial.getU(), &u1 = cur.getU(), &ud0 = trial.getUDot(), &ud1 = cur.getUDot();
+            const Vector &u0 = trial.getU(), &u1 = cur.getU(), &ud0 = trial.getUDot(),
+                         &ud1 = cur.getUDot();
             Vector& u = rep.updU();
-            for (int i = 0; i < nu; ++i) u[i] = h00 * u0[i] + hs * h10 * ud0[i] + h01 * u1[i] + hs * h11 * ud1[i];
+            for (int i = 0; i < nu; ++i)
+                u[i] = h00 * u0[i] + hs * h10 * ud0[i] + h01 * u1[i] + hs * h11 * ud1[i];
         }
         if (nz) {
-            const Vector &z0 = trial.getZ(), &z1 = cur.getZ(), &zd0 = trial.getZDot(), &zd1 = cur.getZDot();
+            const Vector &z0 = trial.getZ(), &z1 = cur.getZ(), &zd0 = trial.getZDot(),
+                         &zd1 = cur.getZDot();
             Vector& z = rep.updZ();
-            for (int i = 0; i < nz; ++i) z[i] = h00 * z0[i] + hs * h10 * zd0[i] + h01 * z1[i] + hs * h11 * zd1[i];
+            for (int i = 0; i < nz; ++i)
+                z[i] = h00 * z0[i] + hs * h10 * zd0[i] + h01 * z1[i] + hs * h11 * zd1[i];
         }
         sys.realize(rep, Stage::Time);
         sys.prescribeQ(rep);
@@ -377,7 +391,8 @@ struct GeneralizedAlphaStepper::Impl {
     }
 };
 
-GeneralizedAlphaStepper::GeneralizedAlphaStepper(const System& system) : impl_(std::make_unique<Impl>(system)) {
+GeneralizedAlphaStepper::GeneralizedAlphaStepper(const System& system)
+    : impl_(std::make_unique<Impl>(system)) {
     impl_->setCoefficients();
 }
 
@@ -403,44 +418,57 @@ void GeneralizedAlphaStepper::setConstraintTolerance(double tolerance) {
 }
 
 void GeneralizedAlphaStepper::setFixedStepSize(double h_s) {
-    require(h_s > 0 && std::isfinite(h_s), "fixed step size h = " + num(h_s) + " s must be positive and finite");
+    require(h_s > 0 && std::isfinite(h_s),
+            "fixed step size h = " + num(h_s) + " s must be positive and finite");
     impl_->hFixed = h_s;
 }
 
 void GeneralizedAlphaStepper::setInitialStepSize(double h_s) {
-    require(h_s > 0 && std::isfinite(h_s), "initial step size h = " + num(h_s) + " s must be positive and finite");
+    require(h_s > 0 && std::isfinite(h_s),
+            "initial step size h = " + num(h_s) + " s must be positive and finite");
     impl_->hInit = h_s;
 }
 
 void GeneralizedAlphaStepper::setMaximumStepSize(double h_s) {
-    require(h_s > 0 && std::isfinite(h_s), "maximum step size h = " + num(h_s) + " s must be positive and finite");
+    require(h_s > 0 && std::isfinite(h_s),
+            "maximum step size h = " + num(h_s) + " s must be positive and finite");
     impl_->hMax = h_s;
 }
 
 void GeneralizedAlphaStepper::setMinimumStepSize(double h_s) {
-    require(h_s >= 0 && std::isfinite(h_s), "minimum step size h = " + num(h_s) + " s must be non-negative and finite");
+    require(h_s >= 0 && std::isfinite(h_s),
+            "minimum step size h = " + num(h_s) + " s must be non-negative and finite");
     impl_->hMin = h_s;
 }
 
 void GeneralizedAlphaStepper::setNewtonTolerance(double f) {
-    require(f > 0 && f <= 1, "Newton tolerance = " + num(f) + " (fraction of the accuracy) is outside (0, 1]");
+    require(f > 0 && f <= 1,
+            "Newton tolerance = " + num(f) + " (fraction of the accuracy) is outside (0, 1]");
     impl_->newtonTol = f;
 }
 
 void GeneralizedAlphaStepper::setMaxNewtonIterations(int n) {
-    require(n >= 1 && n <= 100, "maximum Newton iterations = " + std::to_string(n) + " is outside 1..100");
+    require(n >= 1 && n <= 100,
+            "maximum Newton iterations = " + std::to_string(n) + " is outside 1..100");
     impl_->maxNewton = n;
 }
 
 void GeneralizedAlphaStepper::setInternalStepLimit(int n) {
-    require(n >= 0, "internal step limit = " + std::to_string(n) + " must be non-negative (0: none)");
+    require(n >= 0,
+            "internal step limit = " + std::to_string(n) + " must be non-negative (0: none)");
     impl_->stepLimit = n;
 }
 
-void GeneralizedAlphaStepper::setAllowInterpolation(bool allow) { impl_->interpolate = allow; }
+void GeneralizedAlphaStepper::setAllowInterpolation(bool allow) {
+    impl_->interpolate = allow;
+}
 
-double GeneralizedAlphaStepper::getSpectralRadius() const { return impl_->rho; }
-double GeneralizedAlphaStepper::getAccuracy() const { return impl_->acc; }
+double GeneralizedAlphaStepper::getSpectralRadius() const {
+    return impl_->rho;
+}
+double GeneralizedAlphaStepper::getAccuracy() const {
+    return impl_->acc;
+}
 
 void GeneralizedAlphaStepper::initialize(const State& initial) {
     Impl& d = *impl_;
@@ -450,7 +478,8 @@ void GeneralizedAlphaStepper::initialize(const State& initial) {
     d.sys.realize(d.cur, Stage::Instance);
     require(d.cur.getNEventTriggers() == 0,
             "the system has " + std::to_string(d.cur.getNEventTriggers()) +
-                " event triggers (witness functions), which this stepper does not localize; use a Simbody Integrator");
+                " event triggers (witness functions), which this stepper does not localize; use a "
+                "Simbody Integrator");
     d.nq = d.cur.getNQ();
     d.nu = d.cur.getNU();
     d.nz = d.cur.getNZ();
@@ -470,8 +499,9 @@ void GeneralizedAlphaStepper::initialize(const State& initial) {
     } catch (const std::invalid_argument&) {
         throw;
     } catch (const std::exception& e) {
-        throw std::invalid_argument(std::string("GeneralizedAlphaStepper: the initial state cannot be prepared (") +
-                                    e.what() + ")");
+        throw std::invalid_argument(
+            std::string("GeneralizedAlphaStepper: the initial state cannot be prepared (") +
+            e.what() + ")");
     }
     d.trial = d.cur;
     d.rep = d.cur;
@@ -482,7 +512,8 @@ void GeneralizedAlphaStepper::initialize(const State& initial) {
     d.wU = d.cur.getUWeights();
     d.wZ = d.cur.getZWeights();
     const int m = d.m;
-    for (Eigen::VectorXd* v : {&d.a, &d.aNew, &d.fN, &d.fPrev, &d.x, &d.r, &d.dx, &d.F}) v->setZero(m);
+    for (Eigen::VectorXd* v : {&d.a, &d.aNew, &d.fN, &d.fPrev, &d.x, &d.r, &d.dx, &d.F})
+        v->setZero(m);
     d.Fw.setZero(m, m);
     d.FqN.setZero(m, d.nu);
     d.M.setZero(m, m);
@@ -495,7 +526,8 @@ void GeneralizedAlphaStepper::initialize(const State& initial) {
     d.hNewton = kInf;
     d.hFactored = -1;
     d.restartHistory();
-    d.steps = d.attempts = d.errFails = d.convFails = d.newtonIters = d.jacEvals = d.factorizations = 0;
+    d.steps = d.attempts = d.errFails = d.convFails = d.newtonIters = d.jacEvals =
+        d.factorizations = 0;
     d.realizations = d.reportStates = d.projections = 0;
     d.h = d.hFixed > 0 ? d.hFixed : d.hInit > 0 ? d.hInit : 1e-4;
     if (d.hMax > 0) d.h = std::min(d.h, d.hMax);
@@ -512,7 +544,8 @@ GeneralizedAlphaStepper::Status GeneralizedAlphaStepper::stepTo(double tFinal) {
     Impl& d = *impl_;
     d.checkInitialized("stepTo");
     require(!std::isnan(tFinal) && tFinal >= d.cur.getTime(),
-            "stepTo(" + num(tFinal) + "): the final time is before the current time " + num(d.cur.getTime()));
+            "stepTo(" + num(tFinal) + "): the final time is before the current time " +
+                num(d.cur.getTime()));
     if (d.over) return Status::Terminated;
     const bool adaptive = d.hFixed <= 0;
     int stepsHere = 0;
@@ -566,12 +599,13 @@ GeneralizedAlphaStepper::Status GeneralizedAlphaStepper::stepTo(double tFinal) {
             }
             if (!ok) {
                 if (hWant < d.hMin || hWant <= 0)
-                    throw std::runtime_error("GeneralizedAlphaStepper: a step failed at t = " + num(t0) +
-                                             " with the step size " + num(hs) + " s at the minimum " +
-                                             num(d.hMin) + " s (" + (res == Impl::Attempt::Converged
-                                                                         ? "error test or projection"
-                                                                         : "Newton did not converge") +
-                                             ")");
+                    throw std::runtime_error(
+                        "GeneralizedAlphaStepper: a step failed at t = " + num(t0) +
+                        " with the step size " + num(hs) + " s at the minimum " + num(d.hMin) +
+                        " s (" +
+                        (res == Impl::Attempt::Converged ? "error test or projection"
+                                                         : "Newton did not converge") +
+                        ")");
                 continue;
             }
             // Accept.
@@ -587,7 +621,8 @@ GeneralizedAlphaStepper::Status GeneralizedAlphaStepper::stepTo(double tFinal) {
             ++d.steps;
             ++stepsHere;
             if (adaptive) {
-                double grow = err > 0 ? std::min(2.0, std::max(0.2, 0.9 * std::cbrt(1 / err))) : 2.0;
+                double grow =
+                    err > 0 ? std::min(2.0, std::max(0.2, 0.9 * std::cbrt(1 / err))) : 2.0;
                 if (grow >= 1 && grow < 1.2) grow = 1;  // keep h (and the factorization) steady
                 const double hNew = hs * grow;
                 d.h = hs < hWant ? std::max(hNew, hWant) : hNew;  // a stop shortened the step
@@ -620,17 +655,41 @@ double GeneralizedAlphaStepper::getTime() const {
     impl_->checkInitialized("getTime");
     return impl_->cur.getTime();
 }
-double GeneralizedAlphaStepper::getPredictedNextStepSize() const { return impl_->hFixed > 0 ? impl_->hFixed : impl_->h; }
-bool GeneralizedAlphaStepper::isSimulationOver() const { return impl_->over; }
-long GeneralizedAlphaStepper::getNumStepsTaken() const { return impl_->steps; }
-long GeneralizedAlphaStepper::getNumStepsAttempted() const { return impl_->attempts; }
-long GeneralizedAlphaStepper::getNumErrorTestFailures() const { return impl_->errFails; }
-long GeneralizedAlphaStepper::getNumConvergenceFailures() const { return impl_->convFails; }
-long GeneralizedAlphaStepper::getNumNewtonIterations() const { return impl_->newtonIters; }
-long GeneralizedAlphaStepper::getNumJacobianEvaluations() const { return impl_->jacEvals; }
-long GeneralizedAlphaStepper::getNumFactorizations() const { return impl_->factorizations; }
-long GeneralizedAlphaStepper::getNumRealizations() const { return impl_->realizations; }
-long GeneralizedAlphaStepper::getNumInterpolatedReports() const { return impl_->reportStates; }
-long GeneralizedAlphaStepper::getNumProjections() const { return impl_->projections; }
+double GeneralizedAlphaStepper::getPredictedNextStepSize() const {
+    return impl_->hFixed > 0 ? impl_->hFixed : impl_->h;
+}
+bool GeneralizedAlphaStepper::isSimulationOver() const {
+    return impl_->over;
+}
+long GeneralizedAlphaStepper::getNumStepsTaken() const {
+    return impl_->steps;
+}
+long GeneralizedAlphaStepper::getNumStepsAttempted() const {
+    return impl_->attempts;
+}
+long GeneralizedAlphaStepper::getNumErrorTestFailures() const {
+    return impl_->errFails;
+}
+long GeneralizedAlphaStepper::getNumConvergenceFailures() const {
+    return impl_->convFails;
+}
+long GeneralizedAlphaStepper::getNumNewtonIterations() const {
+    return impl_->newtonIters;
+}
+long GeneralizedAlphaStepper::getNumJacobianEvaluations() const {
+    return impl_->jacEvals;
+}
+long GeneralizedAlphaStepper::getNumFactorizations() const {
+    return impl_->factorizations;
+}
+long GeneralizedAlphaStepper::getNumRealizations() const {
+    return impl_->realizations;
+}
+long GeneralizedAlphaStepper::getNumInterpolatedReports() const {
+    return impl_->reportStates;
+}
+long GeneralizedAlphaStepper::getNumProjections() const {
+    return impl_->projections;
+}
 
 }  // namespace flexfold

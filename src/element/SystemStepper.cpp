@@ -21,8 +21,8 @@ std::string num(double v) {
 }  // namespace
 
 const std::vector<std::string>& integrationMethodNames() {
-    static const std::vector<std::string> names = {"rk-merson", "rk3", "rk-feldberg", "cpodes", "verlet",
-                                                   "generalized-alpha"};
+    static const std::vector<std::string> names = {"rk-merson", "rk3",    "rk-feldberg",
+                                                   "cpodes",    "verlet", "generalized-alpha"};
     return names;
 }
 
@@ -33,16 +33,20 @@ void IntegrationOptions::validate() const {
         known = known || n == method;
         list += (list.empty() ? "" : ", ") + n;
     }
-    if (!known) throw std::invalid_argument("integration method '" + method + "' is not one of " + list);
+    if (!known)
+        throw std::invalid_argument("integration method '" + method + "' is not one of " + list);
     if (!(accuracy >= 1e-14 && accuracy <= 1))
-        throw std::invalid_argument("integration accuracy " + num(accuracy) + " is outside [1e-14, 1]");
+        throw std::invalid_argument("integration accuracy " + num(accuracy) +
+                                    " is outside [1e-14, 1]");
     if (!(constraintTolerance >= 0 && constraintTolerance <= 1))
         throw std::invalid_argument("constraint tolerance " + num(constraintTolerance) +
                                     " is outside [0, 1] (0: the accuracy)");
     if (!(maxStep_s >= 0 && std::isfinite(maxStep_s)))
-        throw std::invalid_argument("maximum step " + num(maxStep_s) + " s must be finite and >= 0 (0: unlimited)");
+        throw std::invalid_argument("maximum step " + num(maxStep_s) +
+                                    " s must be finite and >= 0 (0: unlimited)");
     if (!(spectralRadius >= 0 && spectralRadius <= 1))
-        throw std::invalid_argument("spectral radius rho_inf = " + num(spectralRadius) + " is outside [0, 1]");
+        throw std::invalid_argument("spectral radius rho_inf = " + num(spectralRadius) +
+                                    " is outside [0, 1]");
 }
 
 struct SystemStepper::Impl {
@@ -54,7 +58,9 @@ struct SystemStepper::Impl {
     bool initialized = false;
 
     void check(const char* what) const {
-        if (!initialized) throw std::logic_error(std::string("SystemStepper::") + what + ": call initialize() first");
+        if (!initialized)
+            throw std::logic_error(std::string("SystemStepper::") + what +
+                                   ": call initialize() first");
     }
 };
 
@@ -63,7 +69,8 @@ SystemStepper::SystemStepper(const SimTK::System& system, const IntegrationOptio
     options.validate();
     Impl& d = *impl_;
     d.options = options;
-    const double ctol = options.constraintTolerance > 0 ? options.constraintTolerance : options.accuracy;
+    const double ctol =
+        options.constraintTolerance > 0 ? options.constraintTolerance : options.accuracy;
     if (options.method == "generalized-alpha") {
         d.ga = std::make_unique<GeneralizedAlphaStepper>(system);
         d.ga->setSpectralRadius(options.spectralRadius);
@@ -73,11 +80,16 @@ SystemStepper::SystemStepper(const SimTK::System& system, const IntegrationOptio
         return;
     }
     using namespace SimTK;
-    if (options.method == "rk-merson") d.integ = std::make_unique<RungeKuttaMersonIntegrator>(system);
-    else if (options.method == "rk3") d.integ = std::make_unique<RungeKutta3Integrator>(system);
-    else if (options.method == "rk-feldberg") d.integ = std::make_unique<RungeKuttaFeldbergIntegrator>(system);
-    else if (options.method == "cpodes") d.integ = std::make_unique<CPodesIntegrator>(system, CPodes::BDF, CPodes::Newton);
-    else d.integ = std::make_unique<VerletIntegrator>(system);
+    if (options.method == "rk-merson")
+        d.integ = std::make_unique<RungeKuttaMersonIntegrator>(system);
+    else if (options.method == "rk3")
+        d.integ = std::make_unique<RungeKutta3Integrator>(system);
+    else if (options.method == "rk-feldberg")
+        d.integ = std::make_unique<RungeKuttaFeldbergIntegrator>(system);
+    else if (options.method == "cpodes")
+        d.integ = std::make_unique<CPodesIntegrator>(system, CPodes::BDF, CPodes::Newton);
+    else
+        d.integ = std::make_unique<VerletIntegrator>(system);
     d.integ->setAccuracy(options.accuracy);
     d.integ->setConstraintTolerance(ctol);
     if (options.maxStep_s > 0) d.integ->setMaximumStepSize(options.maxStep_s);
@@ -88,24 +100,32 @@ SystemStepper::SystemStepper(const SimTK::System& system, const IntegrationOptio
 SystemStepper::~SystemStepper() = default;
 
 void SystemStepper::setInternalStepLimit(int steps) {
-    if (steps < 0) throw std::invalid_argument("internal step limit " + std::to_string(steps) + " must be >= 0");
+    if (steps < 0)
+        throw std::invalid_argument("internal step limit " + std::to_string(steps) +
+                                    " must be >= 0");
     impl_->stepLimit = steps;
-    if (impl_->ga) impl_->ga->setInternalStepLimit(steps);
-    else impl_->integ->setInternalStepLimit(steps);
+    if (impl_->ga)
+        impl_->ga->setInternalStepLimit(steps);
+    else
+        impl_->integ->setInternalStepLimit(steps);
 }
 
 void SystemStepper::initialize(const SimTK::State& initial) {
     Impl& d = *impl_;
     d.initialized = false;
-    if (d.ga) d.ga->initialize(initial);
-    else d.ts->initialize(initial);
+    if (d.ga)
+        d.ga->initialize(initial);
+    else
+        d.ts->initialize(initial);
     d.initialized = true;
 }
 
 void SystemStepper::stepTo(double t_s) {
     impl_->check("stepTo");
-    if (impl_->ga) impl_->ga->stepTo(t_s);
-    else impl_->ts->stepTo(t_s);
+    if (impl_->ga)
+        impl_->ga->stepTo(t_s);
+    else
+        impl_->ts->stepTo(t_s);
 }
 
 double SystemStepper::getTime() const {
@@ -144,6 +164,8 @@ long SystemStepper::getNumProjections() const {
     return impl_->ga ? impl_->ga->getNumProjections() : long(impl_->integ->getNumProjections());
 }
 
-const IntegrationOptions& SystemStepper::getOptions() const { return impl_->options; }
+const IntegrationOptions& SystemStepper::getOptions() const {
+    return impl_->options;
+}
 
 }  // namespace flexfold

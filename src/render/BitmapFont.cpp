@@ -14,7 +14,7 @@ struct Glyph {
 
 // ASCII 32 (space) to 126 (~), drawn for this project.
 const Glyph kGlyphs[95] = {
-    {{0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00}, 0},  //  
+    {{0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00}, 0},  //
     {{0x04, 0x04, 0x04, 0x04, 0x04, 0x00, 0x04}, 0},  // !
     {{0x0A, 0x0A, 0x00, 0x00, 0x00, 0x00, 0x00}, 0},  // "
     {{0x0A, 0x0A, 0x1F, 0x0A, 0x1F, 0x0A, 0x0A}, 0},  // #
@@ -131,7 +131,8 @@ void layoutText(const std::string& text, std::vector<std::pair<int, int>>& pixel
         const int dy = g.descends ? 2 : 0;
         for (int r = 0; r < kGlyphHeight; ++r) {
             for (int k = 0; k < kGlyphWidth; ++k) {
-                if (g.rows[r] & (1 << (kGlyphWidth - 1 - k))) pixels.push_back({x0 + k, y0 + r + dy});
+                if (g.rows[r] & (1 << (kGlyphWidth - 1 - k)))
+                    pixels.push_back({x0 + k, y0 + r + dy});
             }
         }
         x0 += kGlyphAdvance;

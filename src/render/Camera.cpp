@@ -48,8 +48,8 @@ void checkFov(double fov, const char* who) {
 
 // Orthonormal camera basis from a direction towards the eye and an up hint;
 // falls back to another hint when they are (nearly) parallel.
-void basis(const SimTK::Vec3& towardsEye, const SimTK::Vec3& upHint, SimTK::Vec3& f,
-           SimTK::Vec3& r, SimTK::Vec3& u) {
+void basis(const SimTK::Vec3& towardsEye, const SimTK::Vec3& upHint, SimTK::Vec3& f, SimTK::Vec3& r,
+           SimTK::Vec3& u) {
     f = unit(-towardsEye);
     SimTK::Vec3 up = unit(upHint);
     if (std::abs(SimTK::dot(f, up)) > 0.9999 || up.norm() == 0) {
@@ -62,7 +62,9 @@ void basis(const SimTK::Vec3& towardsEye, const SimTK::Vec3& upHint, SimTK::Vec3
 }  // namespace
 
 // ------------------------------------------------------------ CameraView ----
-SimTK::Vec3 CameraView::getForward() const { return unit(target_G - eye_G); }
+SimTK::Vec3 CameraView::getForward() const {
+    return unit(target_G - eye_G);
+}
 
 SimTK::Vec3 CameraView::getRight() const {
     SimTK::Vec3 f, r, u;
@@ -175,7 +177,8 @@ Camera Camera::lookAt(const SimTK::Vec3& eye_G, const SimTK::Vec3& target_G,
     }
     if (!(up_G.norm() > 0) || std::abs(SimTK::dot(unit(d), unit(up_G))) > 0.9999) {
         throw std::invalid_argument(
-            "Camera::lookAt: the up vector must be non-zero and not parallel to the view direction");
+            "Camera::lookAt: the up vector must be non-zero and not parallel to the view "
+            "direction");
     }
     Camera c;
     c.kind = Kind::LookAt;
@@ -234,14 +237,22 @@ SimTK::Vec3 Camera::getViewDirection(const SimTK::Transform& X_GB) const {
     SimTK::Vec3 R, U, F;
     presetAxes(upAxis, R, U, F);
     switch (kind) {
-        case Kind::Isometric: return unit(R + U + F);
-        case Kind::Front: return F;
-        case Kind::Side: return R;
-        case Kind::Top: return U;
-        case Kind::FollowBody: return unit(eyeOffset);
-        case Kind::LookAt: return unit(eye - target);
-        case Kind::FixedInBody: return unit(X_GB.R() * (eye - targetOffset));
-        case Kind::FollowFace: return unit(X_GB.R() * eyeOffset);
+        case Kind::Isometric:
+            return unit(R + U + F);
+        case Kind::Front:
+            return F;
+        case Kind::Side:
+            return R;
+        case Kind::Top:
+            return U;
+        case Kind::FollowBody:
+            return unit(eyeOffset);
+        case Kind::LookAt:
+            return unit(eye - target);
+        case Kind::FixedInBody:
+            return unit(X_GB.R() * (eye - targetOffset));
+        case Kind::FollowFace:
+            return unit(X_GB.R() * eyeOffset);
     }
     return F;
 }
@@ -250,11 +261,16 @@ SimTK::Vec3 Camera::getUpHint(const SimTK::Transform& X_GB) const {
     SimTK::Vec3 R, U, F;
     presetAxes(upAxis, R, U, F);
     switch (kind) {
-        case Kind::Top: return -F;
-        case Kind::LookAt: return up;
-        case Kind::FollowBody: return up;
-        case Kind::FixedInBody: return X_GB.R() * up;
-        default: return U;
+        case Kind::Top:
+            return -F;
+        case Kind::LookAt:
+            return up;
+        case Kind::FollowBody:
+            return up;
+        case Kind::FixedInBody:
+            return X_GB.R() * up;
+        default:
+            return U;
     }
 }
 
@@ -351,7 +367,8 @@ CameraView Camera::resolve(const SimTK::Vec3& sceneMin_G, const SimTK::Vec3& sce
     // Clip range from the box's corners.
     double zmin = 1e300, zmax = -1e300;
     for (int k = 0; k < 8; ++k) {
-        const SimTK::Vec3 q((k & 1) ? hi[0] : lo[0], (k & 2) ? hi[1] : lo[1], (k & 4) ? hi[2] : lo[2]);
+        const SimTK::Vec3 q((k & 1) ? hi[0] : lo[0], (k & 2) ? hi[1] : lo[1],
+                            (k & 4) ? hi[2] : lo[2]);
         const double z = SimTK::dot(q - v.eye_G, f);
         zmin = std::min(zmin, z);
         zmax = std::max(zmax, z);

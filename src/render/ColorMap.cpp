@@ -13,7 +13,7 @@ using Table = unsigned char[9][3];
 const Table kViridis = {{68, 1, 84},    {71, 45, 123},  {59, 82, 139},
                         {44, 114, 142}, {33, 145, 140}, {40, 174, 128},
                         {94, 201, 98},  {173, 220, 48}, {253, 231, 37}};
-const Table kCoolWarm = {{59, 76, 192},   {98, 130, 234}, {141, 176, 254},
+const Table kCoolWarm = {{59, 76, 192},   {98, 130, 234},  {141, 176, 254},
                          {184, 208, 249}, {221, 221, 221}, {245, 196, 173},
                          {244, 154, 123}, {222, 96, 77},   {180, 4, 38}};
 const Table kBlueWhiteRed = {{33, 102, 172},  {67, 147, 195},  {146, 197, 222},
@@ -39,18 +39,24 @@ SimTK::Vec3 lookup(const Table& table, double t) {
 
 SimTK::Vec3 evaluateColorMap(ColorMap map, double t) {
     switch (map) {
-        case ColorMap::Viridis: return lookup(kViridis, t);
-        case ColorMap::CoolWarm: return lookup(kCoolWarm, t);
-        case ColorMap::BlueWhiteRed: return lookup(kBlueWhiteRed, t);
+        case ColorMap::Viridis:
+            return lookup(kViridis, t);
+        case ColorMap::CoolWarm:
+            return lookup(kCoolWarm, t);
+        case ColorMap::BlueWhiteRed:
+            return lookup(kBlueWhiteRed, t);
     }
     return lookup(kViridis, t);
 }
 
 std::string getColorMapName(ColorMap map) {
     switch (map) {
-        case ColorMap::Viridis: return "viridis";
-        case ColorMap::CoolWarm: return "coolwarm";
-        case ColorMap::BlueWhiteRed: return "bluewhitered";
+        case ColorMap::Viridis:
+            return "viridis";
+        case ColorMap::CoolWarm:
+            return "coolwarm";
+        case ColorMap::BlueWhiteRed:
+            return "bluewhitered";
     }
     return "viridis";
 }

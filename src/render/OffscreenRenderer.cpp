@@ -5,8 +5,8 @@
 #include "render/internal/SceneBuilder.h"
 
 // libOSMesa alone supplies the GL entry points (see the header).
-#include <GL/osmesa.h>
 #include <GL/gl.h>
+#include <GL/osmesa.h>
 
 #include <algorithm>
 #include <cmath>
@@ -46,8 +46,8 @@ void checkSize(int w, int h, int aa, const char* who) {
                                     std::to_string(kMaxImageSide) + "])");
     }
     if (aa < 1 || aa > 4) {
-        throw std::invalid_argument(std::string(who) + ": antialiasing factor " + std::to_string(aa) +
-                                    " is outside the allowed range [1, 4]");
+        throw std::invalid_argument(std::string(who) + ": antialiasing factor " +
+                                    std::to_string(aa) + " is outside the allowed range [1, 4]");
     }
     if (w * aa > kMaxBufferSide || h * aa > kMaxBufferSide) {
         throw std::invalid_argument(std::string(who) + ": supersampled size " +
@@ -114,7 +114,8 @@ public:
     CameraView frozenView;
     SimTK::Vec3 grownLo{0}, grownHi{0};
 
-    Impl(int w, int h, int a, const SimTK::Vec3& bg) : width(w), height(h), aa(a), bgTop(bg), bgBottom(bg) {}
+    Impl(int w, int h, int a, const SimTK::Vec3& bg)
+        : width(w), height(h), aa(a), bgTop(bg), bgBottom(bg) {}
 
     ~Impl() {
         if (ctx) {
@@ -204,7 +205,8 @@ void OffscreenRenderer::Impl::buildGrid(SimTK::Vec3 lo, SimTK::Vec3 hi) {
     if (!(autoView == AutomaticView::Frozen && frozenValid)) {
         const double extent = std::max({hi[b] - lo[b], hi[c] - lo[c], 0.2 * (hi[a] - lo[a]), 1e-3});
         placement.step = grid.spacing_m > 0 ? grid.spacing_m : niceStep(extent / 8);
-        placement.half = std::ceil((0.75 * extent + 2 * placement.step) / placement.step) * placement.step;
+        placement.half =
+            std::ceil((0.75 * extent + 2 * placement.step) / placement.step) * placement.step;
         placement.cb = std::round(0.5 * (lo[b] + hi[b]) / placement.step) * placement.step;
         placement.cc = std::round(0.5 * (lo[c] + hi[c]) / placement.step) * placement.step;
         placement.h = grid.autoHeight ? lo[a] - 0.01 * extent : grid.height_m;
@@ -306,7 +308,8 @@ void OffscreenRenderer::Impl::drawBackground() {
 void OffscreenRenderer::Impl::setUpLights() {
     glMatrixMode(GL_MODELVIEW);
     glLoadIdentity();  // light directions are given in camera coordinates
-    auto setLight = [](GLenum light, const SimTK::Vec3& dir, const SimTK::Vec3& color, double spec) {
+    auto setLight = [](GLenum light, const SimTK::Vec3& dir, const SimTK::Vec3& color,
+                       double spec) {
         const double n = dir.norm() > 0 ? dir.norm() : 1.0;
         const GLfloat pos[4] = {static_cast<GLfloat>(dir[0] / n), static_cast<GLfloat>(dir[1] / n),
                                 static_cast<GLfloat>(dir[2] / n), 0.0f};
@@ -526,7 +529,8 @@ void OffscreenRenderer::Impl::drawOverlay(const CameraView& view) {
         label(build.scalarMax, yTop);
         label(build.scalarMin, yBot);
         if (build.scalarMin < 0 && build.scalarMax > 0 &&
-            std::abs(build.scalarMin + build.scalarMax) <= 1e-9 * (build.scalarMax - build.scalarMin)) {
+            std::abs(build.scalarMin + build.scalarMax) <=
+                1e-9 * (build.scalarMax - build.scalarMin)) {
             label(0.0, 0.5 * (yTop + yBot));
         }
         if (!coloring.label.empty()) {
@@ -562,7 +566,8 @@ void downsample(const unsigned char* buffer, int width, int height, std::uint8_t
             }
         }
         std::uint8_t* o = out + static_cast<size_t>(y) * width * 3;
-        for (size_t k = 0; k < acc.size(); ++k) o[k] = static_cast<std::uint8_t>((acc[k] + n / 2) / n);
+        for (size_t k = 0; k < acc.size(); ++k)
+            o[k] = static_cast<std::uint8_t>((acc[k] + n / 2) / n);
     }
 }
 
@@ -573,10 +578,18 @@ Image OffscreenRenderer::Impl::readBack() {
     Image img(width, height);
     std::vector<unsigned> acc;
     switch (aa) {
-        case 1: downsample<1>(buffer.data(), width, height, img.rgb.data(), acc); break;
-        case 2: downsample<2>(buffer.data(), width, height, img.rgb.data(), acc); break;
-        case 3: downsample<3>(buffer.data(), width, height, img.rgb.data(), acc); break;
-        default: downsample<4>(buffer.data(), width, height, img.rgb.data(), acc); break;
+        case 1:
+            downsample<1>(buffer.data(), width, height, img.rgb.data(), acc);
+            break;
+        case 2:
+            downsample<2>(buffer.data(), width, height, img.rgb.data(), acc);
+            break;
+        case 3:
+            downsample<3>(buffer.data(), width, height, img.rgb.data(), acc);
+            break;
+        default:
+            downsample<4>(buffer.data(), width, height, img.rgb.data(), acc);
+            break;
     }
     return img;
 }
@@ -624,8 +637,8 @@ Image OffscreenRenderer::Impl::draw(const SimTK::SimbodyMatterSubsystem* matter,
         } else if (camera.getAutoFit()) {
             // Still following the body, at the first frame's distance.
             const SimTK::Vec3 d = view.eye_G - view.target_G;
-            view.eye_G = view.target_G +
-                         (frozenView.eye_G - frozenView.target_G).norm() / d.norm() * d;
+            view.eye_G =
+                view.target_G + (frozenView.eye_G - frozenView.target_G).norm() / d.norm() * d;
         }
     }
     buildGrid(lo, hi);
@@ -643,12 +656,14 @@ Image OffscreenRenderer::Impl::draw(const SimTK::SimbodyMatterSubsystem* matter,
         };
         if (!scene.isEmpty()) {
             for (int c = 0; c < 8; ++c) {
-                see(SimTK::Vec3((c & 1) ? scene.hi[0] : scene.lo[0], (c & 2) ? scene.hi[1] : scene.lo[1],
+                see(SimTK::Vec3((c & 1) ? scene.hi[0] : scene.lo[0],
+                                (c & 2) ? scene.hi[1] : scene.lo[1],
                                 (c & 4) ? scene.hi[2] : scene.lo[2]));
             }
         }
         for (size_t i = 0; i < gridLines.position.size(); i += 3) {
-            see(SimTK::Vec3(gridLines.position[i], gridLines.position[i + 1], gridLines.position[i + 2]));
+            see(SimTK::Vec3(gridLines.position[i], gridLines.position[i + 1],
+                            gridLines.position[i + 2]));
         }
         if (zmax > zmin) {
             view.far_m = std::max(zmax * 1.02, 1e-3);
@@ -673,10 +688,25 @@ Image OffscreenRenderer::Impl::draw(const SimTK::SimbodyMatterSubsystem* matter,
     const double t = std::tan(0.5 * view.verticalFieldOfView_rad);
     const double aspect = static_cast<double>(width) / height;
     const double n = view.near_m, fa = view.far_m;
-    const GLdouble proj[16] = {1 / (t * aspect), 0, 0, 0, 0, 1 / t, 0, 0, 0, 0, (fa + n) / (n - fa), -1,
-                               0, 0, 2 * fa * n / (n - fa), 0};
-    const GLdouble model[16] = {r[0], u[0], -f[0], 0, r[1], u[1], -f[1], 0, r[2], u[2], -f[2], 0,
-                                -SimTK::dot(r, e), -SimTK::dot(u, e), SimTK::dot(f, e), 1};
+    const GLdouble proj[16] = {
+        1 / (t * aspect),      0, 0, 0, 0, 1 / t, 0, 0, 0, 0, (fa + n) / (n - fa), -1, 0, 0,
+        2 * fa * n / (n - fa), 0};
+    const GLdouble model[16] = {r[0],
+                                u[0],
+                                -f[0],
+                                0,
+                                r[1],
+                                u[1],
+                                -f[1],
+                                0,
+                                r[2],
+                                u[2],
+                                -f[2],
+                                0,
+                                -SimTK::dot(r, e),
+                                -SimTK::dot(u, e),
+                                SimTK::dot(f, e),
+                                1};
     glMatrixMode(GL_PROJECTION);
     glLoadMatrixd(proj);
     setUpLights();
@@ -781,8 +811,8 @@ OffscreenRenderer& OffscreenRenderer::setLighting(const Lighting& l) {
                                     " is outside the allowed range [0, 1]");
     }
     if (!(l.shininess >= 1 && l.shininess <= 128)) {
-        throw std::invalid_argument("OffscreenRenderer::setLighting: shininess " + fmt(l.shininess) +
-                                    " is outside the allowed range [1, 128]");
+        throw std::invalid_argument("OffscreenRenderer::setLighting: shininess " +
+                                    fmt(l.shininess) + " is outside the allowed range [1, 128]");
     }
     impl->lighting = l;
     return *this;
@@ -790,7 +820,8 @@ OffscreenRenderer& OffscreenRenderer::setLighting(const Lighting& l) {
 
 OffscreenRenderer& OffscreenRenderer::setGroundGrid(const GroundGrid& g) {
     if (!(g.spacing_m >= 0) || !std::isfinite(g.spacing_m)) {
-        throw std::invalid_argument("OffscreenRenderer::setGroundGrid: spacing " + fmt(g.spacing_m) +
+        throw std::invalid_argument("OffscreenRenderer::setGroundGrid: spacing " +
+                                    fmt(g.spacing_m) +
                                     " m is outside the allowed range [0, inf) (0 = automatic)");
     }
     if (!(g.opacity > 0 && g.opacity <= 1)) {
@@ -856,25 +887,46 @@ OffscreenRenderer& OffscreenRenderer::addDecorationGenerator(
     return *this;
 }
 
-OffscreenRenderer& OffscreenRenderer::addSurfaceSource(std::shared_ptr<const SurfaceSource> source) {
+OffscreenRenderer& OffscreenRenderer::addSurfaceSource(
+    std::shared_ptr<const SurfaceSource> source) {
     if (!source) throw std::invalid_argument("OffscreenRenderer::addSurfaceSource: null source");
     impl->sources.push_back(std::move(source));
     return *this;
 }
 
-const Camera& OffscreenRenderer::getCamera() const { return impl->camera; }
-const Lighting& OffscreenRenderer::getLighting() const { return impl->lighting; }
-const GroundGrid& OffscreenRenderer::getGroundGrid() const { return impl->grid; }
-const ScalarColoring& OffscreenRenderer::getScalarColoring() const { return impl->coloring; }
+const Camera& OffscreenRenderer::getCamera() const {
+    return impl->camera;
+}
+const Lighting& OffscreenRenderer::getLighting() const {
+    return impl->lighting;
+}
+const GroundGrid& OffscreenRenderer::getGroundGrid() const {
+    return impl->grid;
+}
+const ScalarColoring& OffscreenRenderer::getScalarColoring() const {
+    return impl->coloring;
+}
 OffscreenRenderer::AutomaticView OffscreenRenderer::getAutomaticView() const {
     return impl->autoView;
 }
-int OffscreenRenderer::getWidth() const { return impl->width; }
-int OffscreenRenderer::getHeight() const { return impl->height; }
-int OffscreenRenderer::getAntialiasing() const { return impl->aa; }
-int OffscreenRenderer::getNumWarnings() const { return impl->warnings.count(); }
-const CameraView& OffscreenRenderer::getLastView() const { return impl->lastView; }
-SimTK::Vec2 OffscreenRenderer::getLastScalarRange() const { return impl->lastRange; }
+int OffscreenRenderer::getWidth() const {
+    return impl->width;
+}
+int OffscreenRenderer::getHeight() const {
+    return impl->height;
+}
+int OffscreenRenderer::getAntialiasing() const {
+    return impl->aa;
+}
+int OffscreenRenderer::getNumWarnings() const {
+    return impl->warnings.count();
+}
+const CameraView& OffscreenRenderer::getLastView() const {
+    return impl->lastView;
+}
+SimTK::Vec2 OffscreenRenderer::getLastScalarRange() const {
+    return impl->lastRange;
+}
 
 Image OffscreenRenderer::render(const SimTK::MultibodySystem& system, const SimTK::State& stateIn) {
     if (!system.systemTopologyHasBeenRealized()) {

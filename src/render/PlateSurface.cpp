@@ -7,11 +7,12 @@
 
 namespace flexfold {
 
-PlateSurfaceSource::PlateSurfaceSource(const FlexiblePlate& plate, int nu, int nv, PlateColoring coloring,
-                                       bool showUndeformedOutline)
+PlateSurfaceSource::PlateSurfaceSource(const FlexiblePlate& plate, int nu, int nv,
+                                       PlateColoring coloring, bool showUndeformedOutline)
     : plate_(plate), nu_(nu), nv_(nv), coloring_(coloring), outline_(showUndeformedOutline) {
     if (nu < 2 || nv < 2 || nu > 1000 || nv > 1000)
-        throw std::invalid_argument("PlateSurfaceSource: grid " + std::to_string(nu) + " x " + std::to_string(nv) +
+        throw std::invalid_argument("PlateSurfaceSource: grid " + std::to_string(nu) + " x " +
+                                    std::to_string(nv) +
                                     " is outside the allowed range [2, 1000] per side");
     const PlateModel& model = plate.getPlateModel();
     const int n = plate.getNumModes();
@@ -21,12 +22,14 @@ PlateSurfaceSource::PlateSurfaceSource(const FlexiblePlate& plate, int nu, int n
     for (int iv = 0; iv < nv; ++iv)
         for (int iu = 0; iu < nu; ++iu) {
             const int p = iv * nu + iu;
-            model.getPlanform().mapToPlane(double(iu) / (nu - 1), double(iv) / (nv - 1), x_[p], y_[p]);
+            model.getPlanform().mapToPlane(double(iu) / (nu - 1), double(iv) / (nv - 1), x_[p],
+                                           y_[p]);
             if (n > 0) model.evalModes(n, x_[p], y_[p], &modes_[size_t(p) * n]);
         }
 }
 
-void PlateSurfaceSource::appendSurfaces(const SimTK::State& state, std::vector<ShadedSurface>& surfaces) const {
+void PlateSurfaceSource::appendSurfaces(const SimTK::State& state,
+                                        std::vector<ShadedSurface>& surfaces) const {
     std::vector<SimTK::Vec3> points;
     std::vector<double> w;
     // calcSurfaceGrid orders points u fastest (row-major in v), as makeGridSurface expects.

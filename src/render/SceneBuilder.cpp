@@ -33,11 +33,14 @@ void pushColor(std::vector<float>& out, const SimTK::Vec3& c, double a) {
 
 SimTK::Vec3 clampColor(const SimTK::Vec3& c) {
     SimTK::Vec3 r;
-    for (int k = 0; k < 3; ++k) r[k] = std::min(1.0, std::max(0.0, std::isfinite(c[k]) ? c[k] : 0.0));
+    for (int k = 0; k < 3; ++k)
+        r[k] = std::min(1.0, std::max(0.0, std::isfinite(c[k]) ? c[k] : 0.0));
     return r;
 }
 
-SimTK::Vec3 edgeColorFor(const SimTK::Vec3& c) { return 0.32 * c; }
+SimTK::Vec3 edgeColorFor(const SimTK::Vec3& c) {
+    return 0.32 * c;
+}
 
 // Adds a triangle whose winding agrees with its vertex normals (so that
 // two-sided lighting lights both sides correctly whatever the source's
@@ -154,8 +157,9 @@ void SceneBuilder::add(const SimTK::DecorativeGeometry& g) {
         if (g.getRepresentation() == SimTK::DecorativeGeometry::Hide) return;
         g.implementGeometry(*this);
     } catch (const std::exception& e) {
-        warnings.warn(std::string("exception:") + e.what(),
-                      std::string("skipped a DecorativeGeometry that could not be drawn: ") + e.what());
+        warnings.warn(
+            std::string("exception:") + e.what(),
+            std::string("skipped a DecorativeGeometry that could not be drawn: ") + e.what());
     }
 }
 
@@ -191,7 +195,8 @@ SimTK::Vec3 SceneBuilder::scaleOf(const SimTK::DecorativeGeometry& g) const {
     return s;
 }
 
-SimTK::Vec3 SceneBuilder::colorOf(const SimTK::DecorativeGeometry& g, const SimTK::Vec3& fallback) const {
+SimTK::Vec3 SceneBuilder::colorOf(const SimTK::DecorativeGeometry& g,
+                                  const SimTK::Vec3& fallback) const {
     const SimTK::Vec3& c = g.getColor();
     if (!(c[0] >= 0)) return fallback;
     return clampColor(c);
@@ -254,7 +259,8 @@ void SceneBuilder::emit(const SimTK::DecorativeGeometry& g, const LocalMesh& mes
     }
     if (rep == SimTK::DecorativeGeometry::DrawWireframe) {
         if (!mesh.wireEdges.empty()) {
-            for (const auto& e : mesh.wireEdges) addLine(P[e[0]], P[e[1]], color, opacity, lineWidth);
+            for (const auto& e : mesh.wireEdges)
+                addLine(P[e[0]], P[e[1]], color, opacity, lineWidth);
         } else {
             std::set<std::pair<int, int>> done;
             for (const auto& t : mesh.tri) {
@@ -317,7 +323,8 @@ void SceneBuilder::implementLineGeometry(const SimTK::DecorativeLine& g) {
     const SimTK::Vec3 a = X_GD * g.getPoint1().elementwiseMultiply(s);
     const SimTK::Vec3 b = X_GD * g.getPoint2().elementwiseMultiply(s);
     if (!finite3(a) || !finite3(b)) {
-        warnings.warn("nonfinite:DecorativeLine", "skipped a DecorativeLine with non-finite end points");
+        warnings.warn("nonfinite:DecorativeLine",
+                      "skipped a DecorativeLine with non-finite end points");
         return;
     }
     double w = g.getLineThickness();
@@ -365,8 +372,8 @@ void SceneBuilder::implementFrameGeometry(const SimTK::DecorativeFrame& g) {
     for (int k = 0; k < 3; ++k) {
         SimTK::Vec3 e(0);
         e[k] = L;
-        addLine(origin, X_GD * e.elementwiseMultiply(s), ownColor ? colorOf(g, axisColor[k]) : axisColor[k],
-                o, w);
+        addLine(origin, X_GD * e.elementwiseMultiply(s),
+                ownColor ? colorOf(g, axisColor[k]) : axisColor[k], o, w);
     }
 }
 
@@ -416,7 +423,8 @@ void SceneBuilder::implementMeshFileGeometry(const SimTK::DecorativeMeshFile& g)
     }
     if (!it->second.mesh) {
         warnings.warn("meshfile:" + file, "skipped DecorativeMeshFile '" + file +
-                                              "': it could not be loaded (" + it->second.error + ")");
+                                              "': it could not be loaded (" + it->second.error +
+                                              ")");
         return;
     }
     emit(g, *it->second.mesh, SimTK::Vec3(1), "DecorativeMeshFile");

@@ -20,13 +20,14 @@ SurfaceSource::~SurfaceSource() = default;
 void ShadedSurface::validate() const {
     const size_t n = vertices_G.size();
     if (!normals_G.empty() && normals_G.size() != n) {
-        throw std::invalid_argument("ShadedSurface: normals_G has " +
-                                    std::to_string(normals_G.size()) +
-                                    " entries; allowed: 0 or the vertex count " + std::to_string(n));
+        throw std::invalid_argument(
+            "ShadedSurface: normals_G has " + std::to_string(normals_G.size()) +
+            " entries; allowed: 0 or the vertex count " + std::to_string(n));
     }
     if (!scalar.empty() && scalar.size() != n) {
         throw std::invalid_argument("ShadedSurface: scalar has " + std::to_string(scalar.size()) +
-                                    " entries; allowed: 0 or the vertex count " + std::to_string(n));
+                                    " entries; allowed: 0 or the vertex count " +
+                                    std::to_string(n));
     }
     for (size_t i = 0; i < n; ++i) {
         if (!isFinite(vertices_G[i])) {
@@ -79,7 +80,9 @@ void checkGrid(int nu, int nv) {
 // Triangles, normals and outline of a grid whose vertices are already set.
 void completeGrid(int nu, int nv, ShadedSurface& s) {
     const size_t n = s.vertices_G.size();
-    auto index = [nu](int i, int j) { return static_cast<size_t>(i) + static_cast<size_t>(nu) * j; };
+    auto index = [nu](int i, int j) {
+        return static_cast<size_t>(i) + static_cast<size_t>(nu) * j;
+    };
     // Triangles: cell (i, j) -> (a b c) (a c d), counter-clockwise about
     // dp/du x dp/dv.
     s.triangles.reserve(static_cast<size_t>(2 * (nu - 1) * (nv - 1)));
@@ -125,7 +128,8 @@ void completeGrid(int nu, int nv, ShadedSurface& s) {
     }
     // Border, walked once around: v = 0, u = 1, v = 1, u = 0.
     for (int i = 0; i + 1 < nu; ++i) {
-        s.outlineEdges.push_back({static_cast<int>(index(i, 0)), static_cast<int>(index(i + 1, 0))});
+        s.outlineEdges.push_back(
+            {static_cast<int>(index(i, 0)), static_cast<int>(index(i + 1, 0))});
     }
     for (int j = 0; j + 1 < nv; ++j) {
         s.outlineEdges.push_back(
@@ -136,7 +140,8 @@ void completeGrid(int nu, int nv, ShadedSurface& s) {
             {static_cast<int>(index(i, nv - 1)), static_cast<int>(index(i - 1, nv - 1))});
     }
     for (int j = nv - 1; j > 0; --j) {
-        s.outlineEdges.push_back({static_cast<int>(index(0, j)), static_cast<int>(index(0, j - 1))});
+        s.outlineEdges.push_back(
+            {static_cast<int>(index(0, j)), static_cast<int>(index(0, j - 1))});
     }
 }
 

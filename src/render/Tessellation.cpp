@@ -123,7 +123,8 @@ LocalMesh makeCylinderMesh(double r, double hh, int n) {
         std::vector<int> rim;
         for (int i = 0; i <= n; ++i) {
             const double phi = 2 * SimTK::Pi * i / n;
-            rim.push_back(addVertex(m, SimTK::Vec3(r * std::cos(phi), s * hh, -r * std::sin(phi)), nrm));
+            rim.push_back(
+                addVertex(m, SimTK::Vec3(r * std::cos(phi), s * hh, -r * std::sin(phi)), nrm));
         }
         for (int i = 0; i < n; ++i) m.tri.push_back({c, rim[i], rim[i + 1]});
     }
@@ -144,8 +145,8 @@ LocalMesh makeConeMesh(double r, double h, int n) {
     for (int i = 0; i < n; ++i) {
         const double phi = 2 * SimTK::Pi * (i + 0.5) / n;
         const SimTK::Vec3 radial(std::cos(phi), 0, -std::sin(phi));
-        const int apex = addVertex(m, SimTK::Vec3(0, h, 0),
-                                   SimTK::Vec3(nr * radial[0], ny, nr * radial[2]));
+        const int apex =
+            addVertex(m, SimTK::Vec3(0, h, 0), SimTK::Vec3(nr * radial[0], ny, nr * radial[2]));
         m.tri.push_back({rim[i], rim[i + 1], apex});
         m.featureEdges.push_back({rim[i], rim[i + 1]});
         m.wireEdges.push_back({rim[i], rim[i + 1]});
@@ -166,8 +167,8 @@ LocalMesh makeTorusMesh(double R, double r, int nu, int nv) {
         for (int i = 0; i <= nu; ++i) {
             const double u = 2 * SimTK::Pi * i / nu;
             const SimTK::Vec3 n(std::cos(v) * std::cos(u), std::cos(v) * std::sin(u), std::sin(v));
-            const SimTK::Vec3 p((R + r * std::cos(v)) * std::cos(u), (R + r * std::cos(v)) * std::sin(u),
-                                r * std::sin(v));
+            const SimTK::Vec3 p((R + r * std::cos(v)) * std::cos(u),
+                                (R + r * std::cos(v)) * std::sin(u), r * std::sin(v));
             addVertex(m, p, n);
         }
     }
@@ -244,7 +245,8 @@ LocalMesh makePolygonalMesh(const SimTK::PolygonalMesh& mesh) {
     std::vector<SimTK::Vec3> unitNormal(static_cast<size_t>(nf));
     for (int f = 0; f < nf; ++f) unitNormal[f] = unitOr(faceNormal[f], SimTK::Vec3(0, 0, 1));
     // Corner vertices are unshared so that creases stay sharp.
-    std::map<std::pair<int, int>, std::vector<std::pair<int, int>>> edgeUse;  // edge -> (face, corner vertex)
+    std::map<std::pair<int, int>, std::vector<std::pair<int, int>>>
+        edgeUse;  // edge -> (face, corner vertex)
     std::vector<int> cornerIndex;
     for (int f = 0; f < nf; ++f) {
         const int k = mesh.getNumVerticesForFace(f);
@@ -255,9 +257,11 @@ LocalMesh makePolygonalMesh(const SimTK::PolygonalMesh& mesh) {
             for (int g : facesOfVertex[static_cast<size_t>(v)]) {
                 if (SimTK::dot(unitNormal[g], unitNormal[f]) >= cosCrease) nsum += faceNormal[g];
             }
-            cornerIndex.push_back(addVertex(m, mesh.getVertexPosition(v), unitOr(nsum, unitNormal[f])));
+            cornerIndex.push_back(
+                addVertex(m, mesh.getVertexPosition(v), unitOr(nsum, unitNormal[f])));
         }
-        for (int c = 1; c + 1 < k; ++c) m.tri.push_back({cornerIndex[0], cornerIndex[c], cornerIndex[c + 1]});
+        for (int c = 1; c + 1 < k; ++c)
+            m.tri.push_back({cornerIndex[0], cornerIndex[c], cornerIndex[c + 1]});
         for (int c = 0; c < k; ++c) {
             const int va = mesh.getFaceVertex(f, c), vb = mesh.getFaceVertex(f, (c + 1) % k);
             edgeUse[{std::min(va, vb), std::max(va, vb)}].push_back({f, cornerIndex[c]});

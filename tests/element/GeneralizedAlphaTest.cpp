@@ -4,9 +4,9 @@
 #include "flexfold/element/FlexiblePlate.h"
 #include "flexfold/element/GeneralizedAlphaStepper.h"
 
-#include <Eigen/Dense>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 #include <cmath>
 #include <functional>
@@ -22,8 +22,8 @@ namespace {
 //   (1 - af) omega^2 x1 + (1 - am) a1 = -af omega^2 x0 - am a0
 //   v1 - h g a1 = v0 + h (1 - g) a0
 //   x1 - h^2 b a1 = x0 + h v0 + h^2 (1/2 - b) a0
-std::vector<std::vector<double>> amplificationMatrix(double omegaH, double h, double am, double af, double g,
-                                                     double b) {
+std::vector<std::vector<double>> amplificationMatrix(double omegaH, double h, double am, double af,
+                                                     double g, double b) {
     const double w2 = (omegaH / h) * (omegaH / h);
     Eigen::Matrix3d L, R;
     L << (1 - af) * w2, 0, 1 - am, 0, 1, -h * g, 1, 0, -h * h * b;
@@ -66,8 +66,9 @@ struct Oscillator {
     MobilizedBody::Slider slider;
     double m, k, c;
     Oscillator(double mass, double stiffness, double damping) : m(mass), k(stiffness), c(damping) {
-        slider = MobilizedBody::Slider(matter.Ground(), Transform(),
-                                       Body::Rigid(MassProperties(m, Vec3(0), Inertia(1))), Transform());
+        slider =
+            MobilizedBody::Slider(matter.Ground(), Transform(),
+                                  Body::Rigid(MassProperties(m, Vec3(0), Inertia(1))), Transform());
         Force::MobilityLinearSpring(forces, slider, MobilizerQIndex(0), k, 0);
         if (c > 0) Force::MobilityLinearDamper(forces, slider, MobilizerUIndex(0), c);
     }
@@ -81,7 +82,8 @@ struct Oscillator {
     double exact(double x0, double t) const {
         const double w0 = std::sqrt(k / m), zeta = c / (2 * std::sqrt(k * m));
         const double wd = w0 * std::sqrt(1 - zeta * zeta);
-        return x0 * std::exp(-zeta * w0 * t) * (std::cos(wd * t) + zeta * w0 / wd * std::sin(wd * t));
+        return x0 * std::exp(-zeta * w0 * t) *
+               (std::cos(wd * t) + zeta * w0 / wd * std::sin(wd * t));
     }
 };
 
@@ -111,7 +113,8 @@ std::shared_ptr<const PlateModel> narrowPlate() {
 // Records the time and a value at every report.
 class Recorder : public PeriodicEventReporter {
 public:
-    Recorder(double interval, std::function<double(const State&)> f, std::vector<double>* t, std::vector<double>* v)
+    Recorder(double interval, std::function<double(const State&)> f, std::vector<double>* t,
+             std::vector<double>* v)
         : PeriodicEventReporter(interval), f_(std::move(f)), t_(t), v_(v) {}
     void handleEvent(const State& s) const override {
         t_->push_back(s.getTime());
@@ -174,9 +177,10 @@ TEST(GeneralizedAlpha, RhoOneConservesEnergyOfAnUndampedLinearSystemToRoundOff) 
     MultibodySystem sys;
     SimbodyMatterSubsystem matter(sys);
     GeneralForceSubsystem forces(sys);
-    MobilizedBody::Slider a(matter.Ground(), Transform(), Body::Rigid(MassProperties(1, Vec3(0), Inertia(1))),
+    MobilizedBody::Slider a(matter.Ground(), Transform(),
+                            Body::Rigid(MassProperties(1, Vec3(0), Inertia(1))), Transform());
+    MobilizedBody::Slider b(a, Transform(), Body::Rigid(MassProperties(0.01, Vec3(0), Inertia(1))),
                             Transform());
-    MobilizedBody::Slider b(a, Transform(), Body::Rigid(MassProperties(0.01, Vec3(0), Inertia(1))), Transform());
     Force::MobilityLinearSpring(forces, a, MobilizerQIndex(0), 10.0, 0);
     Force::MobilityLinearSpring(forces, b, MobilizerQIndex(0), 400.0, 0);
     State s = sys.realizeTopology();
@@ -216,7 +220,8 @@ TEST(GeneralizedAlpha, NonlinearPendulumEnergyDriftIsBounded) {
     SimbodyMatterSubsystem matter(sys);
     GeneralForceSubsystem forces(sys);
     Force::UniformGravity(forces, matter, Vec3(0, -9.81, 0));
-    MobilizedBody::Pin pend(matter.Ground(), Transform(), Body::Rigid(MassProperties(1, Vec3(0), Inertia(1e-3))),
+    MobilizedBody::Pin pend(matter.Ground(), Transform(),
+                            Body::Rigid(MassProperties(1, Vec3(0), Inertia(1e-3))),
                             Transform(Vec3(0, 1, 0)));
     State s = sys.realizeTopology();
     pend.setQ(s, 2.0 * Pi / 3);
@@ -269,7 +274,8 @@ TEST(GeneralizedAlpha, HighModeDecaysPerStepAsTheSpectralRadiusPredicts) {
             y = y1;
             // To the Newton tolerance (1e-7 of the state change).
             ASSERT_NEAR(st.getState().getQ()[0], y[0], 2e-7) << "rho_inf " << rho << " step " << n;
-            ASSERT_NEAR(st.getState().getU()[0] / w, y[1] / w, 2e-7) << "rho_inf " << rho << " step " << n;
+            ASSERT_NEAR(st.getState().getU()[0] / w, y[1] / w, 2e-7)
+                << "rho_inf " << rho << " step " << n;
         }
         // A resolved low mode (omega h = 0.05) keeps its amplitude over ten
         // periods: the numerical dissipation is O((omega h)^3).
@@ -282,7 +288,7 @@ TEST(GeneralizedAlpha, HighModeDecaysPerStepAsTheSpectralRadiusPredicts) {
         sl.stepTo(20 * Pi);
         const State& s = sl.getState();
         const double lowAmp = std::hypot(s.getQ()[0], s.getU()[0]);
-        EXPECT_LT(1 - lowAmp, 5e-3) << "rho_inf " << rho;  // measured up to 3.9e-3 (rho_inf = 0)
+        EXPECT_LT(1 - lowAmp, 5e-3) << "rho_inf " << rho;   // measured up to 3.9e-3 (rho_inf = 0)
         EXPECT_GE(1 - lowAmp, -1e-9) << "rho_inf " << rho;  // never amplifies
     }
 }
@@ -297,7 +303,8 @@ TEST(GeneralizedAlpha, ConstraintErrorStaysWithinTheProjectionTolerance) {
     GeneralForceSubsystem forces(sys);
     Force::UniformGravity(forces, matter, Vec3(0, 0, -9.81));
     MobilizedBody::Pin pin(matter.Ground(), Transform(Rotation(Pi / 2, XAxis)),
-                           Body::Rigid(MassProperties(0.1, Vec3(0), Inertia(1e-4))), Transform(Rotation(Pi / 2, XAxis)));
+                           Body::Rigid(MassProperties(0.1, Vec3(0), Inertia(1e-4))),
+                           Transform(Rotation(Pi / 2, XAxis)));
     FlexiblePlateOptions o;
     o.fidelity = Fidelity::Nonlinear;
     o.numModes = 4;
@@ -323,7 +330,8 @@ TEST(GeneralizedAlpha, ConstraintErrorStaysWithinTheProjectionTolerance) {
         const Vector& qerr = c.getQErr();
         const Vector& uerr = c.getUErr();
         ASSERT_GT(qerr.size(), 0);
-        worst = std::max({worst, std::sqrt(~qerr * qerr / qerr.size()), std::sqrt(~uerr * uerr / uerr.size())});
+        worst = std::max(
+            {worst, std::sqrt(~qerr * qerr / qerr.size()), std::sqrt(~uerr * uerr / uerr.size())});
         ++steps;
     }
     EXPECT_LE(worst, tol);
@@ -344,14 +352,15 @@ TEST(GeneralizedAlpha, PlateFreeVibrationAtItsRitzFrequency) {
         MultibodySystem sys;
         SimbodyMatterSubsystem matter(sys);
         GeneralForceSubsystem forces(sys);
-        MobilizedBody::Weld base(matter.Ground(), Body::Rigid(MassProperties(1, Vec3(0), Inertia(1))));
+        MobilizedBody::Weld base(matter.Ground(),
+                                 Body::Rigid(MassProperties(1, Vec3(0), Inertia(1))));
         FlexiblePlateOptions o;
         o.fidelity = fid;
         o.numModes = 4;
         FlexiblePlate plate(forces, base, model, o);
         std::vector<double> t, v;
-        sys.addEventReporter(
-            new Recorder(T1 / 64, [&plate](const State& s) { return plate.getModalAmplitudes(s)[0]; }, &t, &v));
+        sys.addEventReporter(new Recorder(
+            T1 / 64, [&plate](const State& s) { return plate.getModalAmplitudes(s)[0]; }, &t, &v));
         State s = sys.realizeTopology();
         sys.realize(s, Stage::Model);
         Vector eta(4, 0.0);
@@ -366,11 +375,13 @@ TEST(GeneralizedAlpha, PlateFreeVibrationAtItsRitzFrequency) {
         // Downward zero crossings by linear interpolation between reports.
         std::vector<double> cross;
         for (size_t i = 1; i < v.size(); ++i)
-            if (v[i - 1] > 0 && v[i] <= 0) cross.push_back(t[i - 1] + (t[i] - t[i - 1]) * v[i - 1] / (v[i - 1] - v[i]));
+            if (v[i - 1] > 0 && v[i] <= 0)
+                cross.push_back(t[i - 1] + (t[i] - t[i - 1]) * v[i - 1] / (v[i - 1] - v[i]));
         ASSERT_GE(cross.size(), 20u);
         const double period = (cross.back() - cross.front()) / double(cross.size() - 1);
         EXPECT_NEAR(period / T1, 1.0, 5e-4) << flexfold::toString(fid);
-        EXPECT_GT(period / T1, 1.0) << flexfold::toString(fid);  // the trapezoidal rule lengthens periods
+        EXPECT_GT(period / T1, 1.0)
+            << flexfold::toString(fid);  // the trapezoidal rule lengthens periods
     }
 }
 
@@ -381,7 +392,8 @@ TEST(GeneralizedAlpha, ReportsAtExactTimesWithOrWithoutInterpolation) {
     for (bool interp : {true, false}) {
         Oscillator o(2.0, 50.0, 0.0);
         std::vector<double> t, v;
-        o.sys.addEventReporter(new Recorder(0.01, [&o](const State& s) { return o.slider.getQ(s); }, &t, &v));
+        o.sys.addEventReporter(new Recorder(
+            0.01, [&o](const State& s) { return o.slider.getQ(s); }, &t, &v));
         State s = o.start(0.1, 0);
         GeneralizedAlphaStepper st(o.sys);
         st.setAccuracy(1e-5);

@@ -54,7 +54,8 @@ TEST(SystemStepper, EveryMethodReachesTheClosedFormAndReports) {
         EXPECT_GT(st.getNumRealizations(), st.getNumStepsTaken()) << method;
         EXPECT_EQ(st.getTerminationReason(), "") << method;
         ASSERT_EQ(reports.size(), 21u) << method;
-        for (size_t i = 0; i < reports.size(); ++i) EXPECT_NEAR(reports[i], 0.1 * double(i), 1e-10) << method;
+        for (size_t i = 0; i < reports.size(); ++i)
+            EXPECT_NEAR(reports[i], 0.1 * double(i), 1e-10) << method;
     }
 }
 
@@ -71,7 +72,8 @@ TEST(SystemStepper, BadOptionsAreRefusedWithTheValue) {
     };
     IntegrationOptions o;
     o.method = "euler";
-    refuses(o, "'euler' is not one of rk-merson, rk3, rk-feldberg, cpodes, verlet, generalized-alpha");
+    refuses(o,
+            "'euler' is not one of rk-merson, rk3, rk-feldberg, cpodes, verlet, generalized-alpha");
     o = IntegrationOptions();
     o.accuracy = std::nan("");
     refuses(o, "accuracy nan");

@@ -22,7 +22,8 @@ using flexfold::OffscreenRenderer;
 // Per process, so that tests run in parallel by CTest never share files;
 // removed when the process exits.
 struct TempDir {
-    fs::path path = fs::temp_directory_path() / ("flexfold-frames-test-" + std::to_string(::getpid()));
+    fs::path path =
+        fs::temp_directory_path() / ("flexfold-frames-test-" + std::to_string(::getpid()));
     ~TempDir() {
         std::error_code ec;
         fs::remove_all(path, ec);
@@ -52,7 +53,8 @@ struct PendulumRun {
         SimTK::MobilizedBody::Pin pin(matter.Ground(), SimTK::Transform(), bob,
                                       SimTK::Transform(SimTK::Vec3(0, 1, 0)));
         auto renderer = std::make_shared<OffscreenRenderer>(160, 120, 2);
-        renderer->setCamera(flexfold::Camera::front().setAutoFit(false).setTarget({0, -0.5, 0}).setDistance(4));
+        renderer->setCamera(
+            flexfold::Camera::front().setAutoFit(false).setTarget({0, -0.5, 0}).setDistance(4));
         frames = new FrameReporter(system, renderer, folder, 0.05);
         frames->setTimeCaption("t = %.2f s");
         system.addEventReporter(frames);  // the System adopts it
@@ -121,10 +123,12 @@ TEST(FrameReporter, ContactSheetHasTheDocumentedSize) {
     const Image back = Image::readPng(out);
     EXPECT_EQ(back, sheet);
     // Thumbnail 5 (row 1, column 1) carries frame 5's colour.
-    EXPECT_EQ(sheet.getPixel(4 + 44 + 20, 4 + 34 + 15), (std::array<std::uint8_t, 3>{100, 100, 200}));
+    EXPECT_EQ(sheet.getPixel(4 + 44 + 20, 4 + 34 + 15),
+              (std::array<std::uint8_t, 3>{100, 100, 200}));
     EXPECT_THROW(flexfold::makeContactSheet({}, 4, 40, out), std::invalid_argument);
     EXPECT_THROW(flexfold::makeContactSheet(paths, 0, 40, out), std::invalid_argument);
-    EXPECT_THROW(flexfold::makeContactSheet({dir + "/missing.png"}, 2, 40, out), std::runtime_error);
+    EXPECT_THROW(flexfold::makeContactSheet({dir + "/missing.png"}, 2, 40, out),
+                 std::runtime_error);
 }
 
 TEST(FrameReporter, AssembleVideoMakesAnMp4AndAGifWithFfmpeg) {
@@ -162,7 +166,8 @@ TEST(FrameReporter, AssembleVideoSaysSoWhenFfmpegIsMissing) {
     EXPECT_NE(log.str().find("ffmpeg was not found"), std::string::npos) << log.str();
     EXPECT_FALSE(fs::exists(dir + "/x.mp4"));
     EXPECT_THROW(flexfold::assembleVideo(dir, 0, dir + "/x.mp4", "", log), std::invalid_argument);
-    EXPECT_THROW(flexfold::assembleVideo(empty, 10, dir + "/x.mp4", "", log), std::invalid_argument);
+    EXPECT_THROW(flexfold::assembleVideo(empty, 10, dir + "/x.mp4", "", log),
+                 std::invalid_argument);
 }
 
 }  // namespace

@@ -20,7 +20,8 @@ namespace fs = std::filesystem;
 // Per process, so that tests run in parallel by CTest never share files;
 // removed when the process exits.
 struct TempDir {
-    fs::path path = fs::temp_directory_path() / ("flexfold-image-test-" + std::to_string(::getpid()));
+    fs::path path =
+        fs::temp_directory_path() / ("flexfold-image-test-" + std::to_string(::getpid()));
     ~TempDir() {
         std::error_code ec;
         fs::remove_all(path, ec);
@@ -120,9 +121,7 @@ TEST(Image, ReadingMissingOrNonPngFilesThrowsNamingThePath) {
         EXPECT_NE(std::string(e.what()).find(missing), std::string::npos) << e.what();
     }
     const std::string text = tempDir() + "/not-a.png";
-    {
-        std::ofstream(text) << "hello, this is not a PNG file";
-    }
+    { std::ofstream(text) << "hello, this is not a PNG file"; }
     try {
         Image::readPng(text);
         FAIL() << "expected std::runtime_error";
@@ -133,9 +132,7 @@ TEST(Image, ReadingMissingOrNonPngFilesThrowsNamingThePath) {
     const std::string good = tempDir() + "/good.png", cut = tempDir() + "/cut.png";
     pattern(32, 32).writePng(good);
     const std::string bytes = fileBytes(good);
-    {
-        std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
-    }
+    { std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() / 2); }
     EXPECT_THROW(Image::readPng(cut), std::runtime_error);
 }
 
@@ -155,7 +152,8 @@ TEST(Image, ResizeAveragesAreas) {
     const Image flat(7, 5, {40, 80, 120});
     const Image r = flat.resized(3, 2);
     for (int y = 0; y < 2; ++y)
-        for (int x = 0; x < 3; ++x) EXPECT_EQ(r.getPixel(x, y), (std::array<std::uint8_t, 3>{40, 80, 120}));
+        for (int x = 0; x < 3; ++x)
+            EXPECT_EQ(r.getPixel(x, y), (std::array<std::uint8_t, 3>{40, 80, 120}));
     EXPECT_THROW(flat.resized(0, 3), std::invalid_argument);
 }
 

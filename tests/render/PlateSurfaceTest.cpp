@@ -45,13 +45,16 @@ TEST(PlateSurface, StrainEnergyDensityIntegratesToTheStrainEnergy) {
     double E = 0;
     for (int iv = 0; iv < nv; ++iv)
         for (int iu = 0; iu < nu; ++iu) {
-            const double wu = (iu == 0 || iu == nu - 1) ? 0.5 : 1.0, wv = (iv == 0 || iv == nv - 1) ? 0.5 : 1.0;
+            const double wu = (iu == 0 || iu == nu - 1) ? 0.5 : 1.0,
+                         wv = (iv == 0 || iv == nv - 1) ? 0.5 : 1.0;
             const double x = pf.span_m * iu / (nu - 1.0);
-            E += wu * wv * plateSurf.scalar[iv * nu + iu] * pf.span_m * pf.chordAt(x) / ((nu - 1.0) * (nv - 1.0));
+            E += wu * wv * plateSurf.scalar[iv * nu + iu] * pf.span_m * pf.chordAt(x) /
+                 ((nu - 1.0) * (nv - 1.0));
         }
     // ½ ηᵀ K η with K = diag(ω²) of the Ritz modes.
     double Eexact = 0;
-    for (int i = 0; i < 4; ++i) Eexact += 0.5 * std::pow(model->getNaturalFrequency_rad_s(i) * eta[i], 2);
+    for (int i = 0; i < 4; ++i)
+        Eexact += 0.5 * std::pow(model->getNaturalFrequency_rad_s(i) * eta[i], 2);
     EXPECT_NEAR(E / Eexact, 1.0, 2e-3);
     // The undeformed outline: the border of the grid, lines only, in the plane z = 0.
     const ShadedSurface& outline = surfaces[1];
@@ -63,7 +66,8 @@ TEST(PlateSurface, StrainEnergyDensityIntegratesToTheStrainEnergy) {
     std::vector<ShadedSurface> sw;
     byW.appendSurfaces(s, sw);
     ASSERT_EQ(sw.size(), 1u);
-    EXPECT_NEAR(sw[0].scalar[4], plate.calcDeflection(s, pf.span_m, pf.leadingEdgeY(pf.span_m)), 1e-12);
+    EXPECT_NEAR(sw[0].scalar[4], plate.calcDeflection(s, pf.span_m, pf.leadingEdgeY(pf.span_m)),
+                1e-12);
     EXPECT_THROW(PlateSurfaceSource(plate, 1, 4), std::invalid_argument);
 }
 
@@ -197,8 +201,7 @@ TEST(PlateSurface, DeformationScaleMultipliesTheDisplacementNotTheColour) {
         const Vec3 midDeformed = w.plate->findPointLocationInGround(w.s, x, yMid);
         Vec2 undeformed, deformed;
         EXPECT_TRUE(r.getLastView().project(mid0, 240, 180, undeformed));
-        EXPECT_TRUE(
-            r.getLastView().project(mid0 + k * (midDeformed - mid0), 240, 180, deformed));
+        EXPECT_TRUE(r.getLastView().project(mid0 + k * (midDeformed - mid0), 240, 180, deformed));
         double lo = 1e9, hi = -1e9;
         for (int j = 0; j <= 20; ++j) {
             double xj, y;

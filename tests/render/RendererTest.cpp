@@ -52,11 +52,21 @@ std::unique_ptr<OffscreenRenderer> makeRenderer(int aa = 2, SimTK::Vec3 bg = Sim
     return r;
 }
 
-bool isRed(const Px& p) { return p[0] > 90 && p[1] < p[0] / 2 && p[2] < p[0] / 2; }
-bool isGreen(const Px& p) { return p[1] > 90 && p[0] < p[1] / 2 && p[2] < p[1] / 2; }
-bool isBlue(const Px& p) { return p[2] > 90 && p[0] < p[2] / 2 && p[1] < p[2] / 2; }
-bool isYellow(const Px& p) { return p[0] > 90 && p[1] > 90 && p[2] < p[0] / 2 && p[2] < p[1] / 2; }
-bool isWhite(const Px& p) { return p[0] == 255 && p[1] == 255 && p[2] == 255; }
+bool isRed(const Px& p) {
+    return p[0] > 90 && p[1] < p[0] / 2 && p[2] < p[0] / 2;
+}
+bool isGreen(const Px& p) {
+    return p[1] > 90 && p[0] < p[1] / 2 && p[2] < p[1] / 2;
+}
+bool isBlue(const Px& p) {
+    return p[2] > 90 && p[0] < p[2] / 2 && p[1] < p[2] / 2;
+}
+bool isYellow(const Px& p) {
+    return p[0] > 90 && p[1] > 90 && p[2] < p[0] / 2 && p[2] < p[1] / 2;
+}
+bool isWhite(const Px& p) {
+    return p[0] == 255 && p[1] == 255 && p[2] == 255;
+}
 
 struct Blob {
     int count = 0;
@@ -141,7 +151,8 @@ public:
 class Appender : public SimTK::DecorationGenerator {
 public:
     std::vector<SimTK::DecorativeGeometry> items;
-    void generateDecorations(const SimTK::State&, SimTK::Array_<SimTK::DecorativeGeometry>& g) override {
+    void generateDecorations(const SimTK::State&,
+                             SimTK::Array_<SimTK::DecorativeGeometry>& g) override {
         for (const auto& d : items) g.push_back(d);
     }
 };
@@ -240,7 +251,8 @@ TEST(OffscreenRenderer, DeflectedPlateDrawsInADifferentPlace) {
     ASSERT_GT(b.count, 300);
     int differ = 0;
     for (int y = 0; y < H; ++y) {
-        for (int x = 0; x < W; ++x) differ += drawn(flat.getPixel(x, y)) != drawn(bent.getPixel(x, y));
+        for (int x = 0; x < W; ++x)
+            differ += drawn(flat.getPixel(x, y)) != drawn(bent.getPixel(x, y));
     }
     EXPECT_GT(differ, 0.2 * std::max(f.count, b.count));
 
@@ -249,7 +261,8 @@ TEST(OffscreenRenderer, DeflectedPlateDrawsInADifferentPlace) {
         double best = 1e9;
         for (int i = 0; i <= 100; ++i) {
             const double x = i / 100.0;
-            for (double z : {-0.5, 0.5}) best = std::min(best, projectPoint(eye, target, up, kFov, {x, A * x * x, z})[1]);
+            for (double z : {-0.5, 0.5})
+                best = std::min(best, projectPoint(eye, target, up, kFov, {x, A * x * x, z})[1]);
         }
         return best;
     };
@@ -267,9 +280,12 @@ TEST(OffscreenRenderer, DeflectedPlateDrawsInADifferentPlace) {
 TEST(OffscreenRenderer, ImageIsTheRightWayUpAndPresetsOrientTheView) {
     World w;
     auto& ground = w.matter.Ground();
-    ground.addBodyDecoration(SimTK::Vec3(0, 0.8, 0), SimTK::DecorativeSphere(0.15).setColor(SimTK::Green));
-    ground.addBodyDecoration(SimTK::Vec3(0, -0.8, 0), SimTK::DecorativeSphere(0.15).setColor(SimTK::Blue));
-    ground.addBodyDecoration(SimTK::Vec3(0.8, 0, 0), SimTK::DecorativeSphere(0.15).setColor(SimTK::Red));
+    ground.addBodyDecoration(SimTK::Vec3(0, 0.8, 0),
+                             SimTK::DecorativeSphere(0.15).setColor(SimTK::Green));
+    ground.addBodyDecoration(SimTK::Vec3(0, -0.8, 0),
+                             SimTK::DecorativeSphere(0.15).setColor(SimTK::Blue));
+    ground.addBodyDecoration(SimTK::Vec3(0.8, 0, 0),
+                             SimTK::DecorativeSphere(0.15).setColor(SimTK::Red));
     SimTK::State s = w.system.realizeTopology();
     w.system.realize(s, SimTK::Stage::Position);
 
@@ -285,7 +301,8 @@ TEST(OffscreenRenderer, ImageIsTheRightWayUpAndPresetsOrientTheView) {
     EXPECT_GT(red.minX, W / 2);  // +X to the right in the front view
 
     // Top view (up axis Y): looking down -Y, X to the right, -Z up the image.
-    ground.addBodyDecoration(SimTK::Vec3(0, 0, -0.8), SimTK::DecorativeBrick(SimTK::Vec3(0.12)).setColor(SimTK::Yellow));
+    ground.addBodyDecoration(SimTK::Vec3(0, 0, -0.8),
+                             SimTK::DecorativeBrick(SimTK::Vec3(0.12)).setColor(SimTK::Yellow));
     s = w.system.realizeTopology();
     w.system.realize(s, SimTK::Stage::Position);
     r->setCamera(Camera::top());
@@ -303,7 +320,7 @@ TEST(OffscreenRenderer, ImageIsTheRightWayUpAndPresetsOrientTheView) {
     const Blob bs = findPixels(img, isBlue);
     ASSERT_GT(ys.count, 10);
     EXPECT_GT(ys.minX, W / 2);  // the -Z brick is right of centre
-    EXPECT_GT(bs.minY, H / 2);       // -Y still at the bottom
+    EXPECT_GT(bs.minY, H / 2);  // -Y still at the bottom
 }
 
 TEST(OffscreenRenderer, TwoRendersOfTheSameStateAreByteIdentical) {
@@ -324,7 +341,8 @@ TEST(OffscreenRenderer, TwoRendersOfTheSameStateAreByteIdentical) {
     };
     OffscreenRenderer r1(W, H, 2);
     setup(r1);
-    const std::string a = tempPath("same-a.png"), b = tempPath("same-b.png"), c = tempPath("same-c.png");
+    const std::string a = tempPath("same-a.png"), b = tempPath("same-b.png"),
+                      c = tempPath("same-c.png");
     r1.renderToPng(w.system, s, a);
     r1.renderToPng(w.system, s, b);
     OffscreenRenderer r2(W, H, 2);
@@ -400,11 +418,14 @@ TEST(OffscreenRenderer, EveryDecorationKindDrawsWithoutWarnings) {
     }
     SimTK::PolygonalMesh box = SimTK::PolygonalMesh::createBrickMesh(SimTK::Vec3(0.2, 0.1, 0.3));
     SimTK::Decorations composite;
-    composite.addDecoration(SimTK::Transform(SimTK::Vec3(-0.2, 0, 0)), SimTK::DecorativeSphere(0.1));
-    composite.addDecoration(SimTK::Transform(SimTK::Vec3(0.2, 0, 0)), SimTK::DecorativeBrick(SimTK::Vec3(0.1)));
+    composite.addDecoration(SimTK::Transform(SimTK::Vec3(-0.2, 0, 0)),
+                            SimTK::DecorativeSphere(0.1));
+    composite.addDecoration(SimTK::Transform(SimTK::Vec3(0.2, 0, 0)),
+                            SimTK::DecorativeBrick(SimTK::Vec3(0.1)));
     const std::vector<std::pair<std::string, SimTK::DecorativeGeometry>> kinds = {
         {"point", SimTK::DecorativePoint(SimTK::Vec3(0.1, 0, 0))},
-        {"line", SimTK::DecorativeLine(SimTK::Vec3(-0.4, -0.3, 0), SimTK::Vec3(0.4, 0.3, 0)).setLineThickness(2)},
+        {"line", SimTK::DecorativeLine(SimTK::Vec3(-0.4, -0.3, 0), SimTK::Vec3(0.4, 0.3, 0))
+                     .setLineThickness(2)},
         {"brick", SimTK::DecorativeBrick(SimTK::Vec3(0.3, 0.2, 0.1))},
         {"cylinder", SimTK::DecorativeCylinder(0.2, 0.3)},
         {"circle", SimTK::DecorativeCircle(0.3)},
@@ -418,10 +439,13 @@ TEST(OffscreenRenderer, EveryDecorationKindDrawsWithoutWarnings) {
         {"mesh file (stl)", SimTK::DecorativeMeshFile(stl)},
         {"torus", SimTK::DecorativeTorus(0.3, 0.08)},
         {"arrow", SimTK::DecorativeArrow(SimTK::Vec3(-0.3, 0, 0), SimTK::Vec3(0.3, 0.2, 0), 0.15)},
-        {"cone", SimTK::DecorativeCone(SimTK::Vec3(0, -0.2, 0), SimTK::UnitVec3(0, 1, 0), 0.4, 0.2)},
+        {"cone",
+         SimTK::DecorativeCone(SimTK::Vec3(0, -0.2, 0), SimTK::UnitVec3(0, 1, 0), 0.4, 0.2)},
         {"composite", composite},
-        {"wireframe sphere", SimTK::DecorativeSphere(0.3).setRepresentation(SimTK::DecorativeGeometry::DrawWireframe)},
-        {"point-cloud sphere", SimTK::DecorativeSphere(0.3).setRepresentation(SimTK::DecorativeGeometry::DrawPoints)},
+        {"wireframe sphere",
+         SimTK::DecorativeSphere(0.3).setRepresentation(SimTK::DecorativeGeometry::DrawWireframe)},
+        {"point-cloud sphere",
+         SimTK::DecorativeSphere(0.3).setRepresentation(SimTK::DecorativeGeometry::DrawPoints)},
         {"transparent brick", SimTK::DecorativeBrick(SimTK::Vec3(0.3)).setOpacity(0.5)},
     };
     const SimTK::Vec3 eye(1.0, 0.8, 2.0);
@@ -449,19 +473,22 @@ TEST(OffscreenRenderer, TransparentGeometryBlendsWithTheBackground) {
     const Image img = r->renderScene(
         {SimTK::DecorativeBrick(SimTK::Vec3(0.3)).setColor(SimTK::Red).setOpacity(0.4)}, {});
     const Px c = img.getPixel(W / 2, H / 2);
-    EXPECT_GT(c[0], 200);           // red over white
-    EXPECT_GT(c[1], 90);            // lets the white show through ...
-    EXPECT_LT(c[1], 230);           // ... but is tinted
+    EXPECT_GT(c[0], 200);  // red over white
+    EXPECT_GT(c[1], 90);   // lets the white show through ...
+    EXPECT_LT(c[1], 230);  // ... but is tinted
     EXPECT_NEAR(c[1], c[2], 3);
 }
 
 TEST(OffscreenRenderer, FollowBodyKeepsTheBodyAtTheImageCentre) {
     World w;
     SimTK::Body::Rigid body(SimTK::MassProperties(1, SimTK::Vec3(0), SimTK::Inertia(1)));
-    body.addDecoration(SimTK::Transform(), SimTK::DecorativeBrick(SimTK::Vec3(0.1)).setColor(SimTK::Red));
-    SimTK::MobilizedBody::Slider slider(w.matter.Ground(), SimTK::Transform(), body, SimTK::Transform());
-    w.matter.Ground().addBodyDecoration(SimTK::Vec3(0, -0.5, 0),
-                                        SimTK::DecorativeBrick(SimTK::Vec3(3, 0.02, 0.5)).setColor(SimTK::Blue));
+    body.addDecoration(SimTK::Transform(),
+                       SimTK::DecorativeBrick(SimTK::Vec3(0.1)).setColor(SimTK::Red));
+    SimTK::MobilizedBody::Slider slider(w.matter.Ground(), SimTK::Transform(), body,
+                                        SimTK::Transform());
+    w.matter.Ground().addBodyDecoration(
+        SimTK::Vec3(0, -0.5, 0),
+        SimTK::DecorativeBrick(SimTK::Vec3(3, 0.02, 0.5)).setColor(SimTK::Blue));
     SimTK::State s = w.system.realizeTopology();
     auto r = makeRenderer();
     r->setCamera(Camera::followBody(slider.getMobilizedBodyIndex(), SimTK::Vec3(0, 0.5, 3)));
@@ -479,18 +506,21 @@ TEST(OffscreenRenderer, FollowBodyKeepsTheBodyAtTheImageCentre) {
 
 TEST(OffscreenRenderer, AutoFitFramesTheWholeScene) {
     auto r = makeRenderer();
-    for (const Camera& cam : {Camera::isometric(), Camera::front(), Camera::side(), Camera::top()}) {
+    for (const Camera& cam :
+         {Camera::isometric(), Camera::front(), Camera::side(), Camera::top()}) {
         r->setCamera(cam);
-        const Image img = r->renderScene(
-            {SimTK::DecorativeBrick(SimTK::Vec3(8, 3, 2)).setColor(SimTK::Red).setTransform(SimTK::Vec3(100, 20, -50))},
-            {});
+        const Image img = r->renderScene({SimTK::DecorativeBrick(SimTK::Vec3(8, 3, 2))
+                                              .setColor(SimTK::Red)
+                                              .setTransform(SimTK::Vec3(100, 20, -50))},
+                                         {});
         const Blob red = findPixels(img, isRed);
         ASSERT_GT(red.count, 100);
         EXPECT_GT(red.minX, 0);
         EXPECT_LT(red.maxX, W - 1);
         EXPECT_GT(red.minY, 0);
         EXPECT_LT(red.maxY, H - 1);
-        EXPECT_GT(std::max((red.maxX - red.minX) / double(W), (red.maxY - red.minY) / double(H)), 0.6);
+        EXPECT_GT(std::max((red.maxX - red.minX) / double(W), (red.maxY - red.minY) / double(H)),
+                  0.6);
     }
 }
 
@@ -498,8 +528,9 @@ TEST(OffscreenRenderer, FrozenAutomaticViewDoesNotDriftInAnAnimation) {
     OffscreenRenderer r(W, H, 1);
     r.setCamera(Camera::isometric());
     auto at = [](double x) {
-        return std::vector<SimTK::DecorativeGeometry>{
-            SimTK::DecorativeBrick(SimTK::Vec3(0.2)).setColor(SimTK::Red).setTransform(SimTK::Vec3(x, 0, 0))};
+        return std::vector<SimTK::DecorativeGeometry>{SimTK::DecorativeBrick(SimTK::Vec3(0.2))
+                                                          .setColor(SimTK::Red)
+                                                          .setTransform(SimTK::Vec3(x, 0, 0))};
     };
     r.renderScene(at(0), {});
     const SimTK::Vec3 eye0 = r.getLastView().eye_G;
@@ -509,7 +540,7 @@ TEST(OffscreenRenderer, FrozenAutomaticViewDoesNotDriftInAnAnimation) {
     const Image first = r.renderScene(at(0), {});
     r.renderScene(at(0.3), {});
     EXPECT_NEAR((r.getLastView().eye_G - eye0).norm(), 0, 1e-12);  // frozen at the first frame
-    EXPECT_EQ(r.renderScene(at(0), {}), first);  // grid did not move either
+    EXPECT_EQ(r.renderScene(at(0), {}), first);                    // grid did not move either
     r.setFreezeAutomaticView(false);
     r.renderScene(at(1), {});
     EXPECT_GT((r.getLastView().eye_G - eye0).norm(), 0.5);
@@ -554,7 +585,8 @@ TEST(OffscreenRenderer, GroundGridDrawsBelowTheScene) {
     int changedTop = 0, changedBottom = 0;
     for (int y = 0; y < H; ++y) {
         for (int x = 0; x < W; ++x) {
-            if (on.getPixel(x, y) != off.getPixel(x, y)) (y < H / 2 - 10 ? changedTop : changedBottom) += 1;
+            if (on.getPixel(x, y) != off.getPixel(x, y))
+                (y < H / 2 - 10 ? changedTop : changedBottom) += 1;
         }
     }
     EXPECT_GT(changedBottom, 200);
@@ -567,7 +599,8 @@ TEST(OffscreenRenderer, StateBelowPositionIsRealizedOnACopy) {
     World w;
     SimTK::Body::Rigid body(SimTK::MassProperties(1, SimTK::Vec3(0), SimTK::Inertia(1)));
     body.addDecoration(SimTK::Transform(), SimTK::DecorativeSphere(0.2).setColor(SimTK::Red));
-    SimTK::MobilizedBody::Slider slider(w.matter.Ground(), SimTK::Transform(), body, SimTK::Transform());
+    SimTK::MobilizedBody::Slider slider(w.matter.Ground(), SimTK::Transform(), body,
+                                        SimTK::Transform());
     SimTK::State s = w.system.realizeTopology();
     slider.setQ(s, 0.5);
     w.system.realizeModel(s);
@@ -583,9 +616,12 @@ TEST(OffscreenRenderer, StateBelowPositionIsRealizedOnACopy) {
 TEST(OffscreenRenderer, NonFinitePlacementIsSkippedWithOneWarning) {
     World w;
     SimTK::Body::Rigid body(SimTK::MassProperties(1, SimTK::Vec3(0), SimTK::Inertia(1)));
-    body.addDecoration(SimTK::Transform(), SimTK::DecorativeBrick(SimTK::Vec3(0.2)).setColor(SimTK::Red));
-    SimTK::MobilizedBody::Slider slider(w.matter.Ground(), SimTK::Transform(), body, SimTK::Transform());
-    w.matter.Ground().addBodyDecoration(SimTK::Vec3(0, 1, 0), SimTK::DecorativeSphere(0.2).setColor(SimTK::Blue));
+    body.addDecoration(SimTK::Transform(),
+                       SimTK::DecorativeBrick(SimTK::Vec3(0.2)).setColor(SimTK::Red));
+    SimTK::MobilizedBody::Slider slider(w.matter.Ground(), SimTK::Transform(), body,
+                                        SimTK::Transform());
+    w.matter.Ground().addBodyDecoration(SimTK::Vec3(0, 1, 0),
+                                        SimTK::DecorativeSphere(0.2).setColor(SimTK::Blue));
     SimTK::State s = w.system.realizeTopology();
     slider.setQ(s, SimTK::NaN);
     w.system.realize(s, SimTK::Stage::Position);

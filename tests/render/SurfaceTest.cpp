@@ -71,7 +71,8 @@ TEST(ShadedSurface, GridNormalsConvergeAtSecondOrder) {
             const int a = static_cast<int>(i) % n, b = static_cast<int>(i) / n;
             if (a == 0 || b == 0 || a == n - 1 || b == n - 1) continue;
             const double x = s.vertices_G[i][0], y = s.vertices_G[i][1];
-            SimTK::Vec3 exact(-0.9 * std::cos(3 * x) * std::cos(2 * y), 0.6 * std::sin(3 * x) * std::sin(2 * y), 1);
+            SimTK::Vec3 exact(-0.9 * std::cos(3 * x) * std::cos(2 * y),
+                              0.6 * std::sin(3 * x) * std::sin(2 * y), 1);
             exact /= exact.norm();
             err = std::max(err, (s.normals_G[i] - exact).norm());
         }
@@ -168,11 +169,14 @@ TEST(Camera, PresetsLookAlongTheDocumentedDirections) {
     EXPECT_NEAR((Camera::front().getViewDirection() - SimTK::Vec3(0, 0, 1)).norm(), 0, 1e-15);
     EXPECT_NEAR((Camera::side().getViewDirection() - SimTK::Vec3(1, 0, 0)).norm(), 0, 1e-15);
     EXPECT_NEAR((Camera::top().getViewDirection() - SimTK::Vec3(0, 1, 0)).norm(), 0, 1e-15);
-    EXPECT_NEAR((Camera::isometric().getViewDirection() - SimTK::Vec3(1, 1, 1) / std::sqrt(3.0)).norm(), 0, 1e-15);
+    EXPECT_NEAR(
+        (Camera::isometric().getViewDirection() - SimTK::Vec3(1, 1, 1) / std::sqrt(3.0)).norm(), 0,
+        1e-15);
     // Z up: the front view looks from -Y, the top view from +Z with +Y up the image.
     Camera f = Camera::front().setUpAxis(SimTK::ZAxis);
     EXPECT_NEAR((f.getViewDirection() - SimTK::Vec3(0, -1, 0)).norm(), 0, 1e-15);
-    const CameraView top = Camera::top().setUpAxis(SimTK::ZAxis).resolve(SimTK::Vec3(-1), SimTK::Vec3(1), 1.0);
+    const CameraView top =
+        Camera::top().setUpAxis(SimTK::ZAxis).resolve(SimTK::Vec3(-1), SimTK::Vec3(1), 1.0);
     EXPECT_NEAR((top.getRight() - SimTK::Vec3(1, 0, 0)).norm(), 0, 1e-12);
     EXPECT_NEAR((top.getCameraUp() - SimTK::Vec3(0, 1, 0)).norm(), 0, 1e-12);
 }
@@ -186,7 +190,8 @@ TEST(Camera, AutoFitPutsEveryCornerInsideTheImageAndOneOnTheMargin) {
         EXPECT_NEAR((v.target_G - 0.5 * (lo + hi)).norm(), 0, 1e-12);
         double worst = 0;  // largest |ndc| over the corners
         for (int k = 0; k < 8; ++k) {
-            const SimTK::Vec3 q((k & 1) ? hi[0] : lo[0], (k & 2) ? hi[1] : lo[1], (k & 4) ? hi[2] : lo[2]);
+            const SimTK::Vec3 q((k & 1) ? hi[0] : lo[0], (k & 2) ? hi[1] : lo[1],
+                                (k & 4) ? hi[2] : lo[2]);
             SimTK::Vec2 px;
             ASSERT_TRUE(v.project(q, w, h, px));
             const double nx = std::abs(2 * px[0] / w - 1), ny = std::abs(2 * px[1] / h - 1);
@@ -206,8 +211,10 @@ TEST(Camera, ProjectionOfTheTargetIsTheImageCentreAndBehindIsRejected) {
     EXPECT_NEAR(px[0], 80, 1e-9);
     EXPECT_NEAR(px[1], 60, 1e-9);
     EXPECT_FALSE(v.project({2, 4, 8}, 160, 120, px));  // behind the eye
-    EXPECT_THROW(Camera::followBody(SimTK::MobilizedBodyIndex(), SimTK::Vec3(1)), std::invalid_argument);
-    EXPECT_THROW(Camera::followBody(SimTK::MobilizedBodyIndex(1), SimTK::Vec3(0)), std::invalid_argument);
+    EXPECT_THROW(Camera::followBody(SimTK::MobilizedBodyIndex(), SimTK::Vec3(1)),
+                 std::invalid_argument);
+    EXPECT_THROW(Camera::followBody(SimTK::MobilizedBodyIndex(1), SimTK::Vec3(0)),
+                 std::invalid_argument);
     EXPECT_THROW(Camera::lookAt({0, 0, 1}, {0, 0, 0}, {0, 0, 1}, 0.7), std::invalid_argument);
     EXPECT_THROW(Camera::front().setDistance(-1), std::invalid_argument);
 }

@@ -121,8 +121,8 @@ public:
     double getPredictedNextStepSize() const;
     bool isSimulationOver() const;
 
-    long getNumStepsTaken() const;        ///< accepted steps
-    long getNumStepsAttempted() const;    ///< accepted + rejected
+    long getNumStepsTaken() const;      ///< accepted steps
+    long getNumStepsAttempted() const;  ///< accepted + rejected
     long getNumErrorTestFailures() const;
     long getNumConvergenceFailures() const;
     long getNumNewtonIterations() const;  ///< over all attempts

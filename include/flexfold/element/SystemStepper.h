@@ -28,10 +28,10 @@ struct IntegrationOptions {
     /** "rk-merson", "rk3", "rk-feldberg", "cpodes", "verlet",
      * "generalized-alpha". */
     std::string method = "rk-merson";
-    double accuracy = 1e-6;           ///< (0, 1]
-    double constraintTolerance = 0;   ///< [0, 1]; 0: = accuracy
-    double maxStep_s = 0;             ///< largest step [s], ≥ 0; 0: unlimited
-    double spectralRadius = 0.8;      ///< generalized-alpha only: rho_inf in [0, 1]
+    double accuracy = 1e-6;          ///< (0, 1]
+    double constraintTolerance = 0;  ///< [0, 1]; 0: = accuracy
+    double maxStep_s = 0;            ///< largest step [s], ≥ 0; 0: unlimited
+    double spectralRadius = 0.8;     ///< generalized-alpha only: rho_inf in [0, 1]
     /** Throws std::invalid_argument naming the bad value and its range. */
     void validate() const;
 };

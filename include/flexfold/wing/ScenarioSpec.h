@@ -31,7 +31,7 @@ struct ScenarioHinge {
 struct ScenarioFrames {
     bool enabled = true;
     int width_px = 640, height_px = 480, antialiasing = 2;
-    double fps = 20;                   ///< frames per simulated second (and video rate)
+    double fps = 20;  ///< frames per simulated second (and video rate)
     /** fold, isometric, front, side, top, on-plate, follow-plate
      * (see docs/file-formats.md and flexfold/render/PlateCameras.h) */
     std::string camera = "fold";

@@ -105,12 +105,12 @@ struct LocalMesh {
 };
 
 /** Tessellations (local frames as Simbody defines them). */
-LocalMesh makeSphereMesh(int slices, int stacks);                // unit sphere, poles on ±y
+LocalMesh makeSphereMesh(int slices, int stacks);  // unit sphere, poles on ±y
 LocalMesh makeBrickMesh(const SimTK::Vec3& halfLengths);
 LocalMesh makeCylinderMesh(double radius, double halfHeight, int segments);  // axis y
 LocalMesh makeConeMesh(double baseRadius, double height, int segments);      // base at 0, apex +y
 LocalMesh makeTorusMesh(double torusRadius, double tubeRadius, int segments, int tubeSegments);
-LocalMesh makeDiskMesh(double radius, int segments);             // xy plane, normal +z
+LocalMesh makeDiskMesh(double radius, int segments);  // xy plane, normal +z
 LocalMesh makeArrowMesh(const SimTK::Vec3& start, const SimTK::Vec3& end, double tipLength,
                         int segments);
 /** Polygon mesh: fan-triangulated, normals smoothed across edges whose

@@ -15,6 +15,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <iostream>
 #include <sstream>
 #include <stdexcept>
@@ -239,35 +240,19 @@ bool assembleVideo(const std::string& folder, double fps, const std::string& out
     }
     const std::string pattern = (fs::path(folder) / "frame_%05d.png").string();
     const std::string rate = fmt(fps);
+    // Every pass reads the numbered frames at the video's rate, then adds its own arguments.
+    auto ffmpegArgs = [&](std::initializer_list<std::string> rest) {
+        std::vector<std::string> a = {
+            ffmpeg,       "-hide_banner", "-loglevel",     "error", "-nostdin", "-y",
+            "-framerate", rate,           "-start_number", "0",     "-i",       pattern};
+        a.insert(a.end(), rest.begin(), rest.end());
+        return a;
+    };
     if (!outMp4.empty()) {
         const std::string tmp = outMp4 + ".tmp";
-        const std::vector<std::string> args = {ffmpeg,
-                                               "-hide_banner",
-                                               "-loglevel",
-                                               "error",
-                                               "-nostdin",
-                                               "-y",
-                                               "-framerate",
-                                               rate,
-                                               "-start_number",
-                                               "0",
-                                               "-i",
-                                               pattern,
-                                               "-vf",
-                                               "pad=ceil(iw/2)*2:ceil(ih/2)*2",
-                                               "-c:v",
-                                               "libx264",
-                                               "-pix_fmt",
-                                               "yuv420p",
-                                               "-crf",
-                                               "20",
-                                               "-preset",
-                                               "medium",
-                                               "-movflags",
-                                               "+faststart",
-                                               "-f",
-                                               "mp4",
-                                               tmp};
+        const std::vector<std::string> args = ffmpegArgs(
+            {"-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-c:v", "libx264", "-pix_fmt", "yuv420p",
+             "-crf", "20", "-preset", "medium", "-movflags", "+faststart", "-f", "mp4", tmp});
         runFfmpeg(ffmpeg, args, tmp, outMp4);
     }
     if (!outGif.empty()) {
@@ -280,53 +265,15 @@ bool assembleVideo(const std::string& folder, double fps, const std::string& out
         const std::string scale = "scale='min(640,iw)':-1:flags=lanczos";
         const std::string palette = outGif + ".palette.png";
         const std::string paletteTmp = palette + ".tmp";
-        const std::vector<std::string> paletteArgs = {ffmpeg,
-                                                      "-hide_banner",
-                                                      "-loglevel",
-                                                      "error",
-                                                      "-nostdin",
-                                                      "-y",
-                                                      "-framerate",
-                                                      rate,
-                                                      "-start_number",
-                                                      "0",
-                                                      "-i",
-                                                      pattern,
-                                                      "-vf",
-                                                      scale + ",palettegen=stats_mode=diff",
-                                                      "-frames:v",
-                                                      "1",
-                                                      "-update",
-                                                      "1",
-                                                      "-c:v",
-                                                      "png",
-                                                      "-f",
-                                                      "image2",
-                                                      paletteTmp};
+        const std::vector<std::string> paletteArgs =
+            ffmpegArgs({"-vf", scale + ",palettegen=stats_mode=diff", "-frames:v", "1", "-update",
+                        "1", "-c:v", "png", "-f", "image2", paletteTmp});
         runFfmpeg(ffmpeg, paletteArgs, paletteTmp, palette);
         const std::string tmp = outGif + ".tmp";
-        const std::vector<std::string> args = {
-            ffmpeg,
-            "-hide_banner",
-            "-loglevel",
-            "error",
-            "-nostdin",
-            "-y",
-            "-framerate",
-            rate,
-            "-start_number",
-            "0",
-            "-i",
-            pattern,
-            "-i",
-            palette,
-            "-lavfi",
-            "[0:v]" + scale + "[s];[s][1:v]paletteuse=dither=bayer:bayer_scale=4",
-            "-loop",
-            "0",
-            "-f",
-            "gif",
-            tmp};
+        const std::vector<std::string> args =
+            ffmpegArgs({"-i", palette, "-lavfi",
+                        "[0:v]" + scale + "[s];[s][1:v]paletteuse=dither=bayer:bayer_scale=4",
+                        "-loop", "0", "-f", "gif", tmp});
         try {
             runFfmpeg(ffmpeg, args, tmp, outGif);
         } catch (...) {

@@ -46,8 +46,9 @@ export LSAN_OPTIONS="suppressions=$supp/lsan.supp:print_suppressions=0"
 # slower under ASan) are left out: they run in the normal build. Every other
 # test runs (see docs/robustness.md). FLEXFOLD_ASAN_ALL=1 runs them too.
 # Tests labelled "memory" measure resident memory, which under ASan holds its
-# quarantine of freed blocks: they run in the normal build only.
-label_args=(-LE 'slow|memory')
+# quarantine of freed blocks, and the one labelled "external" drives Simbody's
+# viewer process: they run in the normal build only.
+label_args=(-LE 'slow|memory|external')
 [ "${FLEXFOLD_ASAN_ALL:-0}" = 1 ] && label_args=()
 set +e
 ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS" "${label_args[@]}" ${FLEXFOLD_CTEST_ARGS:-}

@@ -64,6 +64,12 @@ set(FLEXFOLD_MEMORY_TESTS
 foreach(t ${FLEXFOLD_MEMORY_TESTS})
   string(APPEND slow_text "set_tests_properties(\"${t}\" PROPERTIES LABELS memory)\n")
 endforeach()
+# Simbody's real viewer under Xvfb: the test drives an uninstrumented GUI
+# process and Simbody's Visualizer threads, whose own allocations a leak
+# checker would report; the decoration generator it shows is checked under
+# the sanitizers by PlateDecorationsTest. Normal build only.
+string(APPEND slow_text
+  "set_tests_properties(\"SimbodyVisualizer.ShowsThePlateDrawnByTheDecorationGenerator\" PROPERTIES LABELS external)\n")
 file(WRITE "${slow_file}" "${slow_text}")
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${slow_file}")
 

@@ -5,6 +5,7 @@
 // single-DOF steady state).
 #include "flexfold/studies/Studies.h"
 
+#include "support/SmallWing.h"
 #include "support/TestSupport.h"
 
 #include <gmock/gmock.h>
@@ -28,31 +29,7 @@ using ::testing::HasSubstr;
 
 namespace {
 
-// A small Section-3-like wing (rectangles, 5 x 4 basis for speed).
-const char* kModel = R"(
-description = "test wing"
-[inner]
-span_m = 0.4
-root_chord_m = 0.4
-leading_edge_sweep_deg = 0.0
-trailing_edge_sweep_deg = 0.0
-thickness_m = 0.002
-density_kg_m3 = 1600.0
-[outer.planform]
-span_m = 0.2
-root_chord_m = 0.4
-leading_edge_sweep_deg = 0.0
-trailing_edge_sweep_deg = 0.0
-[outer.material]
-youngs_modulus_Pa = 10e9
-poisson_ratio = 0.3
-density_kg_m3 = 1600.0
-thickness_m = 0.002
-[outer.basis]
-kind = "polynomial"
-spanwise = 5
-chordwise = 4
-)";
+const std::string kModel = flexfold::test::smallWingModelToml(5, 4);
 
 const char* kScenario = R"(
 model = "wing.toml"

@@ -6,6 +6,7 @@
 #include "flexfold/studies/Studies.h"
 
 #include "support/MemoryProbe.h"
+#include "support/SmallWing.h"
 
 #include <gtest/gtest.h>
 
@@ -26,30 +27,7 @@ using flexfold::test::residentBytes;
 
 constexpr long long kMB = 1024 * 1024;
 
-// A small wing (rectangles, 4 x 3 basis), 3 modes, 0.1 s runs.
-const char* kModel = R"(
-[inner]
-span_m = 0.4
-root_chord_m = 0.4
-leading_edge_sweep_deg = 0.0
-trailing_edge_sweep_deg = 0.0
-thickness_m = 0.002
-density_kg_m3 = 1600.0
-[outer.planform]
-span_m = 0.2
-root_chord_m = 0.4
-leading_edge_sweep_deg = 0.0
-trailing_edge_sweep_deg = 0.0
-[outer.material]
-youngs_modulus_Pa = 10e9
-poisson_ratio = 0.3
-density_kg_m3 = 1600.0
-thickness_m = 0.002
-[outer.basis]
-kind = "polynomial"
-spanwise = 4
-chordwise = 3
-)";
+const std::string kModel = flexfold::test::smallWingModelToml(4, 3);
 
 const char* kScenario = R"(
 model = "wing.toml"

@@ -1,6 +1,7 @@
 // FrameReporter during a TimeStepper run, the contact sheet, and video
 // assembly with ffmpeg (skipped when ffmpeg is not installed).
 #include "flexfold/render/FrameReporter.h"
+#include "support/ScratchDir.h"
 
 #include <Simbody.h>
 #include <gtest/gtest.h>
@@ -19,23 +20,10 @@ using flexfold::FrameReporter;
 using flexfold::Image;
 using flexfold::OffscreenRenderer;
 
-// Per process, so that tests run in parallel by CTest never share files;
-// removed when the process exits.
-struct TempDir {
-    fs::path path =
-        fs::temp_directory_path() / ("flexfold-frames-test-" + std::to_string(::getpid()));
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(path, ec);
-    }
-};
-const TempDir kTempDir;
+const flexfold::test::ScratchDir kScratch("flexfold-frames-test-");
 
 std::string freshDir(const std::string& name) {
-    const fs::path dir = kTempDir.path / name;
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir.string();
+    return kScratch.freshDir(name);
 }
 
 // A pendulum released from 1 rad, rendered every 0.05 s over 0.5 s.

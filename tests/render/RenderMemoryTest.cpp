@@ -12,6 +12,7 @@
 #include "flexfold/render/ShadedSurface.h"
 
 #include "support/MemoryProbe.h"
+#include "support/ScratchDir.h"
 #include "support/TestSupport.h"
 
 #include <Simbody.h>
@@ -37,22 +38,10 @@ using flexfold::test::residentBytes;
 
 constexpr long long kMB = 1024 * 1024;
 
-// Per process, so that tests run in parallel by CTest never share files.
-struct TempDir {
-    fs::path path =
-        fs::temp_directory_path() / ("flexfold-memory-test-" + std::to_string(::getpid()));
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(path, ec);
-    }
-};
-const TempDir kTempDir;
+const flexfold::test::ScratchDir kScratch("flexfold-memory-test-");
 
 std::string freshDir(const std::string& name) {
-    const fs::path dir = kTempDir.path / name;
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir.string();
+    return kScratch.freshDir(name);
 }
 
 // A flag on the pendulum: a grid surface whose shape and scalar field

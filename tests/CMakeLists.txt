@@ -81,6 +81,13 @@ add_test(NAME BuildFlags.ConfigureStripsNDEBUG
     -DWORK_DIR=${PROJECT_BINARY_DIR}/configure-flags
     -P ${CMAKE_CURRENT_SOURCE_DIR}/build/ConfigureFlags.cmake)
 
+# The fuzzing step of CI configures: its instrumented core follows the layout.
+add_test(NAME BuildFlags.FuzzBuildConfigures
+  COMMAND ${CMAKE_COMMAND}
+    -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+    -DWORK_DIR=${PROJECT_BINARY_DIR}/configure-fuzz
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/build/ConfigureFuzz.cmake)
+
 # The install works: install into a scratch prefix and build a consumer
 # project with find_package(flexfold) against it.
 add_test(NAME InstalledPackageConsumer

@@ -1,8 +1,8 @@
 # libFuzzer targets (FLEXFOLD_BUILD_FUZZ=ON, clang only). See docs/robustness.md.
 #
-# The fuzz targets do not link flexfold_core: they link flexfold_fuzz_core, the
-# same sources compiled with -fsanitize=fuzzer-no-link,address,undefined, and
-# with toml++ compiled header-only (TOML_HEADER_ONLY=1) instead of Debian's
+# The fuzz targets do not link the layer libraries: they link flexfold_fuzz_core,
+# the sources of the layers they need compiled with
+# -fsanitize=fuzzer-no-link,address,undefined, and with toml++ compiled header-only (TOML_HEADER_ONLY=1) instead of Debian's
 # shared libtomlplusplus, so that the TOML parser itself is instrumented for
 # coverage and checked by the sanitizers.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -12,8 +12,18 @@ endif()
 set(FLEXFOLD_FUZZ_SANITIZERS address,undefined)
 set(FLEXFOLD_FUZZ_FLAGS -fno-omit-frame-pointer -fno-sanitize-recover=all -g)
 
-file(GLOB FLEXFOLD_FUZZ_CORE_SOURCES CONFIGURE_DEPENDS
-  ${PROJECT_SOURCE_DIR}/src/*.cpp ${PROJECT_SOURCE_DIR}/src/internal/*.cpp)
+# The readers live in the io and wing layers; they need the layers below them
+# (docs/architecture.md), and nothing above.
+set(FLEXFOLD_FUZZ_LAYERS util element io wing)
+set(FLEXFOLD_FUZZ_CORE_SOURCES)
+foreach(layer ${FLEXFOLD_FUZZ_LAYERS})
+  file(GLOB layer_sources CONFIGURE_DEPENDS
+    ${PROJECT_SOURCE_DIR}/src/${layer}/*.cpp ${PROJECT_SOURCE_DIR}/src/${layer}/internal/*.cpp)
+  if(NOT layer_sources)
+    message(FATAL_ERROR "fuzz build: no sources in src/${layer}/ (layer list out of date?)")
+  endif()
+  list(APPEND FLEXFOLD_FUZZ_CORE_SOURCES ${layer_sources})
+endforeach()
 
 # Some core sources write `Eigen::` after `using namespace SimTK;`, which gcc
 # accepts but clang rightly calls ambiguous (SimTK has a class Eigen). Until
@@ -44,7 +54,8 @@ add_library(flexfold_fuzz_core STATIC ${FLEXFOLD_FUZZ_SOURCES})
 target_include_directories(flexfold_fuzz_core PUBLIC ${PROJECT_SOURCE_DIR}/include
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_include_directories(flexfold_fuzz_core SYSTEM PUBLIC ${Simbody_INCLUDE_DIR})
-target_link_libraries(flexfold_fuzz_core PUBLIC ${Simbody_LIBRARIES} Eigen3::Eigen)
+target_link_libraries(flexfold_fuzz_core PUBLIC ${Simbody_LIBRARIES} Eigen3::Eigen
+  nlohmann_json::nlohmann_json)
 # TOML_HEADER_ONLY=1 and toml++'s assertions: see TomlFuzzConfig.h.
 target_compile_options(flexfold_fuzz_core PUBLIC -include ${CMAKE_CURRENT_SOURCE_DIR}/TomlFuzzConfig.h)
 target_compile_options(flexfold_fuzz_core PUBLIC

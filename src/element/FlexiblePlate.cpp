@@ -350,14 +350,20 @@ Vector FlexiblePlate::getModalAmplitudes(const State& s) const {
 }
 
 Vector FlexiblePlate::getModalRates(const State& s) const {
+    Vector etad(data_->n, 0.0);
+    if (data_->n > 0)
+        getModalRates(s, &etad[0]);
+    else
+        requireModel(s, "getModalRates");
+    return etad;
+}
+
+void FlexiblePlate::getModalRates(const State& s, Real* etaDot) const {
     requireModel(s, "getModalRates");
-    const int n = data_->n;
-    Vector etad(n, 0.0);
     internal::Buf z, e;
     data_->readZetaDot(s, z.data());
     data_->toModal(z.data(), e.data());
-    for (int i = 0; i < n; ++i) etad[i] = e[i];
-    return etad;
+    for (int i = 0; i < data_->n; ++i) etaDot[i] = e[i];
 }
 
 void FlexiblePlate::setModalAmplitudes(State& s, const Vector& eta) const {
@@ -409,65 +415,117 @@ void FlexiblePlate::setModalRates(State& s, const Vector& etaDot) const {
     }
 }
 
-double FlexiblePlate::calcDeflection(const State& s, double x, double y) const {
-    checkPoint(*data_->model, x, y, "calcDeflection");
-    const Vector eta = getModalAmplitudes(s);
+void FlexiblePlate::checkOwnPoint(const Point& p, const char* what) const {
+    const bool nonlinear = data_->options.fidelity == Fidelity::Nonlinear && data_->n > 0;
+    if (p.phi_.size() != size_t(data_->n) || p.H1_.empty() == nonlinear)
+        throw std::invalid_argument(std::string("FlexiblePlate::") + what +
+                                    ": the Point was made by another plate (makePoint of this "
+                                    "plate gives one)");
+}
+
+FlexiblePlate::Point FlexiblePlate::makePoint(double x, double y) const {
+    checkPoint(*data_->model, x, y, "makePoint");
+    const int n = data_->n;
+    Point p;
+    p.x_ = x;
+    p.y_ = y;
+    p.phi_.resize(size_t(n));
+    for (int i = 0; i < n; ++i) p.phi_[size_t(i)] = data_->model->evalMode(i, x, y).w;
+    if (data_->options.fidelity == Fidelity::Nonlinear && n > 0) {
+        p.H1_.resize(size_t(n) * n);
+        p.H2_.resize(size_t(n) * n);
+        data_->model->evalH(n, x, y, p.H1_.data(), p.H2_.data());
+    }
+    return p;
+}
+
+double FlexiblePlate::calcDeflection(const State& s, const Point& p) const {
+    requireModel(s, "calcDeflection");
+    checkOwnPoint(p, "calcDeflection");
+    internal::Buf z, eta;
+    data_->readZeta(s, z.data());
+    data_->toModal(z.data(), eta.data());
     double w = 0;
-    for (int i = 0; i < eta.size(); ++i) w += data_->model->evalMode(i, x, y).w * eta[i];
+    for (size_t i = 0; i < p.phi_.size(); ++i) w += p.phi_[i] * eta[i];
     return w;
 }
 
-Vec2 FlexiblePlate::calcInPlaneDisplacement(const State& s, double x, double y) const {
-    checkPoint(*data_->model, x, y, "calcInPlaneDisplacement");
-    const Vector eta = getModalAmplitudes(s);
-    if (data_->options.fidelity != Fidelity::Nonlinear) return Vec2(0);
-    const int n = eta.size();
-    std::vector<double> H1(size_t(n) * n), H2(size_t(n) * n);
-    data_->model->evalH(n, x, y, H1.data(), H2.data());
-    double ux = 0, uy = 0;
-    for (int i = 0; i < n; ++i)
-        for (int j = 0; j < n; ++j) {
-            ux -= 0.5 * eta[i] * eta[j] * H1[i * n + j];
-            uy -= 0.5 * eta[i] * eta[j] * H2[i * n + j];
-        }
-    return Vec2(ux, uy);
-}
-
-Vec3 FlexiblePlate::findPointLocationInFrame(const State& s, double x, double y) const {
-    const Vec2 U = calcInPlaneDisplacement(s, x, y);
-    return Vec3(x + U[0], y + U[1], calcDeflection(s, x, y));
-}
-
-Vec3 FlexiblePlate::findPointLocationInGround(const State& s, double x, double y) const {
-    return getFrame().findStationLocationInGround(s, findPointLocationInFrame(s, x, y));
-}
-
-Vec3 FlexiblePlate::findPointVelocityInGround(const State& s, double x, double y) const {
-    checkPoint(*data_->model, x, y, "findPointVelocityInGround");
-    const Vector eta = getModalAmplitudes(s), etad = getModalRates(s);
-    const int n = eta.size();
-    const PlateModel& m = *data_->model;
-    double w = 0, wd = 0, ux = 0, uy = 0, uxd = 0, uyd = 0;
-    for (int i = 0; i < n; ++i) {
-        const double phi = m.evalMode(i, x, y).w;
-        w += phi * eta[i];
-        wd += phi * etad[i];
-    }
-    std::vector<double> H1(size_t(n) * n), H2(size_t(n) * n);
-    if (data_->options.fidelity == Fidelity::Nonlinear) m.evalH(n, x, y, H1.data(), H2.data());
-    if (data_->options.fidelity == Fidelity::Nonlinear)
+Vec3 FlexiblePlate::findPointLocationInFrame(const State& s, const Point& p) const {
+    requireModel(s, "findPointLocationInFrame");
+    checkOwnPoint(p, "findPointLocationInFrame");
+    const int n = int(p.phi_.size());
+    internal::Buf z, eta;
+    data_->readZeta(s, z.data());
+    data_->toModal(z.data(), eta.data());
+    double w = 0, ux = 0, uy = 0;
+    for (int i = 0; i < n; ++i) w += p.phi_[size_t(i)] * eta[i];
+    if (!p.H1_.empty())
         for (int i = 0; i < n; ++i)
             for (int j = 0; j < n; ++j) {
-                const double h1 = H1[i * n + j], h2 = H2[i * n + j];
+                ux -= 0.5 * eta[i] * eta[j] * p.H1_[size_t(i * n + j)];
+                uy -= 0.5 * eta[i] * eta[j] * p.H2_[size_t(i * n + j)];
+            }
+    return Vec3(p.x_ + ux, p.y_ + uy, w);
+}
+
+Vec3 FlexiblePlate::findPointLocationInGround(const State& s, const Point& p) const {
+    return getFrame().findStationLocationInGround(s, findPointLocationInFrame(s, p));
+}
+
+Vec3 FlexiblePlate::findPointVelocityInGround(const State& s, const Point& p) const {
+    requireModel(s, "findPointVelocityInGround");
+    checkOwnPoint(p, "findPointVelocityInGround");
+    const int n = int(p.phi_.size());
+    internal::Buf z, eta, zd, etad;
+    data_->readZeta(s, z.data());
+    data_->toModal(z.data(), eta.data());
+    data_->readZetaDot(s, zd.data());
+    data_->toModal(zd.data(), etad.data());
+    double w = 0, wd = 0, ux = 0, uy = 0, uxd = 0, uyd = 0;
+    for (int i = 0; i < n; ++i) {
+        w += p.phi_[size_t(i)] * eta[i];
+        wd += p.phi_[size_t(i)] * etad[i];
+    }
+    if (!p.H1_.empty())
+        for (int i = 0; i < n; ++i)
+            for (int j = 0; j < n; ++j) {
+                const double h1 = p.H1_[size_t(i * n + j)], h2 = p.H2_[size_t(i * n + j)];
                 ux -= 0.5 * eta[i] * eta[j] * h1;
                 uy -= 0.5 * eta[i] * eta[j] * h2;
                 uxd -= etad[i] * eta[j] * h1;
                 uyd -= etad[i] * eta[j] * h2;
             }
     const MobilizedBody& F = getFrame();
-    const Vec3 p_F(x + ux, y + uy, w);
+    const Vec3 p_F(p.x_ + ux, p.y_ + uy, w);
     const Vec3 vrel_F(uxd, uyd, wd);
     return F.findStationVelocityInGround(s, p_F) + F.getBodyRotation(s) * vrel_F;
+}
+
+double FlexiblePlate::calcDeflection(const State& s, double x, double y) const {
+    checkPoint(*data_->model, x, y, "calcDeflection");
+    return calcDeflection(s, makePoint(x, y));
+}
+
+Vec2 FlexiblePlate::calcInPlaneDisplacement(const State& s, double x, double y) const {
+    checkPoint(*data_->model, x, y, "calcInPlaneDisplacement");
+    const Point p = makePoint(x, y);
+    const Vec3 r = findPointLocationInFrame(s, p);
+    return Vec2(r[0] - x, r[1] - y);
+}
+
+Vec3 FlexiblePlate::findPointLocationInFrame(const State& s, double x, double y) const {
+    checkPoint(*data_->model, x, y, "findPointLocationInFrame");
+    return findPointLocationInFrame(s, makePoint(x, y));
+}
+
+Vec3 FlexiblePlate::findPointLocationInGround(const State& s, double x, double y) const {
+    checkPoint(*data_->model, x, y, "findPointLocationInGround");
+    return findPointLocationInGround(s, makePoint(x, y));
+}
+
+Vec3 FlexiblePlate::findPointVelocityInGround(const State& s, double x, double y) const {
+    checkPoint(*data_->model, x, y, "findPointVelocityInGround");
+    return findPointVelocityInGround(s, makePoint(x, y));
 }
 
 double FlexiblePlate::calcStrainEnergy(const State& s) const {

@@ -49,6 +49,13 @@ void IntegrationOptions::validate() const {
                                     " is outside [0, 1]");
 }
 
+IntegrationOptions IntegrationOptions::forMethod(const std::string& method) {
+    IntegrationOptions o;
+    o.method = method;
+    o.validate();
+    return o;
+}
+
 struct SystemStepper::Impl {
     IntegrationOptions options;
     std::unique_ptr<SimTK::Integrator> integ;

@@ -369,6 +369,7 @@ struct FoldingWing::Impl {
         hingeFrames;  // hinge frame (z = axis) on the inboard body, plate convention
     std::unique_ptr<FlexiblePlate> plate;
     Vec2 tip;
+    FlexiblePlate::Point tipPoint;  // the tip's mode values, evaluated once
 };
 
 FoldingWing::FoldingWing(GeneralForceSubsystem& forces, MobilizedBody& parent,
@@ -465,6 +466,7 @@ FoldingWing::FoldingWing(GeneralForceSubsystem& forces, MobilizedBody& parent,
     if (!drives.empty()) Force::Custom(forces, new HingeActuatorForce(matter, std::move(drives)));
     const Planform& op = geometry.outerPlate->getPlanform();
     d.tip = Vec2(op.span_m, op.leadingEdgeY(op.span_m) + 0.5 * op.tipChord());
+    d.tipPoint = d.plate->makePoint(d.tip[0], d.tip[1]);
 }
 
 int FoldingWing::getNumHinges() const {
@@ -564,11 +566,11 @@ Vec2 FoldingWing::getTipPoint() const {
 }
 
 double FoldingWing::calcTipDeflection(const State& s) const {
-    return impl_->plate->calcDeflection(s, impl_->tip[0], impl_->tip[1]);
+    return impl_->plate->calcDeflection(s, impl_->tipPoint);
 }
 
 Vec3 FoldingWing::findTipLocationInGround(const State& s) const {
-    return impl_->plate->findPointLocationInGround(s, impl_->tip[0], impl_->tip[1]);
+    return impl_->plate->findPointLocationInGround(s, impl_->tipPoint);
 }
 
 std::vector<RigidCoordinate> FoldingWing::getHingeCoordinates() const {

@@ -18,9 +18,12 @@ std::string ScenarioResult::toJson(const ScenarioSpec& spec) const {
     j["damping_ratio"] = spec.dampingRatio;
     j["duration_s"] = spec.duration_s;
     j["end_time_s"] = endTime_s;
-    j["integrator"] = spec.integrator;
-    j["accuracy"] = spec.accuracy;
+    j["integrator"] = spec.integration.method;
+    j["accuracy"] = spec.integration.accuracy;
+    if (spec.integration.method == "generalized-alpha")
+        j["spectral_radius"] = spec.integration.spectralRadius;
     j["steps"] = steps;
+    j["realizations"] = realizations;
     j["rows"] = rows;
     j["wall_time_s"] = wallTime_s;
     j["max_abs_tip_deflection_m"] = maxAbsTipDeflection_m;

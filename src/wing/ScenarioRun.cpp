@@ -1,6 +1,7 @@
 #include "flexfold/wing/ScenarioRun.h"
 
 #include "flexfold/util/AtomicWrite.h"
+#include "wing/internal/RunPowers.h"
 #include "wing/internal/RunSampler.h"
 
 #include <algorithm>
@@ -18,27 +19,16 @@ using internal::RunStopped;
 
 namespace {
 
-/** Samples the run at every sample time (and at the report times the
- * TimeStepper lands on). */
+/** Samples the run at every report time. */
 class SampleReporter : public PeriodicEventReporter {
 public:
     SampleReporter(std::shared_ptr<RunSampler> sampler, double interval)
         : PeriodicEventReporter(interval), sampler_(std::move(sampler)) {}
-    void handleEvent(const State& s) const override { sampler_->sample(s, false); }
+    void handleEvent(const State& s) const override { sampler_->sample(s); }
 
 private:
     std::shared_ptr<RunSampler> sampler_;
 };
-
-std::unique_ptr<Integrator> makeIntegrator(const std::string& name, MultibodySystem& system) {
-    if (name == "rk-merson") return std::make_unique<RungeKuttaMersonIntegrator>(system);
-    if (name == "rk3") return std::make_unique<RungeKutta3Integrator>(system);
-    if (name == "rk-feldberg") return std::make_unique<RungeKuttaFeldbergIntegrator>(system);
-    if (name == "cpodes")
-        return std::make_unique<CPodesIntegrator>(system, CPodes::BDF, CPodes::Newton);
-    if (name == "verlet") return std::make_unique<VerletIntegrator>(system);
-    throw std::invalid_argument("unknown integrator '" + name + "'");
-}
 
 }  // namespace
 
@@ -48,6 +38,7 @@ struct ScenarioRun::Impl {
     SimbodyMatterSubsystem matter{system};
     GeneralForceSubsystem forces{system};
     std::unique_ptr<FoldingWing> wing;
+    Measure_<Vec3> work;  // ∫ (P_act, P_load, D) dt, three z states (RunPowers.h)
     std::shared_ptr<RunSampler> sampler;
     bool realized = false;
     State initial;
@@ -83,19 +74,16 @@ ScenarioRun::ScenarioRun(const ScenarioSpec& spec) : impl_(std::make_unique<Impl
     }
     if (spec.gravity) Force::UniformGravity(d.forces, d.matter, spec.gravity_m_s2);
 
-    // Power and energy are sampled more finely than the CSV rows (at least 16
-    // samples per period of the first retained mode), from interpolated states.
-    const PlateModel& pm = d.wing->getOuterPlate().getPlateModel();
-    const double T1 = 2 * Pi / pm.getNaturalFrequency_rad_s(0);
-    int rowEvery = std::max(1, int(std::ceil(spec.reportInterval_s / (T1 / 16) - 1e-9)));
-    rowEvery = std::min(rowEvery + rowEvery % 2, 64);  // even: rows fall on completed Simpson pairs
-    const double sampleInterval = spec.reportInterval_s / rowEvery;
-    const double ctol = spec.constraintTolerance > 0 ? spec.constraintTolerance : spec.accuracy;
+    // The work integrals are integrated with the motion; the sampler reads
+    // them, and everything else, at the report times only.
+    d.work = Measure_<Vec3>::Integrate(
+        d.forces, internal::RunPowerMeasure(d.forces, d.spec, *d.wing), Measure_<Vec3>(), Vec3(0));
+    const IntegrationOptions& io = spec.integration;
+    const double ctol = io.constraintTolerance > 0 ? io.constraintTolerance : io.accuracy;
     const double maxConstraintError =
         spec.maxConstraintErrorFactor * ctol * spec.wing.outerPlate.planform.span_m;
-    d.sampler =
-        std::make_shared<RunSampler>(d.spec, d.system, *d.wing, rowEvery, maxConstraintError);
-    d.system.addEventReporter(new SampleReporter(d.sampler, sampleInterval));
+    d.sampler = std::make_shared<RunSampler>(d.spec, d.system, *d.wing, d.work, maxConstraintError);
+    d.system.addEventReporter(new SampleReporter(d.sampler, spec.reportInterval_s));
 }
 
 ScenarioRun::~ScenarioRun() = default;
@@ -148,22 +136,17 @@ ScenarioResult ScenarioRun::run(const ScenarioRunOptions& options) {
     r.begin(options.control);
     const auto wallStart = std::chrono::steady_clock::now();
 
-    std::unique_ptr<Integrator> integ = makeIntegrator(sp.integrator, d.system);
-    integ->setAccuracy(sp.accuracy);
-    integ->setConstraintTolerance(sp.constraintTolerance > 0 ? sp.constraintTolerance
-                                                             : sp.accuracy);
-    if (sp.maxStep_s > 0) integ->setMaximumStepSize(sp.maxStep_s);
-
     ScenarioResult res;
     double tFail = 0;
-    // Simbody asserts (its Debian build keeps assertions) when an integrator
-    // that never initialised is asked for its time or step count.
-    bool initialized = false;
+    std::unique_ptr<SystemStepper> stepper;
     try {
-        TimeStepper ts(d.system, *integ);
         try {
-            ts.initialize(s0);
-            initialized = true;
+            stepper = std::make_unique<SystemStepper>(d.system, sp.integration);
+        } catch (const std::invalid_argument& e) {
+            throw std::invalid_argument(sp.fileName + ": [integrator]: " + e.what());
+        }
+        try {
+            stepper->initialize(s0);
         } catch (const std::exception& e) {
             throw RunStopped(
                 std::string("the initial state cannot be assembled (constraints that cannot be "
@@ -174,28 +157,27 @@ ScenarioResult ScenarioRun::run(const ScenarioRunOptions& options) {
         // Return every few hundred internal steps (and at every report) so
         // that a stop request is seen even when the step size has collapsed
         // and no report comes.
-        integ->setInternalStepLimit(200);
-        ts.setReportAllSignificantStates(true);
-        while (integ->getTime() < sp.duration_s * (1 - 1e-12) && !integ->isSimulationOver()) {
-            ts.stepTo(sp.duration_s);
-            r.checkStop(integ->getTime());
+        stepper->setInternalStepLimit(200);
+        while (stepper->getTime() < sp.duration_s * (1 - 1e-12) && !stepper->isSimulationOver()) {
+            stepper->stepTo(sp.duration_s);
+            r.checkStop(stepper->getTime());
         }
-        if (integ->getTime() < sp.duration_s * (1 - 1e-12)) {
+        if (stepper->getTime() < sp.duration_s * (1 - 1e-12)) {
             // The integrator ends a run early only on termination requests.
-            const std::string why =
-                integ->isSimulationOver()
-                    ? Integrator::getTerminationReasonString(integ->getTerminationReason())
-                    : std::string("unknown reason");
-            throw RunStopped("the integrator stopped early (" + why + ")", integ->getTime());
+            const std::string why = stepper->isSimulationOver() ? stepper->getTerminationReason()
+                                                                : std::string("unknown reason");
+            throw RunStopped("the integrator stopped early (" + why + ")", stepper->getTime());
         }
-        if (r.getLastTime() < sp.duration_s * (1 - 1e-12)) r.sample(integ->getState(), true);
+        if (r.getLastTime() < sp.duration_s * (1 - 1e-12)) r.sample(stepper->getState());
         res.complete = true;
+    } catch (const std::invalid_argument&) {
+        throw;
     } catch (const RunStopped& e) {
         res.failure = e.what();
         tFail = e.t;
     } catch (const std::exception& e) {
         res.failure = std::string("integration failed: ") + e.what();
-        tFail = initialized ? integ->getTime() : s0.getTime();
+        tFail = stepper ? stepper->getTime() : s0.getTime();
     }
     // Trim Simbody's multi-line messages to their first meaningful lines.
     if (res.failure.size() > 600) res.failure = res.failure.substr(0, 600) + "...";
@@ -205,7 +187,8 @@ ScenarioResult ScenarioRun::run(const ScenarioRunOptions& options) {
     const internal::EnergyLedger& e = r.getLedger();
     res.wallTime_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
-    res.steps = initialized ? integ->getNumStepsTaken() : 0;
+    res.steps = stepper ? int(stepper->getNumStepsTaken()) : 0;
+    res.realizations = stepper ? stepper->getNumRealizations() : 0;
     res.rows = r.getRecorder().getNumRows();
     res.endTime_s = std::max(r.getLastTime(), 0.0);
     res.maxAbsTipDeflection_m = r.getMaxAbsTipDeflection();

@@ -220,18 +220,27 @@ ScenarioSpec readScenarioDocument(const toml::table& root, const std::string& fi
 
     {
         TableReader r = TableReader::optional(root, file, "integrator");
-        r.checkKeys(
-            {"method", "accuracy", "constraint_tolerance", "max_step_s", "max_energy_growth"});
-        sp.integrator = r.getString("method", "rk-merson",
-                                    {"rk-merson", "rk3", "rk-feldberg", "cpodes", "verlet"});
-        sp.accuracy = r.getDouble("accuracy", 1e-6, Range{1e-14, 1.0, false, true}, "");
-        sp.constraintTolerance =
-            r.getDouble("constraint_tolerance", 0.0, Range{0.0, 1.0, false, true}, "");
-        sp.maxStep_s = r.getDouble("max_step_s", 0.0, Range::nonNegative(), "s");
-        if (sp.maxStep_s > sp.duration_s)
+        r.checkKeys({"method", "accuracy", "constraint_tolerance", "max_step_s", "spectral_radius",
+                     "max_energy_growth"});
+        const ScenarioSpec defaults;
+        IntegrationOptions& o = sp.integration;
+        o = IntegrationOptions::forMethod(
+            r.getString("method", defaults.integration.method, integrationMethodNames()));
+        o.accuracy = r.getDouble("accuracy", o.accuracy, Range{1e-14, 1.0, false, true}, "");
+        o.constraintTolerance = r.getDouble("constraint_tolerance", o.constraintTolerance,
+                                            Range{0.0, 1.0, false, true}, "");
+        o.maxStep_s = r.getDouble("max_step_s", o.maxStep_s, Range::nonNegative(), "s");
+        if (o.maxStep_s > sp.duration_s)
             r.fail("max_step_s", "longer than the run; allowed: 0 (unlimited) or <= duration_s = " +
                                      formatNumber(sp.duration_s) + " s");
-        sp.maxEnergyGrowth = r.getDouble("max_energy_growth", 0.5, Range::closed(0.0, 1e6), "");
+        if (r.has("spectral_radius") && o.method != "generalized-alpha")
+            r.fail(
+                "spectral_radius",
+                "applies to method = \"generalized-alpha\" only (method is \"" + o.method + "\")");
+        o.spectralRadius =
+            r.getDouble("spectral_radius", o.spectralRadius, Range::closed(0.0, 1.0), "");
+        sp.maxEnergyGrowth =
+            r.getDouble("max_energy_growth", defaults.maxEnergyGrowth, Range::closed(0.0, 1e6), "");
     }
     {
         TableReader r = TableReader::optional(root, file, "gravity");

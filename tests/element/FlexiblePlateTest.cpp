@@ -816,4 +816,79 @@ TEST(FlexiblePlate, SeveralPlatesInOneSystemAreIndependent) {
         EXPECT_NEAR(lin.frequencies_Hz[i] / expected[i], 1.0, 1e-8) << "root " << i;
 }
 
+TEST(FlexiblePlate, PrecomputedPointsGiveTheModalSums) {
+    // A Point's deflection, location and velocity against sums written out
+    // from the plate model's own mode values and foreshortening integrals:
+    // w = Σ φ_i η_i, U = −½ Σ η_i η_j H_ij, v_rel = (−Σ η̇_i η_j H_ij, w'), on
+    // a plate welded to Ground (so v_GP = v_rel).
+    auto model = makePlate(0.2, 0.4, 0.3, 5, 3);
+    for (Fidelity fid : {Fidelity::Linear, Fidelity::Nonlinear}) {
+        MultibodySystem system;
+        SimbodyMatterSubsystem matter(system);
+        GeneralForceSubsystem forces(system);
+        MobilizedBody::Weld frame(matter.Ground(),
+                                  Body::Rigid(MassProperties(1, Vec3(0), Inertia(1))));
+        FlexiblePlateOptions o;
+        o.fidelity = fid;
+        o.numModes = 4;
+        FlexiblePlate plate(forces, frame, model, o);
+        State s = system.realizeTopology();
+        Vector eta(4), etad(4);
+        for (int i = 0; i < 4; ++i) {
+            eta[i] = 1e-3 * (i + 1) * (i % 2 ? -1 : 1);
+            etad[i] = 2e-2 * (4 - i);
+        }
+        plate.setModalAmplitudes(s, eta);
+        plate.setModalRates(s, etad);
+        system.realize(s, Stage::Velocity);
+        const double x = 0.15, y = 0.27;
+        const FlexiblePlate::Point p = plate.makePoint(x, y);
+        EXPECT_EQ(p.x_m(), x);
+        double w = 0, wd = 0, ux = 0, uy = 0, uxd = 0, uyd = 0;
+        for (int i = 0; i < 4; ++i) {
+            const double phi = model->evalMode(i, x, y).w;
+            w += phi * eta[i];
+            wd += phi * etad[i];
+            if (fid != Fidelity::Nonlinear) continue;
+            for (int j = 0; j < 4; ++j) {
+                ux -= 0.5 * eta[i] * eta[j] * model->evalH1(i, j, x, y);
+                uy -= 0.5 * eta[i] * eta[j] * model->evalH2(i, j, x, y);
+                uxd -= etad[i] * eta[j] * model->evalH1(i, j, x, y);
+                uyd -= etad[i] * eta[j] * model->evalH2(i, j, x, y);
+            }
+        }
+        const double tol = 1e-12 * (std::abs(w) + 1e-9);
+        EXPECT_NEAR(plate.calcDeflection(s, p), w, tol);
+        const Vec3 r = plate.findPointLocationInFrame(s, p);
+        EXPECT_NEAR(r[0], x + ux, 1e-15);
+        EXPECT_NEAR(r[1], y + uy, 1e-15);
+        EXPECT_NEAR(r[2], w, tol);
+        EXPECT_LT((plate.findPointLocationInGround(s, p) - r).norm(), 1e-15);
+        const Vec3 v = plate.findPointVelocityInGround(s, p);
+        EXPECT_NEAR(v[0], uxd, 1e-14);
+        EXPECT_NEAR(v[1], uyd, 1e-14);
+        EXPECT_NEAR(v[2], wd, 1e-12 * std::abs(wd));
+        // The (x, y) forms are the same numbers.
+        EXPECT_EQ(plate.calcDeflection(s, x, y), plate.calcDeflection(s, p));
+        EXPECT_THROW(plate.makePoint(5.0, 0.1), std::invalid_argument);
+    }
+    // A Point belongs to the plate that made it.
+    MultibodySystem system;
+    SimbodyMatterSubsystem matter(system);
+    GeneralForceSubsystem forces(system);
+    MobilizedBody::Weld frame(matter.Ground(), Body::Rigid(MassProperties(1, Vec3(0), Inertia(1))));
+    FlexiblePlateOptions o3, o5;
+    o3.numModes = 3;
+    o5.numModes = 5;
+    FlexiblePlate a(forces, frame, model, o3), b(forces, frame, model, o5);
+    State s = system.realizeTopology();
+    system.realize(s, Stage::Position);
+    try {
+        b.calcDeflection(s, a.makePoint(0.1, 0.1));
+        ADD_FAILURE() << "a Point of another plate was accepted";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("another plate"), std::string::npos) << e.what();
+    }
+}
+
 }  // namespace flexfold_test

@@ -130,12 +130,21 @@ inline std::string brokenInvariant(const ScenarioSpec& sp) {
         return "1 <= modes <= the outer plate's basis size";
     if (!(finite(sp.dampingRatio) && sp.dampingRatio >= 0 && sp.dampingRatio < 10))
         return "0 <= damping_ratio < 10";
-    if (!(finite(sp.accuracy) && sp.accuracy >= 1e-14 && sp.accuracy <= 1))
+    if (!(finite(sp.integration.accuracy) && sp.integration.accuracy >= 1e-14 &&
+          sp.integration.accuracy <= 1))
         return "1e-14 <= accuracy <= 1";
-    if (!(finite(sp.constraintTolerance) && sp.constraintTolerance >= 0 &&
-          sp.constraintTolerance <= 1))
+    if (!(finite(sp.integration.constraintTolerance) && sp.integration.constraintTolerance >= 0 &&
+          sp.integration.constraintTolerance <= 1))
         return "0 <= constraint_tolerance <= 1";
-    if (!(finite(sp.maxStep_s) && sp.maxStep_s >= 0)) return "max_step_s finite and >= 0";
+    if (!(finite(sp.integration.maxStep_s) && sp.integration.maxStep_s >= 0))
+        return "max_step_s finite and >= 0";
+    if (!(sp.integration.spectralRadius >= 0 && sp.integration.spectralRadius <= 1))
+        return "0 <= spectral_radius <= 1";
+    try {
+        sp.integration.validate();
+    } catch (const std::invalid_argument& e) {
+        return std::string("the integration options validate: ") + e.what();
+    }
     for (int i = 0; i < 3; ++i)
         if (!finite(sp.gravity_m_s2[i])) return "gravity finite";
     if (sp.gravity && !(sp.gravity_m_s2.norm() > 0)) return "enabled gravity is non-zero";

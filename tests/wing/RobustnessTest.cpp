@@ -391,7 +391,8 @@ TEST(FailedRun, IntegratorFailureOnANaNForceIsReported) {
     EXPECT_TRUE(r.failure.find("integration failed") != std::string::npos ||
                 r.failure.find("non-finite") != std::string::npos)
         << r.failure;
-    EXPECT_GT(r.endTime_s, 0.04);
+    // The last report before the failing step (t = 0.04 or 0.05 s).
+    EXPECT_GE(r.endTime_s, 0.04 - 1e-12);
     EXPECT_LT(r.endTime_s, 0.1);
     EXPECT_GE(expectMarkedCsv(o.outDir + "/timeseries.csv", ""), 4);
     expectPartialSummary(o.outDir + "/summary.json", "");

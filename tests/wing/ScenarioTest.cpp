@@ -7,12 +7,15 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <unistd.h>
 
@@ -44,7 +47,9 @@ const std::string& scratch() {
 
 // A short, valid scenario: Section 3 wing, the fold hinge driven by the
 // paper's torque form, root locked, no gravity, undamped. `extra` is appended
-// (TOML tables), `top` goes before the first table.
+// (TOML tables), `top` goes before the first table. Integrated tightly
+// (RK-Merson 1e-7) so that the energy balance checks the model, not the
+// integrator.
 std::string scenarioText(const std::string& top = "", const std::string& extra = "",
                          const std::string& fold =
                              "mode = \"free\"\n[hinges.fold.torque]\nkind = \"sine\"\n"
@@ -52,7 +57,8 @@ std::string scenarioText(const std::string& top = "", const std::string& extra =
     return "description = \"test\"\nmodel = \"" + kModel +
            "\"\nfidelity = \"linear\"\nmodes = 3\nduration_s = 0.2\nreport_interval_s = 0.01\n" +
            top +
-           "\n[integrator]\naccuracy = 1e-7\n[hinges.root]\nmode = \"locked\"\n[hinges.fold]\n" +
+           "\n[integrator]\nmethod = \"rk-merson\"\naccuracy = 1e-7\n[hinges.root]\nmode = "
+           "\"locked\"\n[hinges.fold]\n" +
            fold + "\n[frames]\nenabled = false\n" + extra;
 }
 
@@ -290,6 +296,102 @@ TEST(Scenario, PlateLoadsDoTheWorkTheEnergyBalanceCounts) {
             << r.finalEnergy_J - r.initialEnergy_J;
         EXPECT_GT(r.maxAbsTipDeflection_m, 1e-5);
     }
+}
+
+TEST(Scenario, IntegratorTableChoosesTheMethodAndItsDefaults) {
+    // No [integrator] keys: generalized-alpha at its default accuracy.
+    const std::string noTable = "description = \"t\"\nmodel = \"" + kModel +
+                                "\"\nduration_s = 0.2\n[frames]\nenabled = false\n";
+    const ScenarioSpec d = parse(noTable);
+    EXPECT_EQ(d.integration.method, "generalized-alpha");
+    EXPECT_EQ(d.integration.accuracy, 1e-6);
+    EXPECT_EQ(d.integration.spectralRadius, 0.8);
+    // A method without an accuracy takes the default accuracy.
+    const ScenarioSpec rk = parse(noTable + "[integrator]\nmethod = \"rk-merson\"\n");
+    EXPECT_EQ(rk.integration.method, "rk-merson");
+    EXPECT_EQ(rk.integration.accuracy, 1e-6);
+    const ScenarioSpec ga =
+        parse(noTable + "[integrator]\nmethod = \"generalized-alpha\"\nspectral_radius = 0.5\n");
+    EXPECT_EQ(ga.integration.spectralRadius, 0.5);
+    EXPECT_EQ(ga.integration.accuracy, 1e-6);
+    expectError(noTable + "[integrator]\nmethod = \"rk3\"\nspectral_radius = 0.5\n",
+                {"test.toml", "spectral_radius", "generalized-alpha", "rk3"});
+    expectError(noTable + "[integrator]\nspectral_radius = 1.5\n",
+                {"test.toml", "spectral_radius", "1.5"});
+    expectError(noTable + "[integrator]\nmethod = \"euler\"\n",
+                {"test.toml", "method", "euler", "generalized-alpha", "rk-merson"});
+    EXPECT_THROW(IntegrationOptions::forMethod("euler"), std::invalid_argument);
+}
+
+// The default integration against a converged one (RK-Merson at 1e-9) on a
+// free, torque-driven fold of the nonlinear plate: the hinge angle and the
+// tip's height agree to 0.1 % RMS of their peaks; the tip deflection, a
+// fraction of a millimetre that no integrator at accuracy 1e-6 resolves to
+// that level, to no worse than twice the error of the former default
+// (RK-Merson 1e-6); and the energy balance of each run closes.
+TEST(Scenario, DefaultIntegrationAgreesWithAConvergedRun) {
+    ScenarioSpec base = parse(scenarioText());
+    base.fidelity = Fidelity::Nonlinear;
+    base.duration_s = 1.0;
+    base.integration = ScenarioSpec().integration;  // the default
+    ASSERT_EQ(base.integration.method, "generalized-alpha");
+    std::vector<ScenarioSpec> specs(3, base);
+    specs[1].integration = IntegrationOptions::forMethod("rk-merson");  // the former default
+    specs[2].integration = IntegrationOptions::forMethod("rk-merson");
+    specs[2].integration.accuracy = 1e-9;
+    const std::vector<std::string> cols = {"theta2_deg", "tip_z_m", "w_tip_m"};
+    std::vector<std::vector<std::vector<double>>> h(3, std::vector<std::vector<double>>(3));
+    long realizations[3] = {0, 0, 0};
+    for (int k = 0; k < 3; ++k) {
+        ScenarioRun run(specs[size_t(k)]);
+        const std::string out = scratch() + "/default-integration-" + std::to_string(k);
+        ScenarioRunOptions o;
+        o.outDir = out;
+        const ScenarioResult r = run.run(o);
+        ASSERT_TRUE(r.complete) << r.failure;
+        realizations[k] = r.realizations;
+        EXPECT_LT(std::abs(r.energyResidual_J), (k == 0 ? 1e-5 : 1e-7) * r.energyScale_J) << k;
+        std::istringstream csv(readFile(out + "/timeseries.csv"));
+        std::string line;
+        std::getline(csv, line);  // comment
+        std::getline(csv, line);  // header
+        std::vector<int> at;
+        for (const std::string& c : cols) {
+            int col = 0;
+            for (size_t p = 0; p < line.find(c + ","); ++p) col += line[p] == ',';
+            at.push_back(col);
+        }
+        while (std::getline(csv, line)) {
+            std::vector<double> cells;
+            std::istringstream in(line);
+            std::string cell;
+            while (std::getline(in, cell, ',')) cells.push_back(std::stod(cell));
+            for (size_t c = 0; c < cols.size(); ++c)
+                h[size_t(k)][c].push_back(cells[size_t(at[c])]);
+        }
+    }
+    auto rmsError = [&](int k, size_t c) {
+        const std::vector<double>&a = h[size_t(k)][c], &ref = h[2][c];
+        EXPECT_EQ(a.size(), 101u);
+        EXPECT_EQ(ref.size(), a.size());
+        double peak = 0, sum = 0;
+        for (size_t i = 0; i < a.size() && i < ref.size(); ++i) {
+            peak = std::max(peak, std::abs(ref[i]));
+            sum += (a[i] - ref[i]) * (a[i] - ref[i]);
+        }
+        EXPECT_GT(peak, 0.0);
+        return std::sqrt(sum / double(a.size())) / peak;
+    };
+    for (size_t c = 0; c < 2; ++c) EXPECT_LT(rmsError(0, c), 1e-3) << cols[c];
+    const double wGa = rmsError(0, 2), wRk = rmsError(1, 2);
+    EXPECT_LT(wGa, 2 * wRk);
+    std::printf(
+        "[ integration ] default (generalized-alpha): theta2 %.2g %%, tip height %.2g %%, "
+        "w_tip %.2g %% RMS of the peak, %ld realizations; RK-Merson 1e-6: w_tip %.2g %%, "
+        "%ld realizations\n",
+        100 * rmsError(0, 0), 100 * rmsError(0, 1), 100 * wGa, realizations[0], 100 * wRk,
+        realizations[1]);
+    EXPECT_LT(realizations[0], realizations[1]);
 }
 
 TEST(Scenario, InterruptedRunIsMarkedPartial) {

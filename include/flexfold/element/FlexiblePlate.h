@@ -152,6 +152,9 @@ public:
      * deflection is w = Σ φ_i η_i with φ_i in kg^-½). */
     SimTK::Vector getModalAmplitudes(const SimTK::State& state) const;
     SimTK::Vector getModalRates(const SimTK::State& state) const;
+    /** η̇ into etaDot[0 .. getNumModes()), allocating nothing: for hot paths
+     * (a Force, Measure or reporter called at every realization). */
+    void getModalRates(const SimTK::State& state, SimTK::Real* etaDot) const;
     /** Sets η (and η̇) and the carriers' in-plane coordinates consistently,
      * so that the constraints hold exactly. */
     void setModalAmplitudes(SimTK::State& state, const SimTK::Vector& eta) const;
@@ -166,6 +169,28 @@ public:
     SimTK::Vec3 findPointLocationInGround(const SimTK::State& state, double x_m, double y_m) const;
     /** Velocity of the material point in Ground, v_GP (state at Velocity). */
     SimTK::Vec3 findPointVelocityInGround(const SimTK::State& state, double x_m, double y_m) const;
+    /** A material point of the plate with its mode values φ_i(x, y) and
+     * foreshortening integrals H1_ij, H2_ij(x, y) evaluated once, so that its
+     * deflection, location and velocity cost O(n²) multiply-adds at every
+     * sample instead of a mode evaluation (makePoint checks the point). */
+    class Point {
+    public:
+        double x_m() const { return x_; }
+        double y_m() const { return y_; }
+
+    private:
+        friend class FlexiblePlate;
+        double x_ = 0, y_ = 0;
+        std::vector<double> phi_, H1_, H2_;  // n, n×n, n×n (H empty unless nonlinear)
+    };
+    /** Throws std::invalid_argument if (x, y) is outside the planform; the
+     * queries below throw it for a Point made by another plate. */
+    Point makePoint(double x_m, double y_m) const;
+    double calcDeflection(const SimTK::State& state, const Point& point) const;
+    SimTK::Vec3 findPointLocationInFrame(const SimTK::State& state, const Point& point) const;
+    SimTK::Vec3 findPointLocationInGround(const SimTK::State& state, const Point& point) const;
+    SimTK::Vec3 findPointVelocityInGround(const SimTK::State& state, const Point& point) const;
+
     /** Bending strain energy ½ ηᵀ K η [J]. */
     double calcStrainEnergy(const SimTK::State& state) const;
     /** Deformed surface for drawing: nu×nv grid over the planform (mapped
@@ -179,6 +204,7 @@ public:
 
 private:
     void requireModel(const SimTK::State& state, const char* what) const;
+    void checkOwnPoint(const Point& point, const char* what) const;
     std::shared_ptr<internal::PlateData> data_;
 };
 

@@ -34,6 +34,10 @@ struct IntegrationOptions {
     double spectralRadius = 0.8;     ///< generalized-alpha only: rho_inf in [0, 1]
     /** Throws std::invalid_argument naming the bad value and its range. */
     void validate() const;
+    /** Default options of `method` (the accuracy 1e-6 of every method);
+     * throws std::invalid_argument naming an unknown method and the known
+     * ones. */
+    static IntegrationOptions forMethod(const std::string& method);
 };
 
 /** The method names IntegrationOptions::method accepts, in a fixed order. */

@@ -1,9 +1,12 @@
 #pragma once
 /** @file
  * The scenario run: a Simbody System with a FoldingWing on Ground, gravity,
- * loads, an integrator driven by a TimeStepper, and a sampler that records
- * the time series, keeps the energy balance, checks the state's health and
- * reports progress (src/wing/internal/RunSampler.h).
+ * loads, advanced by a SystemStepper (the scenario's [integrator]:
+ * generalized-alpha by default, or one of Simbody's integrators), and a
+ * sampler that records the time series at the report times, keeps the
+ * energy balance (its work integrals are z states integrated with the
+ * motion), checks the state's health and reports progress
+ * (src/wing/internal/RunSampler.h).
  *
  * Run outputs (all written atomically: temporary name, then rename):
  * OUT/timeseries.csv and OUT/summary.json. A run that fails (integrator

@@ -12,6 +12,7 @@
  * by π about X. With this placement a positive hinge angle folds the tip
  * UP (towards +Z), as for the right wing of an aircraft.
  */
+#include "flexfold/element/SystemStepper.h"
 #include "flexfold/wing/TimeSignal.h"
 #include "flexfold/wing/WingFile.h"
 
@@ -54,10 +55,12 @@ struct ScenarioSpec {
     double dampingRatio = 0;
     double duration_s = 1;
     double reportInterval_s = 0.01;
-    std::string integrator = "rk-merson";  ///< rk-merson, rk3, rk-feldberg, cpodes, verlet
-    double accuracy = 1e-6;
-    double constraintTolerance = 0;  ///< 0: = accuracy
-    double maxStep_s = 0;            ///< 0: unlimited
+    /** The [integrator] table: method, accuracy, constraint tolerance,
+     * largest step, spectral radius (SystemStepper.h). Default:
+     * generalized-alpha, ρ∞ = 0.8, accuracy 1e-6: the cheapest choice that
+     * keeps the tip and hinge histories of the shipped scenarios within
+     * 0.1 % of a converged run (docs/integration.md). */
+    IntegrationOptions integration = IntegrationOptions::forMethod("generalized-alpha");
     /** The run stops ("energy growing without bound") when the energy the
      * integration created, E − E0 − W_act − W_load + D_damp, exceeds this
      * fraction of the energy scale (ScenarioResult::energyScale_J). Energy

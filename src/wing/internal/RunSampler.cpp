@@ -3,6 +3,7 @@
 #include "util/Require.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 
@@ -15,48 +16,18 @@ namespace {
 const double kDeg = Pi / 180.0;
 }  // namespace
 
-// ------------------------------------------------------------ integrals ----
-
-void SimpsonIntegral::start(double t, double f) {
-    t0_ = t;
-    f0_ = f;
-    pending_ = false;
-    done_ = value_ = 0;
-}
-
-void SimpsonIntegral::add(double t, double f) {
-    if (!pending_) {
-        t1_ = t;
-        f1_ = f;
-        pending_ = true;
-        value_ = done_ + 0.5 * (t1_ - t0_) * (f0_ + f1_);
-        return;
-    }
-    const double h0 = t1_ - t0_, h1 = t - t1_;
-    done_ += (h0 + h1) / 6 *
-             ((2 - h1 / h0) * f0_ + (h0 + h1) * (h0 + h1) / (h0 * h1) * f1_ + (2 - h0 / h1) * f);
-    t0_ = t;
-    f0_ = f;
-    pending_ = false;
-    value_ = done_;
-}
-
 // --------------------------------------------------------------- ledger ----
 
-void EnergyLedger::add(double t, double actuatorPower, double loadPower, double dampingRate,
+void EnergyLedger::add(double actuatorWork, double loadWork, double dampingLoss,
                        double kineticEnergy, double strainEnergy, double energy) {
     if (!started_) {
-        actuator_.start(t, actuatorPower);
-        load_.start(t, loadPower);
-        damping_.start(t, dampingRate);
         started_ = true;
         E0_ = energy;
-    } else if (t > lastT_) {
-        actuator_.add(t, actuatorPower);
-        load_.add(t, loadPower);
-        damping_.add(t, dampingRate);
     }
-    lastT_ = t;
+    actuator_ = actuatorWork;
+    load_ = loadWork;
+    maxWork_ = std::max(maxWork_, std::abs(actuatorWork) + std::abs(loadWork));
+    damping_ = dampingLoss;
     E_ = energy;
     maxKE_ = std::max(maxKE_, kineticEnergy);
     maxStrain_ = std::max(maxStrain_, strainEnergy);
@@ -67,8 +38,7 @@ double EnergyLedger::residual() const {
 }
 
 double EnergyLedger::scale() const {
-    return std::max(
-        {std::abs(actuatorWork()) + std::abs(loadWork()), dampingLoss(), maxKE_ + maxStrain_});
+    return std::max({maxWork_, dampingLoss(), maxKE_ + maxStrain_});
 }
 
 // --------------------------------------------------------------- health ----
@@ -100,8 +70,10 @@ void RunHealth::checkConstraintError(double error_m, double t) const {
                          t);
 }
 
-void RunHealth::checkEnergyBalance(const EnergyLedger& ledger, long sampleCount, double t) const {
-    if (!(maxEnergyGrowth_ > 0) || sampleCount < 16 || sampleCount % 2 != 0) return;
+void RunHealth::checkEnergyBalance(const EnergyLedger& ledger, long reportCount, double t) const {
+    // Not in the first reports, where the energy that moved is still of the
+    // order of the integrator's absolute error.
+    if (!(maxEnergyGrowth_ > 0) || reportCount < kEnergyCheckGraceReports) return;
     // Energy created by the integration (the balance's residual), against the
     // energy that moved; a floor keeps round-off of E0 from counting.
     const double created = ledger.residual();
@@ -125,10 +97,12 @@ void TimeSeriesRecorder::addRow(const std::vector<double>& row, double t) {
             throw RunStopped("non-finite value in CSV column " +
                                  (i < columns_.size() ? columns_[i] : std::to_string(i)),
                              t);
+    // std::to_chars with a precision formats exactly as printf's %.10g.
     char b[32];
     for (size_t i = 0; i < row.size(); ++i) {
-        std::snprintf(b, sizeof b, "%.10g", row[i]);
-        rowsText_ += b;
+        const std::to_chars_result r =
+            std::to_chars(b, b + sizeof b, row[i], std::chars_format::general, 10);
+        rowsText_.append(b, r.ptr);
         rowsText_ += i + 1 < row.size() ? ',' : '\n';
     }
     ++rows_;
@@ -150,15 +124,18 @@ void TimeSeriesRecorder::clear() {
 // -------------------------------------------------------------- sampler ----
 
 RunSampler::RunSampler(const ScenarioSpec& spec, const MultibodySystem& system,
-                       const FoldingWing& wing, int rowEvery, double maxConstraintError_m)
+                       const FoldingWing& wing, const Measure_<Vec3>& work,
+                       double maxConstraintError_m)
     : spec_(spec),
       system_(system),
       wing_(wing),
-      rowEvery_(rowEvery),
+      work_(work),
       health_(maxConstraintError_m, spec.maxConstraintErrorFactor, spec.maxEnergyGrowth),
       validity_(wing.getOuterPlate()) {
-    const PlateModel& pm = wing.getOuterPlate().getPlateModel();
-    for (int i = 0; i < spec.numModes; ++i) omega_.push_back(pm.getNaturalFrequency_rad_s(i));
+    // Energies need Dynamics; a prescribed hinge's torque is the motion's
+    // generalized force, known at Acceleration only (FoldingWing::calcHingeTorque).
+    for (const ScenarioHinge& h : spec.hinges)
+        if (h.actuation.mode == HingeActuation::Mode::Prescribed) stage_ = Stage::Acceleration;
     const int nh = wing.getNumHinges();
     std::vector<std::string> c{"t_s"};
     for (int k = 0; k < nh; ++k) c.push_back("theta" + std::to_string(k + 1) + "_deg");
@@ -190,33 +167,18 @@ void RunSampler::checkStop(double t) const {
     if (control_.stopRequested()) throw RunStopped(control_.stopReason(), t);
 }
 
-void RunSampler::sample(const State& s, bool forceRow) {
+void RunSampler::sample(const State& s) {
     const double t = s.getTime();
     checkStop(t);
     health_.checkState(s);
-    system_.realize(s, Stage::Acceleration);
+    system_.realize(s, stage_);
     const FlexiblePlate& plate = wing_.getOuterPlate();
     const Vector eta = plate.getModalAmplitudes(s);
-    const Vector etad = plate.getModalRates(s);
-    const double Pact = wing_.calcActuatorPower(s);
-    double Pload = 0;
-    if (spec_.hasModalLoad && spec_.modalLoadMode < etad.size())
-        Pload += spec_.modalLoad(t) * etad[spec_.modalLoadMode];
-    if (spec_.hasPointLoad) {
-        const Vec3 dirUnit = spec_.pointLoadDirection / spec_.pointLoadDirection.norm();
-        const Vec3 dir_G =
-            spec_.pointLoadInGround ? dirUnit : plate.getFrame().getBodyRotation(s) * dirUnit;
-        const Vec3 v = plate.findPointVelocityInGround(s, spec_.pointLoadPoint_m[0],
-                                                       spec_.pointLoadPoint_m[1]);
-        Pload += spec_.pointLoad(t) * (~dir_G * v);
-    }
-    double D = 0;
-    for (int i = 0; i < etad.size(); ++i)
-        D += 2 * spec_.dampingRatio * omega_[size_t(i)] * etad[i] * etad[i];
+    const Vec3 work = work_.getValue(s);
     const double KE = system_.calcKineticEnergy(s);
     const double strain = plate.calcStrainEnergy(s);
     const double E = system_.calcEnergy(s);
-    ledger_.add(t, Pact, Pload, D, KE, strain, E);
+    ledger_.add(work[0], work[1], work[2], KE, strain, E);
     lastT_ = t;
     const double w = wing_.calcTipDeflection(s);
     health_.checkFinite(w, E, t);
@@ -237,7 +199,7 @@ void RunSampler::sample(const State& s, bool forceRow) {
     lastAngles_.assign(size_t(nh), 0.0);
     for (int k = 0; k < nh; ++k) lastAngles_[size_t(k)] = wing_.getHingeAngle(s, k) / kDeg;
 
-    if (spec_.writeCsv && (forceRow || samples_ % rowEvery_ == 0)) {
+    if (spec_.writeCsv) {
         const Vec3 tip = wing_.findTipLocationInGround(s);
         std::vector<double> row;
         row.reserve(recorder_.getColumns().size());

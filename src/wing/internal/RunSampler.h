@@ -1,9 +1,9 @@
 #pragma once
 // The scenario runner's sampling, in three pieces that each do one thing:
 // RunHealth (is the state still sound?), EnergyLedger (the energy balance
-// E - E0 - W_act - W_load + D and its work integrals) and TimeSeriesRecorder
+// E - E0 - W_act - W_load + D, with the work integrals of RunPowers.h) and TimeSeriesRecorder
 // (the CSV rows), driven by RunSampler, which a PeriodicEventReporter calls
-// at every sample time. Progress goes through the run's RunControl.
+// at every report time. Progress goes through the run's RunControl.
 #include "flexfold/element/PlateValidity.h"
 #include "flexfold/util/RunControl.h"
 #include "flexfold/wing/FoldingWing.h"
@@ -25,44 +25,30 @@ struct RunStopped : std::runtime_error {
     RunStopped(const std::string& why, double time) : std::runtime_error(why), t(time) {}
 };
 
-/** ∫ f dt over samples by Simpson's rule over pairs of intervals (exact for
- * cubics; the unequal-interval form), with the trapezoid over a trailing
- * unpaired interval when the value is read between pairs. */
-class SimpsonIntegral {
-public:
-    void start(double t, double f);
-    void add(double t, double f);
-    double value() const { return value_; }
-
-private:
-    double t0_ = 0, f0_ = 0, t1_ = 0, f1_ = 0;  // the pair's start, and its middle (if pending)
-    bool pending_ = false;
-    double done_ = 0;   // integral up to t0
-    double value_ = 0;  // integral up to the latest sample
-};
-
 /** The energy balance of a run: the energy E of the system against the
  * work of the actuators and loads and the modal damping loss. */
 class EnergyLedger {
 public:
-    /** One sample: powers [W], the damping dissipation rate D [W], kinetic,
-     * strain and total energy [J]. The first sample starts the integrals. */
-    void add(double t, double actuatorPower, double loadPower, double dampingRate,
-             double kineticEnergy, double strainEnergy, double energy);
+    /** One sample: the work integrals (actuator work, load work [J] and the
+     * damping loss [J], integrated with the motion: RunPowers.h), kinetic,
+     * strain and total energy [J]. The first sample sets E0. */
+    void add(double actuatorWork, double loadWork, double dampingLoss, double kineticEnergy,
+             double strainEnergy, double energy);
     double initialEnergy() const { return E0_; }
     double energy() const { return E_; }
-    double actuatorWork() const { return actuator_.value(); }
-    double loadWork() const { return load_.value(); }
-    double dampingLoss() const { return damping_.value(); }
+    double actuatorWork() const { return actuator_; }
+    double loadWork() const { return load_; }
+    double dampingLoss() const { return damping_; }
     /** E - E0 - W_act - W_load + D: energy created by the integration. */
     double residual() const;
-    /** max(|W_act| + |W_load|, D, max KE + max strain): what moved. */
+    /** max(max over the run of |W_act| + |W_load|, D, max KE + max
+     * strain): the energy that moved (work that lifts the wing against
+     * gravity and lowers it again counts, though it nets to zero). */
     double scale() const;
 
 private:
-    SimpsonIntegral actuator_, load_, damping_;
     bool started_ = false;
-    double lastT_ = 0;
+    double actuator_ = 0, load_ = 0, damping_ = 0, maxWork_ = 0;
     double E0_ = 0, E_ = 0, maxKE_ = 0, maxStrain_ = 0;
 };
 
@@ -76,9 +62,9 @@ public:
     void checkState(const SimTK::State& s) const;
     void checkConstraintError(double error_m, double t) const;
     void checkFinite(double tipDeflection_m, double energy_J, double t) const;
-    /** Checked on completed Simpson pairs only (sampleCount even) and not in
-     * the first 16 samples, where the work integrals are not yet accurate. */
-    void checkEnergyBalance(const EnergyLedger& ledger, long sampleCount, double t) const;
+    /** Not checked in the first kEnergyCheckGraceReports reports. */
+    void checkEnergyBalance(const EnergyLedger& ledger, long reportCount, double t) const;
+    static constexpr long kEnergyCheckGraceReports = 16;
 
 private:
     double maxConstraintError_, factor_, maxEnergyGrowth_;
@@ -107,12 +93,15 @@ private:
 /** Samples a scenario run: health, energy, rows and progress. */
 class RunSampler {
 public:
+    /** `work` integrates (P_act, P_load, D) of RunPowers.h; every sample is
+     * a CSV row. */
     RunSampler(const ScenarioSpec& spec, const SimTK::MultibodySystem& system,
-               const FoldingWing& wing, int rowEvery, double maxConstraintError_m);
+               const FoldingWing& wing, const SimTK::Measure_<SimTK::Vec3>& work,
+               double maxConstraintError_m);
     /** Starts a new run (clears everything sampled before). */
     void begin(const RunControl& control);
-    /** One sample of `s` (a row if it falls on one, or forceRow). */
-    void sample(const SimTK::State& s, bool forceRow);
+    /** One sample (and CSV row) of `s`. */
+    void sample(const SimTK::State& s);
     /** Throws RunStopped if a stop was requested. */
     void checkStop(double t) const;
 
@@ -131,9 +120,9 @@ private:
     const ScenarioSpec& spec_;
     const SimTK::MultibodySystem& system_;
     const FoldingWing& wing_;
-    int rowEvery_;
+    SimTK::Measure_<SimTK::Vec3> work_;
+    SimTK::Stage stage_ = SimTK::Stage::Dynamics;  // to realize a sample to
     RunHealth health_;
-    std::vector<double> omega_;  // Ritz ω of the retained modes
     RunControl control_;
     EnergyLedger ledger_;
     TimeSeriesRecorder recorder_;

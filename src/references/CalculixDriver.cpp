@@ -1,9 +1,9 @@
 #include "flexfold/references/CalculixDriver.h"
+#include "flexfold/util/ChildProcess.h"
 #include "util/Require.h"
 
 #include <algorithm>
 #include <cerrno>
-#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -13,14 +13,6 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
-
-#include <fcntl.h>
-#include <signal.h>
-#include <sys/stat.h>
-#include <sys/types.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 namespace fs = std::filesystem;
 
@@ -284,63 +276,27 @@ private:
     bool keep_;
 };
 
-// Runs `ccx -i job` in dir; returns the exit code; throws on timeout.
-int runCcx(const std::string& exe, const fs::path& dir, double timeout_s) {
-    const std::string log = (dir / "ccx.log").string();
-    const pid_t pid = fork();
-    if (pid < 0)
-        throw std::runtime_error(std::string("CalculixDriver: fork failed: ") +
-                                 std::strerror(errno));
-    if (pid == 0) {
-        // Child: own process group (so a timeout kills ccx and nothing else),
-        // single-threaded solver for determinism and a shared machine.
-        setpgid(0, 0);
-        if (chdir(dir.c_str()) != 0) _exit(126);
-        const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        if (fd >= 0) {
-            dup2(fd, 1);
-            dup2(fd, 2);
-            close(fd);
-        }
-        const int nul = open("/dev/null", O_RDONLY);
-        if (nul >= 0) {
-            dup2(nul, 0);
-            close(nul);
-        }
-        setenv("OMP_NUM_THREADS", "1", 1);
-        setenv("CCX_NPROC_EQUATION_SOLVER", "1", 1);
-        setenv("CCX_NPROC_STIFFNESS", "1", 1);
-        setenv("CCX_NPROC_RESULTS", "1", 1);
-        execl(exe.c_str(), exe.c_str(), "-i", "job", static_cast<char*>(nullptr));
-        _exit(127);
-    }
-    setpgid(pid, pid);
-    const auto start = std::chrono::steady_clock::now();
-    auto sleep = std::chrono::milliseconds(2);
-    for (;;) {
-        int status = 0;
-        const pid_t r = waitpid(pid, &status, WNOHANG);
-        if (r == pid) {
-            if (WIFEXITED(status)) return WEXITSTATUS(status);
-            if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
-            return -1;
-        }
-        if (r < 0 && errno != EINTR)
-            throw std::runtime_error(std::string("CalculixDriver: waitpid failed: ") +
-                                     std::strerror(errno));
-        const double elapsed =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        if (elapsed > timeout_s) {
-            kill(-pid, SIGKILL);
-            waitpid(pid, &status, 0);
-            throw std::runtime_error("CalculixDriver: ccx exceeded the timeout of " +
-                                     formatNumber(timeout_s) +
-                                     " s and was killed; deck and output kept in " + dir.string() +
-                                     "\n" + tail(dir / "ccx.log", 15));
-        }
-        std::this_thread::sleep_for(sleep);
-        sleep = std::min(sleep * 2, std::chrono::milliseconds(50));
-    }
+// Runs `ccx -i job` in dir, output into dir/ccx.log, single-threaded (for
+// determinism and a shared machine). Throws on a timeout or a ccx that cannot
+// be started; returns the result otherwise.
+ChildProcessResult runCcx(const std::string& exe, const fs::path& dir, double timeout_s) {
+    ChildProcessOptions o;
+    o.program = exe;
+    o.arguments = {"-i", "job"};
+    o.workingDirectory = dir.string();
+    o.logFile = (dir / "ccx.log").string();
+    o.environment = {"OMP_NUM_THREADS=1", "CCX_NPROC_EQUATION_SOLVER=1", "CCX_NPROC_STIFFNESS=1",
+                     "CCX_NPROC_RESULTS=1"};
+    o.timeout_s = timeout_s;
+    const ChildProcessResult r = runChildProcess(o);
+    if (r.ending == ChildProcessResult::Ending::TimedOut)
+        throw std::runtime_error("CalculixDriver: ccx exceeded the timeout of " +
+                                 formatNumber(timeout_s) +
+                                 " s and was killed; deck and output kept in " + dir.string() +
+                                 "\n" + tail(dir / "ccx.log", 15));
+    if (r.ending == ChildProcessResult::Ending::NotStarted)
+        throw std::runtime_error("CalculixDriver: " + r.message + "; deck kept in " + dir.string());
+    return r;
 }
 
 // ------------------------------------------------------------- parsing -----
@@ -555,23 +511,7 @@ CalculixDriver::CalculixDriver(const CalculixOptions& options) : options_(option
 }
 
 std::string CalculixDriver::findExecutable(const std::string& configured) {
-    const auto executable = [](const fs::path& p) {
-        std::error_code ec;
-        return fs::is_regular_file(p, ec) && access(p.c_str(), X_OK) == 0;
-    };
-    if (!configured.empty()) {
-        if (configured.find('/') != std::string::npos)
-            return executable(configured) ? configured : std::string();
-    }
-    const std::string name = configured.empty() ? "ccx" : configured;
-    const char* path = std::getenv("PATH");
-    std::istringstream dirs(path ? path : "/usr/bin:/bin");
-    for (std::string d; std::getline(dirs, d, ':');) {
-        if (d.empty()) d = ".";
-        const fs::path p = fs::path(d) / name;
-        if (executable(p)) return p.string();
-    }
-    return std::string();
+    return findProgram(configured.empty() ? "ccx" : configured);
 }
 
 bool CalculixDriver::isAvailable() {
@@ -600,9 +540,9 @@ DatFile runDeck(const CalculixOptions& opt, const Geometry& g, const Material& m
             throw std::runtime_error("CalculixDriver: cannot write " +
                                      (dir.path() / "job.inp").string());
     }
-    int rc;
+    ChildProcessResult run;
     try {
-        rc = runCcx(exe, dir.path(), opt.timeout_s);
+        run = runCcx(exe, dir.path(), opt.timeout_s);
     } catch (...) {
         dir.keep();
         throw;
@@ -615,14 +555,16 @@ DatFile runDeck(const CalculixOptions& opt, const Geometry& g, const Material& m
         for (std::string l; std::getline(in, l);)
             if (l.find("*ERROR") != std::string::npos && errorLine.empty()) errorLine = l;
     }
-    if (rc != 0 || !errorLine.empty()) {
+    if (!run.succeeded() || !errorLine.empty()) {
         dir.keep();
-        throw std::runtime_error("CalculixDriver: ccx " +
-                                 (rc != 0 ? "exited with code " + std::to_string(rc)
-                                          : std::string("reported an error")) +
-                                 "; deck and output kept in " + dir.path().string() + "\n" +
-                                 (errorLine.empty() ? "" : "  " + errorLine + "\n") +
-                                 tail(log, 15));
+        std::string what = "reported an error";
+        if (run.ending == ChildProcessResult::Ending::Exited && run.exitCode != 0)
+            what = "exited with code " + std::to_string(run.exitCode);
+        else if (run.ending == ChildProcessResult::Ending::KilledBySignal)
+            what = "was killed by signal " + std::to_string(run.signal);
+        throw std::runtime_error(
+            "CalculixDriver: ccx " + what + "; deck and output kept in " + dir.path().string() +
+            "\n" + (errorLine.empty() ? "" : "  " + errorLine + "\n") + tail(log, 15));
     }
     try {
         DatFile d = parseDat(dir.path() / "job.dat", mesh.nodes.size());

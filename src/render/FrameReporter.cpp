@@ -1,10 +1,5 @@
 #include "flexfold/render/FrameReporter.h"
-
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/stat.h>
-#include <sys/wait.h>
-#include <unistd.h>
+#include "flexfold/util/ChildProcess.h"
 
 #include <algorithm>
 #include <cctype>
@@ -19,8 +14,6 @@
 #include <iostream>
 #include <sstream>
 #include <stdexcept>
-
-extern char** environ;
 
 namespace flexfold {
 
@@ -46,44 +39,6 @@ std::string fmt(double x) {
     return buf;
 }
 
-std::string quoteCommand(const std::vector<std::string>& args) {
-    std::string s;
-    for (const auto& a : args) {
-        if (!s.empty()) s += ' ';
-        const bool plain = a.find_first_of(" '\"\\;[]()*,$") == std::string::npos && !a.empty();
-        s += plain ? a : "'" + a + "'";
-    }
-    return s;
-}
-
-// Runs a program with stdin from /dev/null and stdout+stderr into logPath.
-// Returns the exit status (or -1 if it could not be started, with errno).
-int runProgram(const std::string& program, const std::vector<std::string>& args,
-               const std::string& logPath) {
-    std::vector<char*> argv;
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-    posix_spawn_file_actions_addopen(&actions, 1, logPath.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                     0644);
-    posix_spawn_file_actions_adddup2(&actions, 1, 2);
-    pid_t pid = 0;
-    const int rc = posix_spawn(&pid, program.c_str(), &actions, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&actions);
-    if (rc != 0) {
-        errno = rc;
-        return -1;
-    }
-    int status = 0;
-    while (waitpid(pid, &status, 0) < 0) {
-        if (errno != EINTR) return -1;
-    }
-    if (WIFEXITED(status)) return WEXITSTATUS(status);
-    return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
-}
-
 std::string tailOf(const std::string& path, size_t maxChars) {
     std::ifstream in(path);
     std::stringstream ss;
@@ -94,19 +49,23 @@ std::string tailOf(const std::string& path, size_t maxChars) {
     return s;
 }
 
+// Runs one ffmpeg pass into tmpOut (stdin from /dev/null, output into a log
+// next to it) and renames it to finalOut.
 void runFfmpeg(const std::string& ffmpeg, const std::vector<std::string>& args,
                const std::string& tmpOut, const std::string& finalOut) {
-    const std::string logPath = tmpOut + ".log";
-    const int rc = runProgram(ffmpeg, args, logPath);
-    if (rc != 0) {
-        const std::string why = rc < 0 ? std::string(std::strerror(errno)) : tailOf(logPath, 600);
-        std::remove(logPath.c_str());
+    ChildProcessOptions o;
+    o.program = ffmpeg;
+    o.arguments = args;
+    o.logFile = tmpOut + ".log";
+    const ChildProcessResult r = runChildProcess(o);
+    if (!r.succeeded()) {
+        const std::string log = tailOf(o.logFile, 600);
+        std::remove(o.logFile.c_str());
         std::remove(tmpOut.c_str());
-        throw std::runtime_error("assembleVideo: ffmpeg failed (exit " + std::to_string(rc) +
-                                 ") making '" + finalOut + "': " + why +
-                                 "\n  command: " + quoteCommand(args));
+        throw std::runtime_error("assembleVideo: ffmpeg failed making '" + finalOut +
+                                 "': " + r.message + (log.empty() ? "" : "\n" + log));
     }
-    std::remove(logPath.c_str());
+    std::remove(o.logFile.c_str());
     if (std::rename(tmpOut.c_str(), finalOut.c_str()) != 0) {
         const std::string why = std::strerror(errno);
         std::remove(tmpOut.c_str());
@@ -197,20 +156,7 @@ std::string frameFileName(const std::string& folder, int i) {
 
 // ---------------------------------------------------------------- video ----
 std::string findFfmpeg() {
-    const char* path = std::getenv("PATH");
-    if (!path) return std::string();
-    std::stringstream ss(path);
-    std::string dir;
-    while (std::getline(ss, dir, ':')) {
-        if (dir.empty()) dir = ".";
-        const std::string candidate = dir + "/ffmpeg";
-        struct stat st;
-        if (::stat(candidate.c_str(), &st) == 0 && S_ISREG(st.st_mode) &&
-            ::access(candidate.c_str(), X_OK) == 0) {
-            return candidate;
-        }
-    }
-    return std::string();
+    return findProgram("ffmpeg");
 }
 
 bool assembleVideo(const std::string& folder, double fps, const std::string& outMp4,
@@ -243,8 +189,8 @@ bool assembleVideo(const std::string& folder, double fps, const std::string& out
     // Every pass reads the numbered frames at the video's rate, then adds its own arguments.
     auto ffmpegArgs = [&](std::initializer_list<std::string> rest) {
         std::vector<std::string> a = {
-            ffmpeg,       "-hide_banner", "-loglevel",     "error", "-nostdin", "-y",
-            "-framerate", rate,           "-start_number", "0",     "-i",       pattern};
+            "-hide_banner", "-loglevel",     "error", "-nostdin", "-y",   "-framerate",
+            rate,           "-start_number", "0",     "-i",       pattern};
         a.insert(a.end(), rest.begin(), rest.end());
         return a;
     };

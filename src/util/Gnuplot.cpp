@@ -1,10 +1,12 @@
 #include "flexfold/util/Gnuplot.h"
 
 #include "flexfold/util/AtomicWrite.h"
+#include "flexfold/util/ChildProcess.h"
 
 #include <cstdio>
 #include <mutex>
 #include <string>
+#include <vector>
 
 #include <unistd.h>
 
@@ -12,26 +14,14 @@ namespace flexfold {
 
 namespace {
 
-std::string shellQuote(const std::string& s) {
-    std::string q = "'";
-    for (char c : s) {
-        if (c == '\'')
-            q += "'\\''";
-        else
-            q += c;
-    }
-    return q + "'";
-}
-
-std::string runAndCapture(const std::string& command, int& status) {
-    std::string out;
-    status = -1;
-    std::FILE* p = ::popen(command.c_str(), "r");
-    if (!p) return out;
-    char buf[512];
-    while (std::fgets(buf, sizeof buf, p)) out += buf;
-    status = ::pclose(p);
-    return out;
+// gnuplot with the given arguments, stdin from /dev/null, its standard output
+// and error captured.
+ChildProcessResult runGnuplot(const std::string& gnuplot, const std::vector<std::string>& args) {
+    ChildProcessOptions o;
+    o.program = gnuplot;
+    o.arguments = args;
+    o.captureOutput = true;
+    return runChildProcess(o);
 }
 
 }  // namespace
@@ -51,10 +41,10 @@ std::string findGnuplotPngTerminal(std::string& message) {
     static std::once_flag once;
     static std::string terminal, why;
     std::call_once(once, [] {
-        int status = 0;
-        const std::string out = runAndCapture("gnuplot -e 'set terminal' 2>&1", status);
-        if (status != 0 && out.find("pngcairo") == std::string::npos &&
-            out.find(" png ") == std::string::npos) {
+        const std::string gnuplot = findProgram("gnuplot");
+        const std::string out =
+            gnuplot.empty() ? std::string() : runGnuplot(gnuplot, {"-e", "set terminal"}).output;
+        if (gnuplot.empty()) {
             why = "gnuplot is not on PATH: no plot written (install gnuplot-nox)";
         } else if (out.find("pngcairo") != std::string::npos) {
             terminal = "pngcairo";
@@ -92,12 +82,12 @@ PlotOutcome plotWithGnuplot(const std::string& scriptBody, const std::string& pn
     writeFileAtomically(scriptPath, kept);
     const std::string runPath = scriptPath + ".run." + tag;
     writeFileAtomically(runPath, script);
-    int status = 0;
-    const std::string out = runAndCapture("gnuplot " + shellQuote(runPath) + " 2>&1", status);
+    const ChildProcessResult run = runGnuplot("gnuplot", {runPath});
     std::remove(runPath.c_str());
-    if (status != 0) {
+    if (!run.succeeded()) {
         std::remove(tmpPng.c_str());
-        r.message = "gnuplot failed (" + std::to_string(status) + "): " + out;
+        r.message =
+            "gnuplot failed: " + run.message + (run.output.empty() ? "" : "\n" + run.output);
         return r;
     }
     if (std::rename(tmpPng.c_str(), pngPath.c_str()) != 0) {

@@ -10,7 +10,6 @@
 #include "cli/Interrupt.h"
 #include "cli/ScenarioCommand.h"
 
-#include "flexfold/util/AtomicWrite.h"
 #include "flexfold/wing/Scenario.h"
 
 #ifdef FLEXFOLD_HAVE_RENDER
@@ -20,13 +19,9 @@
 #include "flexfold/render/PlateSurface.h"
 #endif
 
-#include <nlohmann/json.hpp>
-
-#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <stdexcept>
 
@@ -168,42 +163,26 @@ void runScenarioCommand(const ScenarioCommandArgs& a) {
         }
     }
 
-    nlohmann::json extra;
 #ifdef FLEXFOLD_HAVE_RENDER
     if (reporter) {
-        extra["frames"] = reporter->getNumFrames();
-        extra["frames_folder"] = framesDir;
+        res.render.frames = reporter->getNumFrames();
+        res.render.framesFolder = framesDir;
         if (res.complete && !guard.isInterrupted() && reporter->getNumFrames() > 0) {
             const std::string name = stemOf(a.scenarioFile);
             const std::string mp4 = a.outDir + "/" + name + ".mp4",
                               gif = a.outDir + "/" + name + ".gif";
             std::cerr << "flexfold run: assembling " << reporter->getNumFrames() << " frames\n";
             if (assembleVideo(framesDir, spec.frames.fps, mp4, gif, std::cerr)) {
-                extra["video_mp4"] = mp4;
-                extra["video_gif"] = gif;
+                res.render.videoMp4 = mp4;
+                res.render.videoGif = gif;
             }
-            // Contact sheet: 12 frames evenly spread over the run, 4 columns.
-            const std::vector<std::string> all = reporter->getFramePaths();
-            std::vector<std::string> pick;
-            const int nPick = std::min<int>(12, int(all.size()));
-            for (int i = 0; i < nPick; ++i)
-                pick.push_back(
-                    all[size_t(nPick > 1 ? (long(i) * (long(all.size()) - 1)) / (nPick - 1) : 0)]);
             const std::string sheet = a.outDir + "/contact-sheet.png";
-            makeContactSheet(pick, 4, std::min(320, spec.frames.width_px), sheet);
-            extra["contact_sheet"] = sheet;
+            makeRunContactSheet(reporter->getFramePaths(), spec.frames.width_px, sheet);
+            res.render.contactSheet = sheet;
         }
+        res.writeSummary(a.outDir, spec);  // now with the render outputs
     }
 #endif
-    if (!extra.empty()) {
-        // Add the render outputs to the summary (rewritten atomically).
-        const std::string path = a.outDir + "/summary.json";
-        std::ifstream in(path);
-        nlohmann::json j = nlohmann::json::parse(in);
-        in.close();
-        for (auto it = extra.begin(); it != extra.end(); ++it) j[it.key()] = it.value();
-        writeFileAtomically(path, j.dump(2) + "\n");
-    }
 
     std::printf("flexfold run: %s  %s  %d steps  wall %.1f s\n",
                 res.complete ? "complete" : "PARTIAL", toString(spec.fidelity), res.steps,

@@ -269,4 +269,28 @@ Image makeContactSheet(const std::vector<std::string>& framePaths, int columns,
     return sheet;
 }
 
+std::vector<std::string> pickContactSheetFrames(const std::vector<std::string>& framePaths,
+                                                int count) {
+    if (count < 1) {
+        throw std::invalid_argument("pickContactSheetFrames: count = " + std::to_string(count) +
+                                    " is not allowed (>= 1)");
+    }
+    const long n = static_cast<long>(framePaths.size());
+    const long pick = std::min<long>(count, n);
+    std::vector<std::string> picked;
+    for (long i = 0; i < pick; ++i)
+        picked.push_back(framePaths[static_cast<size_t>(pick > 1 ? i * (n - 1) / (pick - 1) : 0)]);
+    return picked;
+}
+
+Image makeRunContactSheet(const std::vector<std::string>& framePaths, int frameWidth_px,
+                          const std::string& outPath) {
+    if (frameWidth_px < 1) {
+        throw std::invalid_argument("makeRunContactSheet: frame width " +
+                                    std::to_string(frameWidth_px) + " px is not allowed (> 0)");
+    }
+    return makeContactSheet(pickContactSheetFrames(framePaths, 12), 4, std::min(320, frameWidth_px),
+                            outPath);
+}
+
 }  // namespace flexfold

@@ -1,5 +1,7 @@
 #include "flexfold/wing/ScenarioResult.h"
 
+#include "flexfold/util/AtomicWrite.h"
+
 #include <nlohmann/json.hpp>
 
 namespace flexfold {
@@ -50,7 +52,19 @@ std::string ScenarioResult::toJson(const ScenarioSpec& spec) const {
     pv["constraint_error_ratio"] = v.constraintErrorRatio;
     pv["estimated_peak_error"] = v.estimatedPeakError;
     j["plate_validity"] = pv;
+    const auto put = [&j](const char* key, const auto& value) {
+        if (value) j[key] = *value;
+    };
+    put("frames", render.frames);
+    put("frames_folder", render.framesFolder);
+    put("video_mp4", render.videoMp4);
+    put("video_gif", render.videoGif);
+    put("contact_sheet", render.contactSheet);
     return j.dump(2) + "\n";
+}
+
+void ScenarioResult::writeSummary(const std::string& outDir, const ScenarioSpec& spec) const {
+    writeFileAtomically(outDir + "/summary.json", toJson(spec));
 }
 
 }  // namespace flexfold

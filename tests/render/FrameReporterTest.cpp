@@ -12,6 +12,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -95,14 +96,20 @@ TEST(FrameReporter, RemovesStaleFramesButNothingElse) {
     EXPECT_THROW(FrameReporter(system, renderer, dir + "/plainfile/sub", 0.1), std::runtime_error);
 }
 
-TEST(FrameReporter, ContactSheetHasTheDocumentedSize) {
-    const std::string dir = freshDir("sheet");
+// n frames of 160 x 120 in dir, frame i of the colour (i * redStep, 100, 200).
+std::vector<std::string> writeFrames(const std::string& dir, int n, int redStep) {
     std::vector<std::string> paths;
-    for (int i = 0; i < 11; ++i) {
+    for (int i = 0; i < n; ++i) {
         const std::string p = flexfold::frameFileName(dir, i);
-        Image(160, 120, {static_cast<std::uint8_t>(20 * i), 100, 200}).writePng(p);
+        Image(160, 120, {static_cast<std::uint8_t>(redStep * i), 100, 200}).writePng(p);
         paths.push_back(p);
     }
+    return paths;
+}
+
+TEST(FrameReporter, ContactSheetHasTheDocumentedSize) {
+    const std::string dir = freshDir("sheet");
+    const std::vector<std::string> paths = writeFrames(dir, 11, 20);
     const std::string out = dir + "/sheet.png";
     const Image sheet = flexfold::makeContactSheet(paths, 4, 40, out);
     // 4 columns of 40 px with 4-px gaps; 3 rows of 30 px (aspect 4:3).
@@ -117,6 +124,40 @@ TEST(FrameReporter, ContactSheetHasTheDocumentedSize) {
     EXPECT_THROW(flexfold::makeContactSheet(paths, 0, 40, out), std::invalid_argument);
     EXPECT_THROW(flexfold::makeContactSheet({dir + "/missing.png"}, 2, 40, out),
                  std::runtime_error);
+}
+
+TEST(FrameReporter, ContactSheetFramesAreSpreadEvenlyOverTheRun) {
+    std::vector<std::string> all;
+    for (int i = 0; i < 34; ++i) all.push_back("f" + std::to_string(i));
+    // floor(i * 33 / 11) for i = 0 ... 11: first and last included.
+    EXPECT_EQ(flexfold::pickContactSheetFrames(all, 12),
+              (std::vector<std::string>{"f0", "f3", "f6", "f9", "f12", "f15", "f18", "f21", "f24",
+                                        "f27", "f30", "f33"}));
+    const std::vector<std::string> few = {"a", "b", "c"};
+    EXPECT_EQ(flexfold::pickContactSheetFrames(few, 12), few);
+    EXPECT_EQ(flexfold::pickContactSheetFrames(few, 1), std::vector<std::string>{"a"});
+    EXPECT_EQ(flexfold::pickContactSheetFrames(few, 2), (std::vector<std::string>{"a", "c"}));
+    EXPECT_TRUE(flexfold::pickContactSheetFrames({}, 12).empty());
+    try {
+        flexfold::pickContactSheetFrames(few, 0);
+        ADD_FAILURE() << "count 0 was accepted";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("count = 0 is not allowed (>= 1)"), std::string::npos)
+            << e.what();
+    }
+}
+
+TEST(FrameReporter, RunContactSheetShowsTwelveFramesInFourColumns) {
+    const std::string dir = freshDir("run-sheet");
+    const std::vector<std::string> paths = writeFrames(dir, 30, 8);
+    const Image sheet = flexfold::makeRunContactSheet(paths, 160, dir + "/sheet.png");
+    // 12 thumbnails of min(320, 160) = 160 x 120 px: 4 columns, 3 rows.
+    EXPECT_EQ(sheet.width, 4 * 160 + 5 * 4);
+    EXPECT_EQ(sheet.height, 3 * 120 + 4 * 4);
+    // The last thumbnail (row 2, column 3) is the last frame.
+    EXPECT_EQ(sheet.getPixel(4 + 3 * 164 + 80, 4 + 2 * 124 + 60),
+              (std::array<std::uint8_t, 3>{8 * 29, 100, 200}));
+    EXPECT_THROW(flexfold::makeRunContactSheet(paths, 0, dir + "/x.png"), std::invalid_argument);
 }
 
 TEST(FrameReporter, AssembleVideoMakesAnMp4AndAGifWithFfmpeg) {

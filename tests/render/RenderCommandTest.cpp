@@ -1,6 +1,7 @@
 // `flexfold render --scenario`: the frames of a short folding-wing run in
 // every fidelity (rigid included: a flat outer plate), with the plate cameras
 // and a deformation scale chosen on the command line.
+#include "flexfold/render/FrameReporter.h"
 #include "flexfold/render/Image.h"
 #include "support/TestSupport.h"
 
@@ -40,6 +41,17 @@ TEST(RenderCommand, EveryFidelityRendersWithThePlateCamerasAndADeformationScale)
             const nlohmann::json j =
                 nlohmann::json::parse(flexfold::test::readAll(out + "/summary.json"));
             EXPECT_EQ(j["frames"].get<int>(), 3) << fidelity;
+            EXPECT_EQ(j["frames_folder"].get<std::string>(), out + "/frames");
+            EXPECT_EQ(j["contact_sheet"].get<std::string>(), out + "/contact-sheet.png");
+            EXPECT_TRUE(std::filesystem::exists(out + "/contact-sheet.png"));
+            // The videos are named after the scenario file, when ffmpeg made them.
+            const std::string stem = std::filesystem::path(file).stem().string();
+            EXPECT_EQ(j.contains("video_mp4"), !flexfold::findFfmpeg().empty());
+            if (j.contains("video_mp4")) {
+                EXPECT_EQ(j["video_mp4"].get<std::string>(), out + "/" + stem + ".mp4");
+                EXPECT_EQ(j["video_gif"].get<std::string>(), out + "/" + stem + ".gif");
+                EXPECT_TRUE(std::filesystem::exists(out + "/" + stem + ".mp4"));
+            }
             const flexfold::Image last = flexfold::Image::readPng(out + "/frames/frame_00002.png");
             EXPECT_EQ(last.width, 160);
             EXPECT_EQ(last.height, 120);

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <unistd.h>
 
@@ -306,6 +307,50 @@ TEST(Scenario, InterruptedRunIsMarkedPartial) {
     EXPECT_EQ(csv.rfind("# partial: interrupted", 0), 0u) << csv.substr(0, 80);
     const nlohmann::json j = nlohmann::json::parse(readFile(o.outDir + "/summary.json"));
     EXPECT_FALSE(j["complete"].get<bool>());
+}
+
+// summary.json has one writer (ScenarioResult::toJson): the run writes it,
+// and a caller that rendered the run rewrites it with the render outputs,
+// whose keys appear only when set and after every key of the run.
+TEST(Scenario, SummaryCarriesTheRenderOutputsWhenSet) {
+    const ScenarioSpec sp = parse(scenarioText());
+    ScenarioRun run(sp);
+    ScenarioRunOptions o;
+    o.outDir = scratch() + "/render-outputs";
+    ScenarioResult r = run.run(o);
+    ASSERT_TRUE(r.complete) << r.failure;
+    const std::string written = readFile(o.outDir + "/summary.json");
+    EXPECT_EQ(written, r.toJson(sp));
+    const nlohmann::ordered_json plain = nlohmann::ordered_json::parse(written);
+    for (const char* key : {"frames", "frames_folder", "video_mp4", "video_gif", "contact_sheet"})
+        EXPECT_FALSE(plain.contains(key)) << key;
+
+    r.render.frames = 21;
+    r.render.framesFolder = o.outDir + "/frames";
+    r.render.contactSheet = o.outDir + "/contact-sheet.png";
+    r.writeSummary(o.outDir, sp);
+    const nlohmann::ordered_json partial =
+        nlohmann::ordered_json::parse(readFile(o.outDir + "/summary.json"));
+    EXPECT_EQ(partial["frames"].get<int>(), 21);
+    EXPECT_EQ(partial["frames_folder"].get<std::string>(), o.outDir + "/frames");
+    EXPECT_EQ(partial["contact_sheet"].get<std::string>(), o.outDir + "/contact-sheet.png");
+    EXPECT_FALSE(partial.contains("video_mp4"));  // no ffmpeg: no video keys
+    EXPECT_FALSE(partial.contains("video_gif"));
+
+    r.render.videoMp4 = o.outDir + "/wing.mp4";
+    r.render.videoGif = o.outDir + "/wing.gif";
+    r.writeSummary(o.outDir, sp);
+    const nlohmann::ordered_json full =
+        nlohmann::ordered_json::parse(readFile(o.outDir + "/summary.json"));
+    std::vector<std::string> keys, expected;
+    for (auto it = full.begin(); it != full.end(); ++it) keys.push_back(it.key());
+    for (auto it = plain.begin(); it != plain.end(); ++it) expected.push_back(it.key());
+    expected.insert(expected.end(),
+                    {"frames", "frames_folder", "video_mp4", "video_gif", "contact_sheet"});
+    EXPECT_EQ(keys, expected);
+    EXPECT_EQ(full["video_mp4"].get<std::string>(), o.outDir + "/wing.mp4");
+    EXPECT_EQ(full["video_gif"].get<std::string>(), o.outDir + "/wing.gif");
+    for (auto it = plain.begin(); it != plain.end(); ++it) EXPECT_EQ(full[it.key()], it.value());
 }
 
 TEST(Scenario, NonFiniteStateStopsTheRunMarkedPartial) {

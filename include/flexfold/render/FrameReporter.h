@@ -98,4 +98,18 @@ bool assembleVideo(const std::string& folder, double fps, const std::string& out
 Image makeContactSheet(const std::vector<std::string>& framePaths, int columns,
                        int thumbnailWidth_px, const std::string& outPath);
 
+/** The frames a contact sheet shows: `count` of `framePaths` evenly spread
+ * over them, the first and the last included (frame ⌊i (n − 1)/(count − 1)⌋
+ * for i = 0 … count − 1), or all of them when there are no more than
+ * `count`. In order. Throws std::invalid_argument for count < 1. */
+std::vector<std::string> pickContactSheetFrames(const std::vector<std::string>& framePaths,
+                                                int count);
+
+/** The contact sheet of a run's frames, as `flexfold run` writes it: 12 frames
+ * (pickContactSheetFrames) in 4 columns, thumbnails min(320, frameWidth_px)
+ * pixels wide (frameWidth_px: the frames' width, > 0). Throws as
+ * makeContactSheet does. */
+Image makeRunContactSheet(const std::vector<std::string>& framePaths, int frameWidth_px,
+                          const std::string& outPath);
+
 }  // namespace flexfold

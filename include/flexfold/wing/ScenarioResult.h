@@ -1,14 +1,28 @@
 #pragma once
 /** @file
- * What a scenario run returns and writes as OUT/summary.json.
+ * What a scenario run returns and writes as OUT/summary.json, with the
+ * render outputs a caller that drew the run's frames adds to it. toJson is
+ * the one writer of summary.json; nothing throws but writeSummary (a file
+ * that cannot be written).
  */
 #include "flexfold/element/PlateValidity.h"
 #include "flexfold/wing/ScenarioSpec.h"
 
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace flexfold {
+
+/** What a rendered run wrote besides the CSV and the summary (flexfold run
+ * with frames). Each key is in summary.json only when its value is set. */
+struct ScenarioRenderOutputs {
+    std::optional<int> frames;                ///< "frames": the number of frames drawn
+    std::optional<std::string> framesFolder;  ///< "frames_folder": where they are
+    std::optional<std::string> videoMp4;      ///< "video_mp4": the MP4 made of them
+    std::optional<std::string> videoGif;      ///< "video_gif": the GIF made of them
+    std::optional<std::string> contactSheet;  ///< "contact_sheet": the contact sheet (PNG)
+};
 
 struct ScenarioResult {
     bool complete = false;
@@ -31,8 +45,14 @@ struct ScenarioResult {
     /** The outer plate's worst validity over the samples (PlateValidity.h). */
     PlateValidity plateValidity;
     double timeOfWorstValidity_s = 0;
+    /** Set by the caller that rendered the run (ScenarioRun::run leaves it
+     * empty). */
+    ScenarioRenderOutputs render;
     /** The summary as JSON text. */
     std::string toJson(const ScenarioSpec& spec) const;
+    /** Writes toJson(spec) to outDir/summary.json atomically (AtomicWrite.h);
+     * throws std::runtime_error naming the file if it cannot be written. */
+    void writeSummary(const std::string& outDir, const ScenarioSpec& spec) const;
 };
 
 }  // namespace flexfold

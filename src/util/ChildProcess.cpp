@@ -165,6 +165,110 @@ ChildProcessResult notStarted(const std::string& commandLine, int err, const std
     return r;
 }
 
+/** The child's standard input and (unless inherited) output. Every
+ * descriptor is close-on-exec, so that programs started at the same time
+ * from other threads do not inherit it; dup2 onto 0, 1, 2 clears the flag
+ * for this child only. */
+struct Streams {
+    FileDescriptor input, output;
+    int error = 0;  ///< errno of what could not be opened
+    /** Opens them; "" or what could not be opened and why. */
+    std::string open(const ChildProcessOptions& o) {
+        const std::string inputName = o.stdinText           ? "(a memory file)"
+                                      : o.stdinFile.empty() ? "/dev/null"
+                                                            : o.stdinFile;
+        input.reset(o.stdinText ? memoryFileWith(*o.stdinText)
+                                : ::open(inputName.c_str(), O_RDONLY | O_CLOEXEC));
+        if (input.get() < 0) {
+            error = errno;
+            return "cannot open its standard input '" + inputName + "': " + std::strerror(error);
+        }
+        if (o.captureOutput)
+            output.reset(::memfd_create("flexfold-child-output", MFD_CLOEXEC));
+        else if (!o.logFile.empty())
+            output.reset(::open(o.logFile.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644));
+        else
+            return "";
+        if (output.get() < 0) {
+            error = errno;
+            return "cannot open its log file '" +
+                   (o.captureOutput ? std::string("(a memory file)") : o.logFile) +
+                   "': " + std::strerror(error);
+        }
+        return "";
+    }
+};
+
+/** The file actions and attributes of the spawn: the streams, the working
+ * directory, no signal blocked (whatever the calling thread blocks), SIGPIPE
+ * at its default, and a process group of its own if it may be killed. */
+void prepareSpawn(const ChildProcessOptions& o, const Streams& streams, bool killable,
+                  SpawnSetup& setup) {
+    posix_spawn_file_actions_adddup2(&setup.actions, streams.input.get(), 0);
+    if (streams.output.get() >= 0) {
+        posix_spawn_file_actions_adddup2(&setup.actions, streams.output.get(), 1);
+        posix_spawn_file_actions_adddup2(&setup.actions, streams.output.get(), 2);
+    }
+    if (!o.workingDirectory.empty())
+        posix_spawn_file_actions_addchdir_np(&setup.actions, o.workingDirectory.c_str());
+    short flags = POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF;
+    sigset_t none, defaults;
+    sigemptyset(&none);
+    sigemptyset(&defaults);
+    sigaddset(&defaults, SIGPIPE);
+    posix_spawnattr_setsigmask(&setup.attributes, &none);
+    posix_spawnattr_setsigdefault(&setup.attributes, &defaults);
+    if (killable) {
+        flags |= POSIX_SPAWN_SETPGROUP;
+        posix_spawnattr_setpgroup(&setup.attributes, 0);
+    }
+    posix_spawnattr_setflags(&setup.attributes, flags);
+}
+
+/** Waits for a killable child, polling (2 ms at first, at most 50 ms: short
+ * runs end quickly, long ones cost nothing); kills its process group on the
+ * timeout or a stop request. Sets r.ending and r.message for those, else
+ * status; false (errno set) if waitpid fails. */
+bool waitPolling(pid_t pid, const ChildProcessOptions& o, const std::string& commandLine,
+                 const Clock::time_point& start, int& status, ChildProcessResult& r) {
+    auto sleep = std::chrono::milliseconds(2);
+    for (;;) {
+        const pid_t w = ::waitpid(pid, &status, WNOHANG);
+        if (w == pid) return true;
+        if (w < 0 && errno != EINTR) return false;
+        const bool late = o.timeout_s > 0 &&
+                          std::chrono::duration<double>(Clock::now() - start).count() > o.timeout_s;
+        if (late || o.control.stopRequested()) {
+            ::kill(-pid, SIGKILL);
+            waitBlocking(pid, status);
+            r.ending =
+                late ? ChildProcessResult::Ending::TimedOut : ChildProcessResult::Ending::Stopped;
+            r.message = commandLine + ": " +
+                        (late ? "exceeded the timeout of " + internal::formatNumber(o.timeout_s) +
+                                    " s and was killed"
+                              : "stopped (" + o.control.stopReason() + ") and killed");
+            return true;
+        }
+        std::this_thread::sleep_for(sleep);
+        sleep = std::min(sleep * 2, std::chrono::milliseconds(50));
+    }
+}
+
+/** r.ending, the code or signal and the message of a wait status. */
+void describeStatus(int status, const std::string& commandLine, ChildProcessResult& r) {
+    if (WIFEXITED(status)) {
+        r.ending = ChildProcessResult::Ending::Exited;
+        r.exitCode = WEXITSTATUS(status);
+        r.message = commandLine + ": exited with code " + std::to_string(r.exitCode);
+        return;
+    }
+    r.ending = ChildProcessResult::Ending::KilledBySignal;
+    r.signal = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
+    const char* name = ::sigdescr_np(r.signal);
+    r.message = commandLine + ": killed by signal " + std::to_string(r.signal) +
+                (name ? std::string(" (") + name + ")" : std::string());
+}
+
 }  // namespace
 
 std::string findProgram(const std::string& name) {
@@ -208,58 +312,12 @@ ChildProcessResult runChildProcess(const ChildProcessOptions& o) {
                               "cannot run in the working directory '" + o.workingDirectory +
                                   "': " + std::strerror(err));
     }
-
-    // Every descriptor is close-on-exec, so that programs started at the same
-    // time from other threads do not inherit it; dup2 onto 0, 1, 2 clears the
-    // flag for this child only.
-    const std::string inputName = o.stdinText           ? "(a memory file)"
-                                  : o.stdinFile.empty() ? "/dev/null"
-                                                        : o.stdinFile;
-    FileDescriptor input(o.stdinText ? memoryFileWith(*o.stdinText)
-                                     : ::open(inputName.c_str(), O_RDONLY | O_CLOEXEC));
-    if (input.get() < 0) {
-        const int err = errno;
-        return notStarted(
-            commandLine, err,
-            "cannot open its standard input '" + inputName + "': " + std::strerror(err));
-    }
-    FileDescriptor output;
-    if (!o.logFile.empty() || o.captureOutput) {
-        output.reset(o.captureOutput ? ::memfd_create("flexfold-child-output", MFD_CLOEXEC)
-                                     : ::open(o.logFile.c_str(),
-                                              O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644));
-        if (output.get() < 0) {
-            const int err = errno;
-            return notStarted(commandLine, err,
-                              "cannot open its log file '" +
-                                  (o.captureOutput ? std::string("(a memory file)") : o.logFile) +
-                                  "': " + std::strerror(err));
-        }
-    }
-
-    SpawnSetup setup;
-    posix_spawn_file_actions_adddup2(&setup.actions, input.get(), 0);
-    if (output.get() >= 0) {
-        posix_spawn_file_actions_adddup2(&setup.actions, output.get(), 1);
-        posix_spawn_file_actions_adddup2(&setup.actions, output.get(), 2);
-    }
-    if (!o.workingDirectory.empty())
-        posix_spawn_file_actions_addchdir_np(&setup.actions, o.workingDirectory.c_str());
+    Streams streams;
+    const std::string streamError = streams.open(o);
+    if (!streamError.empty()) return notStarted(commandLine, streams.error, streamError);
     const bool killable = o.timeout_s > 0 || o.control.stopFlag != nullptr;
-    // The child starts with no signal blocked (whatever the calling thread
-    // blocks) and SIGPIPE at its default.
-    short flags = POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF;
-    sigset_t none, defaults;
-    sigemptyset(&none);
-    sigemptyset(&defaults);
-    sigaddset(&defaults, SIGPIPE);
-    posix_spawnattr_setsigmask(&setup.attributes, &none);
-    posix_spawnattr_setsigdefault(&setup.attributes, &defaults);
-    if (killable) {
-        flags |= POSIX_SPAWN_SETPGROUP;
-        posix_spawnattr_setpgroup(&setup.attributes, 0);
-    }
-    posix_spawnattr_setflags(&setup.attributes, flags);
+    SpawnSetup setup;
+    prepareSpawn(o, streams, killable, setup);
 
     std::vector<std::string> argStrings;
     argStrings.reserve(o.arguments.size() + 1);
@@ -276,10 +334,7 @@ ChildProcessResult runChildProcess(const ChildProcessOptions& o) {
         envp.push_back(nullptr);
     }
 
-    const auto start = Clock::now();
-    const auto elapsed = [&] {
-        return std::chrono::duration<double>(Clock::now() - start).count();
-    };
+    const Clock::time_point start = Clock::now();
     pid_t pid = 0;
     const int rc = ::posix_spawn(&pid, path.c_str(), &setup.actions, &setup.attributes, argv.data(),
                                  envp.empty() ? environ : envp.data());
@@ -288,53 +343,17 @@ ChildProcessResult runChildProcess(const ChildProcessOptions& o) {
 
     ChildProcessResult r;
     int status = 0;
-    bool waited = true;
-    if (!killable) {
-        waited = waitBlocking(pid, status);
-    } else {
-        // Poll, sleeping 2 ms at first and at most 50 ms: short runs end
-        // quickly, long ones cost nothing.
-        auto sleep = std::chrono::milliseconds(2);
-        for (;;) {
-            const pid_t w = ::waitpid(pid, &status, WNOHANG);
-            if (w == pid) break;
-            if (w < 0 && errno != EINTR) {
-                waited = false;
-                break;
-            }
-            const bool late = o.timeout_s > 0 && elapsed() > o.timeout_s;
-            if (late || o.control.stopRequested()) {
-                ::kill(-pid, SIGKILL);
-                waitBlocking(pid, status);
-                r.ending = late ? ChildProcessResult::Ending::TimedOut
-                                : ChildProcessResult::Ending::Stopped;
-                r.message = commandLine + ": " +
-                            (late ? "exceeded the timeout of " +
-                                        internal::formatNumber(o.timeout_s) + " s and was killed"
-                                  : "stopped (" + o.control.stopReason() + ") and killed");
-                break;
-            }
-            std::this_thread::sleep_for(sleep);
-            sleep = std::min(sleep * 2, std::chrono::milliseconds(50));
-        }
-    }
+    const bool waited =
+        killable ? waitPolling(pid, o, commandLine, start, status, r) : waitBlocking(pid, status);
     const int waitError = errno;
-    r.wallTime_s = elapsed();
-    if (o.captureOutput) r.output = readWholeFile(output.get());
-    if (!r.message.empty()) return r;  // timed out or stopped
+    r.wallTime_s = std::chrono::duration<double>(Clock::now() - start).count();
+    if (o.captureOutput) r.output = readWholeFile(streams.output.get());
     if (!waited) {
         r.ending = ChildProcessResult::Ending::NotStarted;
         r.errorNumber = waitError;
         r.message = commandLine + ": cannot be waited for: " + std::strerror(waitError);
-    } else if (WIFEXITED(status)) {
-        r.ending = ChildProcessResult::Ending::Exited;
-        r.exitCode = WEXITSTATUS(status);
-        r.message = commandLine + ": exited with code " + std::to_string(r.exitCode);
-    } else {
-        r.ending = ChildProcessResult::Ending::KilledBySignal;
-        r.signal = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
-        r.message = commandLine + ": killed by signal " + std::to_string(r.signal) + " (" +
-                    ::strsignal(r.signal) + ")";
+    } else if (r.message.empty()) {  // not timed out or stopped
+        describeStatus(status, commandLine, r);
     }
     return r;
 }

@@ -75,7 +75,7 @@ struct ChildProcessResult {
         KilledBySignal,  ///< killed by `signal` (not by runChildProcess)
         TimedOut,        ///< killed after timeout_s
         Stopped,         ///< killed on a stop request
-        NotStarted       ///< not found, or could not be started (errorNumber)
+        NotStarted       ///< not found, not started or not waited for (errorNumber)
     };
     Ending ending = Ending::NotStarted;
     int exitCode = -1;    ///< Exited: the exit status, 0 to 255

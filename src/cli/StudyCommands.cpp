@@ -125,26 +125,34 @@ void renderModeShapes(const StudySpec& spec, const std::string& outDir,
 }
 #endif
 
+// The study's progress lines as they are, one per report, whether to a
+// terminal or a file: several cases run at once, so no line is rewritten.
+void printStudyLine(const ProgressReport& report) {
+    std::cerr << report.detail << '\n' << std::flush;
+}
+
 void runStudyCommand(StudyKind kind, const StudyArgs& a) {
     if (a.outDir.empty()) throw std::invalid_argument("--out: an output folder is required");
     const StudySpec spec = loadStudyFile(a.studyFile);
-    if (spec.kind != kind)
-        throw std::invalid_argument(a.studyFile + ": study = \"" + toString(spec.kind) +
+    if (spec.getKind() != kind)
+        throw std::invalid_argument(a.studyFile + ": study = \"" + toString(spec.getKind()) +
                                     "\" cannot be run by `flexfold " + toString(kind) +
-                                    "`; run it with `flexfold " + toString(spec.kind) + " " +
+                                    "`; run it with `flexfold " + toString(spec.getKind()) + " " +
                                     a.studyFile + "`");
     StudyRunResult r;
     if (!a.merge.empty()) {
         if (a.shard != "1/1") throw std::invalid_argument("--merge and --shard exclude each other");
-        r = mergeStudyShards(spec, a.merge, a.outDir, &std::cerr);
+        RunControl control;
+        control.onProgress = printStudyLine;
+        r = mergeStudyShards(spec, a.merge, a.outDir, control);
     } else {
         StudyOptions o;
         o.outDir = a.outDir;
         o.threads = a.threads;
         o.shard = StudyShard::parse(a.shard);
-        o.progress = &std::cerr;
-        InterruptGuard guard;
-        o.interrupt = guard.getFlag();
+        o.control.onProgress = printStudyLine;
+        InterruptGuard guard;  // SIGINT/SIGTERM: the running cases stop, marked partial
+        o.control.stopFlag = guard.getFlag();
         r = runStudy(spec, o);
         guard.throwIfInterrupted(toString(kind), "finished cases are in " + a.outDir +
                                                      "; summary.json says complete: false");

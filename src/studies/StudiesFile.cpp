@@ -1,6 +1,10 @@
-// Study files (TOML): the reader, the cases, shards. The runner is
-// src/Studies.cpp. Format: docs/studies.md.
+// Study files (TOML): the common part of the reader (the base scenario and
+// its overrides, the fidelities, the fingerprint), the registry of study
+// kinds it makes the kind's part from, the cases, shards. The kinds are in
+// src/studies/*Study.cpp, the runner in src/studies/Studies.cpp. Format:
+// docs/studies.md.
 #include "flexfold/studies/Studies.h"
+#include "studies/internal/Study.h"
 
 #include "io/internal/TomlRead.h"
 #include "util/Require.h"
@@ -21,16 +25,7 @@ using internal::TableReader;
 
 namespace {
 
-const double kDeg = SimTK::Pi / 180.0;
-
 using internal::formatNumber;
-
-std::string readWholeFile(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream os;
-    os << in.rdbuf();
-    return os.str();
-}
 
 std::uint64_t fnv1a(const std::string& text, std::uint64_t h = 1469598103934665603ull) {
     for (unsigned char c : text) {
@@ -46,67 +41,54 @@ std::string resolve(const std::string& path, const std::string& baseDir) {
                            : (std::filesystem::path(baseDir) / p).lexically_normal().string();
 }
 
-// Case id pieces: "0.8" -> "0.8", "-20" -> "m20".
-std::string tag(double v) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%g", std::abs(v));
-    return (v < 0 ? "m" : "") + std::string(b);
-}
-
-const std::vector<std::string> kStudyNames = {"torque-sweep", "frequencies", "excitation",
-                                              "compare"};
-
-StudyHinge readStudyHinge(const toml::table& root, TableReader& r, const std::string& prefix) {
-    StudyHinge h;
-    const std::string mode = r.getString(prefix + "_hinge", "servo", {"servo", "locked"});
-    h.mode = mode == "locked" ? StudyHinge::Mode::Locked : StudyHinge::Mode::Servo;
-    if (h.mode == StudyHinge::Mode::Servo) {
-        h.stiffness_N_m_rad =
-            r.getDouble(prefix + "_stiffness_N_m_rad", Range::positive(), "N m/rad");
-        h.damping_N_m_s_rad =
-            r.getDouble(prefix + "_damping_N_m_s_rad", 0.0, Range::nonNegative(), "N m s/rad");
-    } else {
-        for (const std::string& k : {prefix + "_stiffness_N_m_rad", prefix + "_damping_N_m_s_rad"})
-            if (r.has(k)) r.fail(k, "only for " + prefix + "_hinge = \"servo\"");
-    }
-    (void)root;
-    return h;
-}
-
 // Tables of the other studies are refused by name.
 void refuseOtherTables(const TableReader& top, StudyKind kind) {
-    const std::pair<const char*, StudyKind> tables[] = {{"torque", StudyKind::TorqueSweep},
-                                                        {"frequencies", StudyKind::Frequencies},
-                                                        {"excitation", StudyKind::Excitation},
-                                                        {"compare", StudyKind::Compare}};
-    for (const auto& t : tables)
-        if (t.second != kind && top.has(t.first))
-            top.fail(t.first, std::string("this table is for study = \"") + toString(t.second) +
+    for (const internal::StudyKindEntry& e : internal::getStudyKinds())
+        if (e.kind != kind && top.has(e.table))
+            top.fail(e.table, std::string("this table is for study = \"") + e.name +
                                   "\", not for study = \"" + toString(kind) + "\"");
 }
 
 }  // namespace
 
+namespace internal {
+
+const std::vector<StudyKindEntry>& getStudyKinds() {
+    static const std::vector<StudyKindEntry> kinds = {
+        {StudyKind::TorqueSweep, "torque-sweep", "torque", &makeTorqueSweepStudy},
+        {StudyKind::Frequencies, "frequencies", "frequencies", &makeFrequenciesStudy},
+        {StudyKind::Excitation, "excitation", "excitation", &makeExcitationStudy},
+        {StudyKind::Compare, "compare", "compare", &makeCompareStudy}};
+    return kinds;
+}
+
+const StudyKindEntry& getStudyKindEntry(StudyKind kind) {
+    for (const StudyKindEntry& e : getStudyKinds())
+        if (e.kind == kind) return e;
+    throw std::logic_error("study kind " + std::to_string(int(kind)) + " is not registered");
+}
+
+}  // namespace internal
+
 const char* toString(StudyKind kind) {
-    switch (kind) {
-        case StudyKind::TorqueSweep:
-            return "torque-sweep";
-        case StudyKind::Frequencies:
-            return "frequencies";
-        case StudyKind::Excitation:
-            return "excitation";
-        case StudyKind::Compare:
-            return "compare";
-    }
-    return "?";
+    return internal::getStudyKindEntry(kind).name;
 }
 
 StudyKind studyKindFromString(const std::string& name) {
-    for (size_t i = 0; i < kStudyNames.size(); ++i)
-        if (name == kStudyNames[i]) return StudyKind(i);
+    std::vector<std::string> names;
+    for (const internal::StudyKindEntry& e : internal::getStudyKinds()) {
+        if (name == e.name) return e.kind;
+        names.push_back(e.name);
+    }
+    std::string allowed;
+    for (const std::string& n : names) allowed += (allowed.empty() ? "" : ", ") + n;
     throw std::invalid_argument("unknown study '" + name + "' (did you mean '" +
-                                internal::nearestKey(name, kStudyNames) +
-                                "'?); allowed: torque-sweep, frequencies, excitation, compare");
+                                internal::nearestKey(name, names) + "'?); allowed: " + allowed);
+}
+
+StudyKind StudySpec::getKind() const {
+    if (!kindPart) throw std::logic_error("StudySpec: no study read (kindPart is null)");
+    return kindPart->getKind();
 }
 
 StudySpec parseStudyText(const std::string& text, const std::string& fileName,
@@ -115,10 +97,10 @@ StudySpec parseStudyText(const std::string& text, const std::string& fileName,
     StudySpec sp;
     sp.fileName = fileName;
     TableReader top(root, fileName, "");
-    const std::vector<std::string> topKeys = {
-        "study",  "description",       "scenario",      "model",  "fidelities",  "duration_s",
-        "modes",  "report_interval_s", "damping_ratio", "torque", "frequencies", "excitation",
-        "compare"};
+    std::vector<std::string> topKeys = {"study", "description",       "scenario",
+                                        "model", "fidelities",        "duration_s",
+                                        "modes", "report_interval_s", "damping_ratio"};
+    for (const internal::StudyKindEntry& e : internal::getStudyKinds()) topKeys.push_back(e.table);
     internal::checkKeysAndAngleUnits(root, top, topKeys);
     if (!top.has("study"))
         throw std::invalid_argument(
@@ -126,12 +108,14 @@ StudySpec parseStudyText(const std::string& text, const std::string& fileName,
             ": missing required key 'study' (allowed: torque-sweep, frequencies, "
             "excitation, compare)");
     const std::string kindName = top.getFreeString("study", "");
+    StudyKind kind = StudyKind::TorqueSweep;
     try {
-        sp.kind = studyKindFromString(kindName);
+        kind = studyKindFromString(kindName);
     } catch (const std::invalid_argument& e) {
         top.fail("study", e.what());
     }
-    refuseOtherTables(top, sp.kind);
+    refuseOtherTables(top, kind);
+    std::unique_ptr<internal::Study> study = internal::getStudyKindEntry(kind).make();
     sp.description = top.getFreeString("description", "");
 
     // The base scenario, and the model override.
@@ -145,7 +129,7 @@ StudySpec parseStudyText(const std::string& text, const std::string& fileName,
     const std::string scenPath = resolve(scen, baseDir);
     if (const std::string why = internal::inputFileProblem(scenPath); !why.empty())
         top.fail("scenario", "the scenario file '" + scenPath + "' " + why);
-    std::string fingerprintText = text + '\0' + readWholeFile(scenPath);
+    std::string fingerprintText = text + '\0' + internal::readTextFile(scenPath);
     sp.base = loadScenarioFile(scenPath);
     if (top.has("model")) {
         const std::string model = top.getFreeString("model", "");
@@ -157,7 +141,7 @@ StudySpec parseStudyText(const std::string& text, const std::string& fileName,
         sp.base.modelFile = modelPath;
         sp.base.wing = loadFoldingWingFile(modelPath);
     }
-    fingerprintText += '\0' + readWholeFile(sp.base.modelFile);
+    fingerprintText += '\0' + internal::readTextFile(sp.base.modelFile);
 
     // Overrides of the base scenario.
     if (top.has("duration_s"))
@@ -187,16 +171,12 @@ StudySpec parseStudyText(const std::string& text, const std::string& fileName,
 
     // Fidelities.
     const std::vector<std::string> allFid = {"rigid", "linear", "nonlinear"};
-    const std::vector<std::string> defaults =
-        sp.kind == StudyKind::Frequencies || sp.kind == StudyKind::Compare
-            ? allFid
-            : std::vector<std::string>{"linear", "nonlinear"};
-    std::vector<std::string> fids = defaults;
+    sp.fidelities = study->getDefaultFidelities();
     if (top.has("fidelities")) {
+        std::vector<std::string> fids;
         const toml::array* a = root.get("fidelities")->as_array();
         if (!a || a->empty())
             top.fail("fidelities", "expected a non-empty array of: rigid, linear, nonlinear");
-        fids.clear();
         for (size_t i = 0; i < a->size(); ++i) {
             const auto* s = a->get(i)->as_string();
             if (!s || std::find(allFid.begin(), allFid.end(), s->get()) == allFid.end())
@@ -206,144 +186,13 @@ StudySpec parseStudyText(const std::string& text, const std::string& fileName,
                 top.fail("fidelities", "'" + s->get() + "' is listed twice");
             fids.push_back(s->get());
         }
+        sp.fidelities.clear();
+        for (const std::string& f : fids) sp.fidelities.push_back(fidelityFromString(f));
     }
-    for (const std::string& f : fids) sp.fidelities.push_back(fidelityFromString(f));
-    const double T = sp.base.duration_s;
 
-    switch (sp.kind) {
-        case StudyKind::TorqueSweep: {
-            TableReader r(root, fileName, "torque");
-            internal::checkKeysAndAngleUnits(root, r,
-                                             {"frequencies_Hz", "amplitudes_N_m", "end_s",
-                                              "window_start_s", "divergence_limit_m"});
-            sp.driveFrequencies_Hz = internal::readNumberArray(root, r, "frequencies_Hz",
-                                                               Range::positive(), "Hz", 1, 1000);
-            sp.driveAmplitudes_N_m =
-                r.has("amplitudes_N_m")
-                    ? internal::readNumberArray(root, r, "amplitudes_N_m", Range::positive(), "N m",
-                                                1, 1000)
-                    : std::vector<double>{0.04};
-            sp.driveEnd_s = r.getDouble("end_s", std::min(30.0, T), Range::positive(), "s");
-            if (sp.driveEnd_s > T)
-                r.fail("end_s", "after the end of the run; allowed: 0 < end_s <= duration_s = " +
-                                    formatNumber(T) + " s");
-            sp.windowStart_s =
-                r.getDouble("window_start_s", sp.driveEnd_s, Range::nonNegative(), "s");
-            if (!(sp.windowStart_s < T) &&
-                !r.has("window_start_s"))  // the default: no value in the file to name
-                throw std::invalid_argument(
-                    fileName + ": [torque] window_start_s is not set and its default, end_s = " +
-                    formatNumber(sp.driveEnd_s) + " s" +
-                    (r.has("end_s") ? "" : " (min(30 s, duration_s))") +
-                    ", is not before the end of the run; set window_start_s (allowed: 0 <= "
-                    "window_start_s < duration_s = " +
-                    formatNumber(T) + " s) or end_s < duration_s");
-            if (!(sp.windowStart_s < T))
-                r.fail(
-                    "window_start_s",
-                    "not before the end of the run; allowed: 0 <= window_start_s < duration_s = " +
-                        formatNumber(T) + " s");
-            sp.divergenceLimit_m =
-                r.getDouble("divergence_limit_m", sp.base.wing.outerPlate.planform.span_m,
-                            Range::positive(), "m");
-            break;
-        }
-        case StudyKind::Frequencies:
-        case StudyKind::Excitation: {
-            const bool freq = sp.kind == StudyKind::Frequencies;
-            TableReader r(root, fileName, freq ? "frequencies" : "excitation");
-            std::vector<std::string> keys = {
-                "fold_angles_deg",        "root_hinge", "root_stiffness_N_m_rad",
-                "root_damping_N_m_s_rad", "fold_hinge", "fold_stiffness_N_m_rad",
-                "fold_damping_N_m_s_rad"};
-            if (freq)
-                keys.push_back("reported_modes");
-            else
-                for (const char* k :
-                     {"amplitude", "frequency_Hz", "mode", "window_start_s", "divergence_limit_m"})
-                    keys.push_back(k);
-            internal::checkKeysAndAngleUnits(root, r, keys);
-            std::vector<double> a = internal::readNumberArray(
-                root, r, "fold_angles_deg", Range::closed(-180, 180), "deg", 1, 1000);
-            for (double x : a) sp.foldAngles_rad.push_back(x * kDeg);
-            sp.rootHinge = readStudyHinge(root, r, "root");
-            sp.foldHinge = readStudyHinge(root, r, "fold");
-            if (freq) {
-                sp.reportedModes = r.getInt("reported_modes", 4, 1, 64);
-                if (sp.base.gravity)
-                    throw std::invalid_argument(
-                        fileName + ": the base scenario '" + sp.base.fileName +
-                        "' has gravity on; the frequencies study linearises about the "
-                        "unloaded equilibrium: use a scenario with [gravity] enabled = false");
-            } else {
-                sp.excitationAmplitude = r.getDouble("amplitude", 1.0, Range::any(), "N kg^-1/2");
-                sp.excitationFrequency_Hz =
-                    r.getDouble("frequency_Hz", 10.0, Range::positive(), "Hz");
-                sp.excitationMode = r.getInt("mode", 1, 1, sp.base.numModes) - 1;
-                sp.windowStart_s = r.getDouble("window_start_s", 0.0, Range::nonNegative(), "s");
-                if (!(sp.windowStart_s < T))
-                    r.fail("window_start_s",
-                           "not before the end of the run; allowed: 0 <= window_start_s < "
-                           "duration_s = " +
-                               formatNumber(T) + " s");
-                sp.divergenceLimit_m =
-                    r.getDouble("divergence_limit_m", sp.base.wing.outerPlate.planform.span_m,
-                                Range::positive(), "m");
-            }
-            break;
-        }
-        case StudyKind::Compare: {
-            TableReader r = TableReader::optional(root, fileName, "compare");
-            internal::checkKeysAndAngleUnits(
-                root, r, {"outputs", "reference", "window_start_s", "divergence_limit_m"});
-            const std::vector<std::string> columns = {
-                "theta1_deg",    "theta2_deg", "theta1_dot_deg_s", "theta2_dot_deg_s", "w_tip_m",
-                "w_tip_dot_m_s", "tip_x_m",    "tip_y_m",          "tip_z_m",          "eta1"};
-            sp.compareOutputs = {"w_tip_m", "tip_z_m", "theta2_deg"};
-            if (r.has("outputs")) {
-                const toml::node* n = root.at_path("compare.outputs").node();
-                const toml::array* a = n ? n->as_array() : nullptr;
-                std::string allowed;
-                for (const auto& c : columns) allowed += (allowed.empty() ? "" : ", ") + c;
-                if (!a || a->empty())
-                    r.fail("outputs", "expected a non-empty array of: " + allowed);
-                sp.compareOutputs.clear();
-                for (size_t i = 0; i < a->size(); ++i) {
-                    const auto* s = a->get(i)->as_string();
-                    if (!s || std::find(columns.begin(), columns.end(), s->get()) == columns.end())
-                        r.fail("outputs",
-                               "element " + std::to_string(i + 1) +
-                                   (s ? " '" + s->get() + "' (did you mean '" +
-                                            internal::nearestKey(s->get(), columns) + "'?)"
-                                      : std::string()) +
-                                   " is not an output; allowed: " + allowed);
-                    sp.compareOutputs.push_back(s->get());
-                }
-            }
-            sp.reference = fidelityFromString(
-                r.getString("reference", "nonlinear", {"rigid", "linear", "nonlinear"}));
-            if (std::find(sp.fidelities.begin(), sp.fidelities.end(), sp.reference) ==
-                sp.fidelities.end())
-                r.fail("reference", "not among the study's fidelities");
-            sp.windowStart_s = r.getDouble("window_start_s", 0.0, Range::nonNegative(), "s");
-            if (!(sp.windowStart_s < T))
-                r.fail(
-                    "window_start_s",
-                    "not before the end of the run; allowed: 0 <= window_start_s < duration_s = " +
-                        formatNumber(T) + " s");
-            sp.divergenceLimit_m =
-                r.getDouble("divergence_limit_m", sp.base.wing.outerPlate.planform.span_m,
-                            Range::positive(), "m");
-            break;
-        }
-    }
-    if (sp.kind != StudyKind::Frequencies && sp.kind != StudyKind::Compare)
-        for (Fidelity f : sp.fidelities)
-            if (f == Fidelity::Rigid && sp.kind == StudyKind::Excitation)
-                throw std::invalid_argument(
-                    fileName +
-                    ": fidelities: 'rigid' has no modal coordinate to excite; "
-                    "allowed for study = \"excitation\": linear, nonlinear");
+    study->readTable(root, sp);
+    sp.kindPart = std::move(study);
+
     char fp[32];
     std::snprintf(fp, sizeof fp, "%016llx",
                   static_cast<unsigned long long>(fnv1a(fingerprintText)));
@@ -356,96 +205,17 @@ StudySpec loadStudyFile(const std::string& path) {
         throw std::invalid_argument(path + ": the study file " + why);
     const std::filesystem::path p(path);
     const std::string base = p.has_parent_path() ? p.parent_path().string() : std::string(".");
-    return parseStudyText(readWholeFile(path), path, base);
+    return parseStudyText(internal::readTextFile(path), path, base);
 }
 
 // ------------------------------------------------------------------ cases --
 
-namespace {
-
-HingeActuation studyHingeActuation(const StudyHinge& h, double angle_rad) {
-    if (h.mode == StudyHinge::Mode::Locked) return HingeActuation::locked(angle_rad);
-    return HingeActuation::servo(AngleSchedule::constant(angle_rad), h.stiffness_N_m_rad,
-                                 h.damping_N_m_s_rad);
-}
-
-}  // namespace
-
 std::vector<StudyCase> makeStudyCases(const StudySpec& spec) {
-    std::vector<StudyCase> cases;
-    auto add = [&](StudyCase c) {
-        c.index = int(cases.size());
-        c.scenario.fidelity = c.fidelity;
-        cases.push_back(std::move(c));
-    };
-    switch (spec.kind) {
-        case StudyKind::TorqueSweep:
-            for (double f : spec.driveFrequencies_Hz)
-                for (double A : spec.driveAmplitudes_N_m)
-                    for (Fidelity fid : spec.fidelities) {
-                        StudyCase c;
-                        c.fidelity = fid;
-                        c.frequency_Hz = f;
-                        c.amplitude_N_m = A;
-                        c.id = std::string(toString(fid)) + "_f" + tag(f) + "Hz_A" + tag(A) + "Nm";
-                        c.scenario = spec.base;
-                        ScenarioHinge& fold = c.scenario.hinges.back();
-                        if (fold.actuation.mode == HingeActuation::Mode::Locked ||
-                            fold.actuation.mode == HingeActuation::Mode::Prescribed)
-                            throw std::invalid_argument(
-                                spec.fileName + ": the base scenario's fold hinge is " +
-                                toString(fold.actuation.mode) +
-                                "; a torque sweep drives it: use mode = \"free\" or \"servo\"");
-                        // The phase is the base scenario's (0 unless its fold torque is a sine with
-                        // a phase).
-                        const double phase = fold.torque.kind == TimeSignal::Kind::Sine
-                                                 ? fold.torque.phase_rad
-                                                 : 0.0;
-                        fold.torque.kind = TimeSignal::Kind::Sine;
-                        fold.torque.amplitude = A;
-                        fold.torque.frequency_Hz = f;
-                        fold.torque.phase_rad = phase;
-                        fold.torque.start_s = 0;
-                        fold.torque.end_s = spec.driveEnd_s;
-                        add(std::move(c));
-                    }
-            break;
-        case StudyKind::Frequencies:
-        case StudyKind::Excitation:
-            for (double a : spec.foldAngles_rad)
-                for (Fidelity fid : spec.fidelities) {
-                    StudyCase c;
-                    c.fidelity = fid;
-                    c.foldAngle_rad = a;
-                    c.id = std::string(toString(fid)) + "_fold" + tag(a / kDeg) + "deg";
-                    c.scenario = spec.base;
-                    c.scenario.hinges[0].actuation = studyHingeActuation(spec.rootHinge, 0.0);
-                    c.scenario.hinges[0].torque = TimeSignal();
-                    c.scenario.hinges[1].actuation = studyHingeActuation(spec.foldHinge, a);
-                    c.scenario.hinges[1].torque = TimeSignal();
-                    if (spec.kind == StudyKind::Excitation) {
-                        c.scenario.hasModalLoad = true;
-                        c.scenario.modalLoadMode = spec.excitationMode;
-                        c.scenario.modalLoad =
-                            TimeSignal();  // p sin(2 pi F t): no phase of the base's modal load
-                        c.scenario.modalLoad.kind = TimeSignal::Kind::Sine;
-                        c.scenario.modalLoad.amplitude = spec.excitationAmplitude;
-                        c.scenario.modalLoad.frequency_Hz = spec.excitationFrequency_Hz;
-                        c.scenario.modalLoad.start_s = 0;
-                        c.scenario.modalLoad.end_s = std::numeric_limits<double>::infinity();
-                    }
-                    add(std::move(c));
-                }
-            break;
-        case StudyKind::Compare:
-            for (Fidelity fid : spec.fidelities) {
-                StudyCase c;
-                c.fidelity = fid;
-                c.id = toString(fid);
-                c.scenario = spec.base;
-                add(std::move(c));
-            }
-            break;
+    if (!spec.kindPart) throw std::invalid_argument("study: no study read (kindPart is null)");
+    std::vector<StudyCase> cases = spec.kindPart->makeCases(spec);
+    for (size_t i = 0; i < cases.size(); ++i) {
+        cases[i].index = int(i);
+        cases[i].scenario.fidelity = cases[i].fidelity;
     }
     // Two cases with one id would share (and race on) one cases/<id> folder:
     // a repeated value, or values equal to the id's 6 significant digits.
@@ -455,20 +225,10 @@ std::vector<StudyCase> makeStudyCases(const StudySpec& spec) {
         const auto [it, fresh] = firstWithId.emplace(cases[i].id, i);
         if (!fresh) {
             const size_t k = it->second;
-            std::string what;
-            if (spec.kind == StudyKind::TorqueSweep)
-                what = cases[i].frequency_Hz != cases[k].frequency_Hz
-                           ? "[torque] frequencies_Hz " + formatNumber(cases[k].frequency_Hz) +
-                                 " and " + formatNumber(cases[i].frequency_Hz)
-                           : "[torque] amplitudes_N_m " + formatNumber(cases[k].amplitude_N_m) +
-                                 " and " + formatNumber(cases[i].amplitude_N_m);
-            else
-                what = std::string("[") + toString(spec.kind) + "] fold_angles_deg " +
-                       formatNumber(cases[k].foldAngle_rad / kDeg) + " and " +
-                       formatNumber(cases[i].foldAngle_rad / kDeg);
-            throw std::invalid_argument(spec.fileName + ": " + what + " give the same case '" +
-                                        cases[i].id + "' (cases " + std::to_string(k + 1) +
-                                        " and " + std::to_string(i + 1) +
+            throw std::invalid_argument(spec.fileName + ": " +
+                                        spec.kindPart->describeSameId(cases[k], cases[i]) +
+                                        " give the same case '" + cases[i].id + "' (cases " +
+                                        std::to_string(k + 1) + " and " + std::to_string(i + 1) +
                                         "); allowed: distinct values (to 6 significant digits)");
         }
     }

@@ -4,6 +4,7 @@
 // Ritz frequencies, the two-panel servo pendulum in closed form, the modal
 // single-DOF steady state).
 #include "flexfold/studies/Studies.h"
+#include "studies/internal/Study.h"
 
 #include "support/SmallWing.h"
 #include "support/TestSupport.h"
@@ -20,6 +21,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 
@@ -60,6 +62,11 @@ std::string readText(const std::string& p) {
 void writeText(const std::string& p, const std::string& t) {
     std::ofstream out(p, std::ios::binary);
     out << t;
+}
+
+/** A progress callback writing each report's line to `out`. */
+std::function<void(const flexfold::ProgressReport&)> linesTo(std::ostream& out) {
+    return [&out](const flexfold::ProgressReport& p) { out << p.detail << '\n'; };
 }
 
 class StudiesTest : public ::testing::Test {
@@ -173,6 +180,68 @@ TEST_F(StudiesTest, TablesOfOtherStudiesUnknownKeysAndBadFidelitiesAreRefused) {
         HasSubstr("did you mean 'w_tip_m'"));
     EXPECT_THAT(errorOf(std::string(kTorque) + "window_start_s = 0.3\n"),
                 HasSubstr("window_start_s"));
+}
+
+// Each kind reads its own table: a key of another kind there is unknown,
+// named with the table (= the kind) and the known keys.
+TEST_F(StudiesTest, EachKindsTableRefusesTheKeysOfAnother) {
+    const std::string fold =
+        "fold_angles_deg = [0.0]\nroot_hinge = \"locked\"\n"
+        "fold_hinge = \"locked\"\n";
+    const struct {
+        const char* study;
+        const char* table;
+        std::string keys;
+        const char* foreignKey;
+    } cases[] = {
+        {"torque-sweep", "torque", "frequencies_Hz = [1.0]\n", "fold_angles_deg"},
+        {"torque-sweep", "torque", "frequencies_Hz = [1.0]\n", "reference"},
+        {"frequencies", "frequencies", fold, "amplitude"},
+        {"frequencies", "frequencies", fold, "window_start_s"},
+        {"excitation", "excitation", fold, "reported_modes"},
+        {"excitation", "excitation", fold, "amplitudes_N_m"},
+        {"compare", "compare", "", "frequencies_Hz"},
+        {"compare", "compare", "", "root_hinge"},
+    };
+    for (const auto& c : cases) {
+        const std::string e =
+            errorOf(std::string("study = \"") + c.study + "\"\nscenario = \"base.toml\"\n[" +
+                    c.table + "]\n" + c.keys + c.foreignKey + " = 1.0\n");
+        EXPECT_THAT(e,
+                    HasSubstr(std::string("[") + c.table + "] unknown key '" + c.foreignKey + "'"))
+            << c.study;
+        EXPECT_THAT(e, HasSubstr("Known keys here")) << c.study;
+    }
+}
+
+TEST_F(StudiesTest, TheReaderMakesTheKindNamedByTheFile) {
+    const std::string fold =
+        "fold_angles_deg = [0.0]\nroot_hinge = \"locked\"\n"
+        "fold_hinge = \"locked\"\n";
+    const std::pair<flexfold::StudyKind, std::string> files[] = {
+        {flexfold::StudyKind::TorqueSweep, kTorque},
+        {flexfold::StudyKind::Frequencies,
+         "study = \"frequencies\"\nscenario = \"base.toml\"\n[frequencies]\n" + fold},
+        {flexfold::StudyKind::Excitation,
+         "study = \"excitation\"\nscenario = \"base.toml\"\n[excitation]\n" + fold},
+        {flexfold::StudyKind::Compare, "study = \"compare\"\nscenario = \"base.toml\"\n"}};
+    for (const auto& [kind, text] : files) {
+        const flexfold::StudySpec spec = parse(text);
+        EXPECT_EQ(spec.getKind(), kind) << text;
+        EXPECT_EQ(flexfold::studyKindFromString(flexfold::toString(kind)), kind);
+        EXPECT_EQ(flexfold::internal::getStudyKindEntry(kind).make()->getKind(), kind);
+        // Every case.json says which kind made it.
+        for (const auto& c : flexfold::makeStudyCases(spec))
+            EXPECT_EQ(flexfold::internal::makeCaseHeader(spec, c).at("study"),
+                      flexfold::toString(kind));
+    }
+    EXPECT_EQ(flexfold::internal::getStudyKinds().size(), 4u);
+    EXPECT_THAT([] { flexfold::StudySpec().getKind(); },
+                ::testing::ThrowsMessage<std::logic_error>(HasSubstr("no study read")));
+    flexfold::StudyOptions o;
+    o.outDir = dir_ + "/never";
+    EXPECT_THAT([&] { flexfold::runStudy(flexfold::StudySpec(), o); },
+                ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("no study read")));
 }
 
 TEST(StudyShardTest, ParsesAndRefuses) {
@@ -348,9 +417,9 @@ TEST_F(StudiesTest, InterruptedStudyLeavesNoPartialFileThatLooksComplete) {
     flexfold::StudyOptions o;
     o.outDir = dir_ + "/out";
     o.threads = 2;
-    o.interrupt = &flag;
+    o.control.stopFlag = &flag;
     std::ostringstream progress;
-    o.progress = &progress;
+    o.control.onProgress = linesTo(progress);
     const flexfold::StudyRunResult r = flexfold::runStudy(spec, o);
     EXPECT_FALSE(r.complete);
     EXPECT_TRUE(r.interrupted);
@@ -406,8 +475,8 @@ TEST_F(StudiesTest, InterruptDuringACaseMarksItPartial) {
     flexfold::StudyOptions o;
     o.outDir = dir_ + "/out";
     o.threads = 1;
-    o.interrupt = &flag;
-    o.progress = &progress;
+    o.control.stopFlag = &flag;
+    o.control.onProgress = linesTo(progress);
     const flexfold::StudyRunResult r = flexfold::runStudy(spec, o);
     ASSERT_EQ(int(flag), SIGTERM) << "no 25 % line: " << buf.text();
     EXPECT_FALSE(r.complete);
@@ -438,7 +507,7 @@ TEST_F(StudiesTest, InterruptedRunDoesNotCountAnotherStudysCasesAsDone) {
     ASSERT_TRUE(
         flexfold::runStudy(parse("duration_s = 0.12\n" + std::string(kTorque)), o).complete);
     volatile std::sig_atomic_t flag = SIGINT;
-    o.interrupt = &flag;
+    o.control.stopFlag = &flag;
     const flexfold::StudySpec other = parse("duration_s = 0.13\n" + std::string(kTorque));
     const flexfold::StudyRunResult r = flexfold::runStudy(other, o);
     EXPECT_FALSE(r.complete);

@@ -30,15 +30,18 @@
  * degrees in files, radians in the structs.
  */
 #include "flexfold/element/FlexiblePlate.h"
+#include "flexfold/util/RunControl.h"
 #include "flexfold/wing/Scenario.h"
 
-#include <csignal>
-#include <functional>
-#include <iosfwd>
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace flexfold {
+
+namespace internal {
+class Study;
+}
 
 enum class StudyKind { TorqueSweep, Frequencies, Excitation, Compare };
 
@@ -47,18 +50,14 @@ const char* toString(StudyKind kind);
 /** Throws std::invalid_argument naming the value and the allowed names. */
 StudyKind studyKindFromString(const std::string& name);
 
-/** How a hinge is held in the frequencies and excitation studies. */
-struct StudyHinge {
-    enum class Mode { Locked, Servo };
-    Mode mode = Mode::Servo;
-    double stiffness_N_m_rad = 0;  ///< Servo: k > 0
-    double damping_N_m_s_rad = 0;  ///< Servo: c ≥ 0
-};
-
+/** A study: what every kind has (the base scenario with the study's
+ * overrides, the fidelities, the fingerprint), and the kind's own part,
+ * which holds the values of its table, makes the cases, runs a case and
+ * writes the study's outputs (one type per kind, made by the reader from
+ * the file's `study`). */
 struct StudySpec {
     std::string fileName;  ///< the study file (for messages)
     std::string description;
-    StudyKind kind = StudyKind::TorqueSweep;
     /** The base scenario with the study's overrides (model, duration, modes,
      * report interval, damping) applied. */
     ScenarioSpec base;
@@ -66,28 +65,12 @@ struct StudySpec {
     /** FNV-1a 64 of the study, scenario and model file texts (hex): shards
      * are merged only if they were made from the same inputs. */
     std::string fingerprint;
+    /** The kind's part (src/studies/internal/Study.h); null in a StudySpec not
+     * read from a study file. */
+    std::shared_ptr<const internal::Study> kindPart;
 
-    // torque-sweep: τ = A sin(2π f t) on the fold hinge for t ≤ driveEnd_s.
-    std::vector<double> driveFrequencies_Hz;
-    std::vector<double> driveAmplitudes_N_m;
-    double driveEnd_s = 30;
-    /** Analysis window [windowStart_s, duration] (torque-sweep, excitation, compare). */
-    double windowStart_s = 0;
-    /** A case stops (as "diverged", a result) when |w_tip| exceeds this [m]. */
-    double divergenceLimit_m = 0;
-
-    // frequencies, excitation
-    std::vector<double> foldAngles_rad;
-    StudyHinge rootHinge, foldHinge;
-    int reportedModes = 4;  ///< frequencies: roots reported per case
-    // excitation: p sin(2π F t) on Ritz mode excitationMode (0-based).
-    double excitationAmplitude = 1;  ///< N kg^-½ (generalized force on η)
-    double excitationFrequency_Hz = 10;
-    int excitationMode = 0;
-
-    // compare
-    std::vector<std::string> compareOutputs;  ///< timeseries.csv column names
-    Fidelity reference = Fidelity::Nonlinear;
+    /** Throws std::logic_error when kindPart is null. */
+    StudyKind getKind() const;
 };
 
 /** Reads a study file; the scenario and model paths are relative to its
@@ -122,8 +105,13 @@ struct StudyOptions {
     std::string outDir;  ///< required
     int threads = 0;     ///< 0: all local cores (std::thread::hardware_concurrency)
     StudyShard shard;
-    std::ostream* progress = nullptr;  ///< case starts, 25% marks, case results
-    const volatile std::sig_atomic_t* interrupt = nullptr;  ///< non-zero: stop
+    /** A stop request ends the running cases at their next report (marked
+     * partial) and starts no other. Progress: one report per line of the
+     * run's log (the run's start and end, each case's start, 25 % marks and
+     * result) with the line in `detail`, task the study's kind and done /
+     * total the cases of this run finished; reports come from the worker
+     * threads, one at a time. */
+    RunControl control;
 };
 
 struct StudyRunResult {
@@ -148,7 +136,8 @@ StudyRunResult runStudy(const StudySpec& spec, const StudyOptions& options);
  * naming the folder and the problem (missing or incomplete case, different
  * study). */
 StudyRunResult mergeStudyShards(const StudySpec& spec, const std::vector<std::string>& shardDirs,
-                                const std::string& outDir, std::ostream* progress = nullptr);
+                                const std::string& outDir,
+                                const RunControl& control = RunControl());
 
 /** Dominant frequency [Hz] of uniformly sampled x (mean removed, Hann
  * window, zero-padded FFT, parabolic peak refinement); 0 for fewer than 8

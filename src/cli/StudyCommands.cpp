@@ -7,6 +7,7 @@
 #include "cli/Commands.h"
 #include "cli/Interrupt.h"
 
+#include "flexfold/studies/ModeShapePoses.h"
 #include "flexfold/studies/Studies.h"
 
 #ifdef FLEXFOLD_HAVE_RENDER
@@ -15,16 +16,11 @@
 #include "flexfold/render/PlateSurface.h"
 #endif
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -41,82 +37,30 @@ struct StudyArgs {
 };
 
 #ifdef FLEXFOLD_HAVE_RENDER
-// Draws mode k of each frequencies case: the linearised eigenvector (plate η
-// and hinge angles, signs kept) scaled so that the largest displacement is
-// 12% of the outer span, on the wing at its fold angle.
+// Draws every mode of each frequencies case it ran (ModeShapePoses: the
+// scaled eigenvector on the wing at its fold angle) and a sheet of them.
 void renderModeShapes(const StudySpec& spec, const std::string& outDir,
                       const std::vector<std::string>& ids, const StudyArgs& a) {
-    using Json = nlohmann::json;
-    const std::vector<StudyCase> cases = makeStudyCases(spec);
-    for (const StudyCase& c : cases) {
+    for (const StudyCase& c : makeStudyCases(spec)) {
         if (std::find(ids.begin(), ids.end(), c.id) == ids.end()) continue;
-        const std::string dir = outDir + "/cases/" + c.id;
-        std::ifstream in(dir + "/case.json");
-        std::stringstream ss;
-        ss << in.rdbuf();
-        const Json j = Json::parse(ss.str());
-        const Json& shapes = j["mode_shapes"];
-        if (shapes.empty()) continue;
-        ScenarioRun run(c.scenario);
-        SimTK::State s = run.getInitialState();
-        const FoldingWing& wing = run.getWing();
-        const FlexiblePlate& plate = wing.getOuterPlate();
-        const PlateModel& pm = plate.getPlateModel();
-        const std::vector<RigidCoordinate> hinges = wing.getHingeCoordinates();
-        std::vector<double> q0;
-        for (const RigidCoordinate& h : hinges)
-            q0.push_back(run.getMatter().getMobilizedBody(h.body).getOneQ(s, h.which));
+        const ModeShapePoses modes(spec, c, outDir);
+        if (modes.getNumModes() == 0) continue;
         OffscreenRenderer renderer(a.width, a.height, 2);
         if (c.fidelity != Fidelity::Rigid)
-            renderer.addSurfaceSource(std::make_shared<PlateSurfaceSource>(plate, 31, 21));
+            renderer.addSurfaceSource(
+                std::make_shared<PlateSurfaceSource>(modes.getWing().getOuterPlate(), 31, 21));
         renderer.setCamera(Camera::isometric());
-        const double span = pm.getPlanform().span_m;
-        double reach = span;
-        for (const RigidPanel& p : spec.base.wing.innerPanels) reach += p.planform.span_m;
+        const std::string dir = outDir + "/cases/" + c.id;
         std::vector<std::string> frames;
-        for (size_t k = 0; k < shapes.size(); ++k) {
-            const Json& eta = shapes[k]["eta"];
-            const Json& hq = shapes[k]["hinge_rad"];
-            // Largest deflection of the plate part (grid) and of the hinge part.
-            double wmax = 0;
-            for (int iu = 0; iu <= 10; ++iu)
-                for (int iv = 0; iv <= 10; ++iv) {
-                    double x, y;
-                    pm.getPlanform().mapToPlane(iu / 10.0, iv / 10.0, x, y);
-                    double w = 0;
-                    for (size_t i = 0; i < eta.size(); ++i)
-                        w += pm.evalMode(int(i), x, y).w * eta[i].get<double>();
-                    wmax = std::max(wmax, std::abs(w));
-                }
-            double hmax = 0;
-            for (size_t i = 0; i < hq.size(); ++i)
-                hmax = std::max(hmax, std::abs(hq[i].get<double>()) * reach);
-            const double scale = 0.12 * span / std::max(1e-300, std::max(wmax, hmax));
-            if (c.fidelity != Fidelity::Rigid) {
-                SimTK::Vector e(plate.getNumModes(), 0.0);
-                for (size_t i = 0; i < eta.size() && int(i) < e.size(); ++i)
-                    e[int(i)] = scale * eta[i].get<double>();
-                plate.setModalAmplitudes(s, e);
-            }
-            for (size_t i = 0; i < hinges.size() && i < hq.size(); ++i)
-                run.getMatter()
-                    .getMobilizedBody(hinges[i].body)
-                    .setOneQ(s, hinges[i].which, q0[i] + scale * hq[i].get<double>());
-            if (c.fidelity != Fidelity::Rigid) {
-                SimTK::Vector e(plate.getNumModes(), 0.0);
-                for (size_t i = 0; i < eta.size() && int(i) < e.size(); ++i)
-                    e[int(i)] = scale * eta[i].get<double>();
-                plate.setModalAmplitudes(s, e);  // again: the carriers follow the new hinge pose
-            }
-            run.getSystem().realize(s, SimTK::Stage::Position);
+        for (int k = 0; k < modes.getNumModes(); ++k) {
             char caption[160];
             std::snprintf(caption, sizeof caption,
-                          "%s, fold %.0f deg, mode %zu: %.2f Hz, lambda %.2f", toString(c.fidelity),
-                          c.foldAngle_rad * 180 / SimTK::Pi, k + 1,
-                          j["frequencies_Hz"][k].get<double>(), j["lambda"][k].get<double>());
+                          "%s, fold %.0f deg, mode %d: %.2f Hz, lambda %.2f", toString(c.fidelity),
+                          c.foldAngle_rad * 180 / SimTK::Pi, k + 1, modes.getFrequency_Hz(k),
+                          modes.getLambda(k));
             renderer.setCaption(caption);
             const std::string path = dir + "/mode_" + std::to_string(k + 1) + ".png";
-            renderer.renderToPng(run.getSystem(), s, path);
+            renderer.renderToPng(modes.getSystem(), modes.calcPosedState(k), path);
             frames.push_back(path);
         }
         makeContactSheet(frames, 2, a.width / 2, dir + "/modes.png");

@@ -3,6 +3,7 @@
 // complete, and the studies' physics against independent results (plate
 // Ritz frequencies, the two-panel servo pendulum in closed form, the modal
 // single-DOF steady state).
+#include "flexfold/studies/ModeShapePoses.h"
 #include "flexfold/studies/Studies.h"
 #include "studies/internal/Study.h"
 
@@ -713,6 +714,76 @@ fold_hinge = "locked"
         EXPECT_LT(amp[1], 1e-3 * expected) << id;  // nothing along the chord
         EXPECT_NEAR(c.at("window_tip_dominant_frequency_Hz")[2].get<double>(), F, 0.2) << id;
     }
+}
+
+// The largest displacement a posed mode shows is 12 % of the outer span, as
+// ModeShapePoses.h defines it: for the plate part, the deflection
+// sum_i phi_i(x, y) eta_i on its grid; for a rigid wing, a hinge angle times
+// the whole span outboard of the root. The shape keeps its signs.
+TEST_F(StudiesTest, ModeShapesArePosedAtTheirDisplayedAmplitude) {
+    const flexfold::StudySpec spec = parse(R"(
+study = "frequencies"
+scenario = "base.toml"
+fidelities = ["rigid", "linear"]
+[frequencies]
+fold_angles_deg = [30.0]
+root_hinge = "servo"
+root_stiffness_N_m_rad = 40.0
+fold_hinge = "locked"
+reported_modes = 2
+)");
+    flexfold::StudyOptions o;
+    o.outDir = dir_ + "/out";
+    ASSERT_TRUE(flexfold::runStudy(spec, o).complete);
+    const flexfold::PlateModelSpec& ps = spec.base.wing.outerPlate;
+    const flexfold::PlateModel plate(ps.planform, ps.material, ps.options);
+    const double a2 = ps.planform.span_m, target = 0.12 * a2;
+    double reach = a2;
+    for (const auto& p : spec.base.wing.innerPanels) reach += p.planform.span_m;
+    for (const flexfold::StudyCase& c : flexfold::makeStudyCases(spec)) {
+        const nlohmann::json j =
+            nlohmann::json::parse(readText(o.outDir + "/cases/" + c.id + "/case.json"));
+        const flexfold::ModeShapePoses modes(spec, c, o.outDir);
+        // Rigid: the root hinge is the only coordinate.
+        const int n = c.fidelity == Fidelity::Rigid ? 1 : 2;
+        ASSERT_EQ(modes.getNumModes(), n) << c.id;
+        const flexfold::FoldingWing& wing = modes.getWing();
+        for (int k = 0; k < n; ++k) {
+            EXPECT_DOUBLE_EQ(modes.getFrequency_Hz(k), j["frequencies_Hz"][k].get<double>());
+            const SimTK::State s = modes.calcPosedState(k);
+            const std::vector<double> hinge = j["mode_shapes"][k]["hinge_rad"];
+            const std::vector<double> eta = j["mode_shapes"][k]["eta"];
+            ASSERT_EQ(hinge.size(), 1u);  // the root servo; the fold hinge is locked
+            // The servo holds the root at 0 (no gravity in a frequencies study).
+            const double root = wing.getHingeAngle(s, 0);
+            const double scale = root / hinge[0];
+            EXPECT_GT(scale, 0) << c.id << k;
+            double wmax = 0;
+            if (c.fidelity != Fidelity::Rigid) {
+                const SimTK::Vector posedEta = wing.getOuterPlate().getModalAmplitudes(s);
+                ASSERT_EQ(size_t(posedEta.size()), eta.size());
+                for (size_t i = 0; i < eta.size(); ++i)
+                    EXPECT_NEAR(posedEta[int(i)], scale * eta[i], 1e-9 * scale)
+                        << c.id << k << " eta " << i;
+                for (int iu = 0; iu <= 10; ++iu)
+                    for (int iv = 0; iv <= 10; ++iv) {
+                        double x, y;
+                        plate.getPlanform().mapToPlane(iu / 10.0, iv / 10.0, x, y);
+                        double w = 0;
+                        for (int i = 0; i < posedEta.size(); ++i)
+                            w += plate.evalMode(i, x, y).w * posedEta[i];
+                        wmax = std::max(wmax, std::abs(w));
+                    }
+            }
+            EXPECT_NEAR(std::max(wmax, std::abs(root) * reach), target, 1e-9 * target) << c.id << k;
+        }
+        EXPECT_THAT([&] { modes.calcPosedState(n); },
+                    ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("out of range")));
+    }
+    const flexfold::StudySpec torque = parse(kTorque);
+    EXPECT_THAT(
+        [&] { flexfold::ModeShapePoses(torque, flexfold::makeStudyCases(torque)[0], o.outDir); },
+        ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("has no mode shapes")));
 }
 
 TEST_F(StudiesTest, CliRefusesAStudyOfAnotherKindAndRunsAFrequenciesStudy) {

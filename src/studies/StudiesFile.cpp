@@ -1,8 +1,8 @@
 // Study files (TOML): the common part of the reader (the base scenario and
-// its overrides, the fidelities, the fingerprint), the registry of study
-// kinds it makes the kind's part from, the cases, shards. The kinds are in
-// src/studies/*Study.cpp, the runner in src/studies/Studies.cpp. Format:
-// docs/studies.md.
+// its overrides, the fidelities, the fingerprint), which makes the kind's
+// part from the registry (studies/internal/Study.h) by the file's `study`;
+// the cases, shards. The kinds are in src/studies/*Study.cpp, the runner in
+// src/studies/Studies.cpp. Format: docs/studies.md.
 #include "flexfold/studies/Studies.h"
 #include "studies/internal/Study.h"
 
@@ -13,8 +13,6 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 #include <unordered_map>
 
@@ -50,25 +48,6 @@ void refuseOtherTables(const TableReader& top, StudyKind kind) {
 }
 
 }  // namespace
-
-namespace internal {
-
-const std::vector<StudyKindEntry>& getStudyKinds() {
-    static const std::vector<StudyKindEntry> kinds = {
-        {StudyKind::TorqueSweep, "torque-sweep", "torque", &makeTorqueSweepStudy},
-        {StudyKind::Frequencies, "frequencies", "frequencies", &makeFrequenciesStudy},
-        {StudyKind::Excitation, "excitation", "excitation", &makeExcitationStudy},
-        {StudyKind::Compare, "compare", "compare", &makeCompareStudy}};
-    return kinds;
-}
-
-const StudyKindEntry& getStudyKindEntry(StudyKind kind) {
-    for (const StudyKindEntry& e : getStudyKinds())
-        if (e.kind == kind) return e;
-    throw std::logic_error("study kind " + std::to_string(int(kind)) + " is not registered");
-}
-
-}  // namespace internal
 
 const char* toString(StudyKind kind) {
     return internal::getStudyKindEntry(kind).name;

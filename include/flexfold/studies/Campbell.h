@@ -26,8 +26,6 @@
 #include "flexfold/util/Gnuplot.h"
 #include "flexfold/util/RunControl.h"
 
-#include <csignal>
-#include <functional>
 #include <memory>
 #include <string>
 #include <vector>

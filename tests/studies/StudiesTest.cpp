@@ -3,7 +3,9 @@
 // complete, and the studies' physics against independent results (plate
 // Ritz frequencies, the two-panel servo pendulum in closed form, the modal
 // single-DOF steady state).
+#include "flexfold/studies/ModeShapePoses.h"
 #include "flexfold/studies/Studies.h"
+#include "studies/internal/Study.h"
 
 #include "support/SmallWing.h"
 #include "support/TestSupport.h"
@@ -20,6 +22,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 
@@ -60,6 +63,11 @@ std::string readText(const std::string& p) {
 void writeText(const std::string& p, const std::string& t) {
     std::ofstream out(p, std::ios::binary);
     out << t;
+}
+
+/** A progress callback writing each report's line to `out`. */
+std::function<void(const flexfold::ProgressReport&)> linesTo(std::ostream& out) {
+    return [&out](const flexfold::ProgressReport& p) { out << p.detail << '\n'; };
 }
 
 class StudiesTest : public ::testing::Test {
@@ -173,6 +181,68 @@ TEST_F(StudiesTest, TablesOfOtherStudiesUnknownKeysAndBadFidelitiesAreRefused) {
         HasSubstr("did you mean 'w_tip_m'"));
     EXPECT_THAT(errorOf(std::string(kTorque) + "window_start_s = 0.3\n"),
                 HasSubstr("window_start_s"));
+}
+
+// Each kind reads its own table: a key of another kind there is unknown,
+// named with the table (= the kind) and the known keys.
+TEST_F(StudiesTest, EachKindsTableRefusesTheKeysOfAnother) {
+    const std::string fold =
+        "fold_angles_deg = [0.0]\nroot_hinge = \"locked\"\n"
+        "fold_hinge = \"locked\"\n";
+    const struct {
+        const char* study;
+        const char* table;
+        std::string keys;
+        const char* foreignKey;
+    } cases[] = {
+        {"torque-sweep", "torque", "frequencies_Hz = [1.0]\n", "fold_angles_deg"},
+        {"torque-sweep", "torque", "frequencies_Hz = [1.0]\n", "reference"},
+        {"frequencies", "frequencies", fold, "amplitude"},
+        {"frequencies", "frequencies", fold, "window_start_s"},
+        {"excitation", "excitation", fold, "reported_modes"},
+        {"excitation", "excitation", fold, "amplitudes_N_m"},
+        {"compare", "compare", "", "frequencies_Hz"},
+        {"compare", "compare", "", "root_hinge"},
+    };
+    for (const auto& c : cases) {
+        const std::string e =
+            errorOf(std::string("study = \"") + c.study + "\"\nscenario = \"base.toml\"\n[" +
+                    c.table + "]\n" + c.keys + c.foreignKey + " = 1.0\n");
+        EXPECT_THAT(e,
+                    HasSubstr(std::string("[") + c.table + "] unknown key '" + c.foreignKey + "'"))
+            << c.study;
+        EXPECT_THAT(e, HasSubstr("Known keys here")) << c.study;
+    }
+}
+
+TEST_F(StudiesTest, TheReaderMakesTheKindNamedByTheFile) {
+    const std::string fold =
+        "fold_angles_deg = [0.0]\nroot_hinge = \"locked\"\n"
+        "fold_hinge = \"locked\"\n";
+    const std::pair<flexfold::StudyKind, std::string> files[] = {
+        {flexfold::StudyKind::TorqueSweep, kTorque},
+        {flexfold::StudyKind::Frequencies,
+         "study = \"frequencies\"\nscenario = \"base.toml\"\n[frequencies]\n" + fold},
+        {flexfold::StudyKind::Excitation,
+         "study = \"excitation\"\nscenario = \"base.toml\"\n[excitation]\n" + fold},
+        {flexfold::StudyKind::Compare, "study = \"compare\"\nscenario = \"base.toml\"\n"}};
+    for (const auto& [kind, text] : files) {
+        const flexfold::StudySpec spec = parse(text);
+        EXPECT_EQ(spec.getKind(), kind) << text;
+        EXPECT_EQ(flexfold::studyKindFromString(flexfold::toString(kind)), kind);
+        EXPECT_EQ(flexfold::internal::getStudyKindEntry(kind).make()->getKind(), kind);
+        // Every case.json says which kind made it.
+        for (const auto& c : flexfold::makeStudyCases(spec))
+            EXPECT_EQ(flexfold::internal::makeCaseHeader(spec, c).at("study"),
+                      flexfold::toString(kind));
+    }
+    EXPECT_EQ(flexfold::internal::getStudyKinds().size(), 4u);
+    EXPECT_THAT([] { flexfold::StudySpec().getKind(); },
+                ::testing::ThrowsMessage<std::logic_error>(HasSubstr("no study read")));
+    flexfold::StudyOptions o;
+    o.outDir = dir_ + "/never";
+    EXPECT_THAT([&] { flexfold::runStudy(flexfold::StudySpec(), o); },
+                ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("no study read")));
 }
 
 TEST(StudyShardTest, ParsesAndRefuses) {
@@ -348,9 +418,9 @@ TEST_F(StudiesTest, InterruptedStudyLeavesNoPartialFileThatLooksComplete) {
     flexfold::StudyOptions o;
     o.outDir = dir_ + "/out";
     o.threads = 2;
-    o.interrupt = &flag;
+    o.control.stopFlag = &flag;
     std::ostringstream progress;
-    o.progress = &progress;
+    o.control.onProgress = linesTo(progress);
     const flexfold::StudyRunResult r = flexfold::runStudy(spec, o);
     EXPECT_FALSE(r.complete);
     EXPECT_TRUE(r.interrupted);
@@ -406,8 +476,8 @@ TEST_F(StudiesTest, InterruptDuringACaseMarksItPartial) {
     flexfold::StudyOptions o;
     o.outDir = dir_ + "/out";
     o.threads = 1;
-    o.interrupt = &flag;
-    o.progress = &progress;
+    o.control.stopFlag = &flag;
+    o.control.onProgress = linesTo(progress);
     const flexfold::StudyRunResult r = flexfold::runStudy(spec, o);
     ASSERT_EQ(int(flag), SIGTERM) << "no 25 % line: " << buf.text();
     EXPECT_FALSE(r.complete);
@@ -438,7 +508,7 @@ TEST_F(StudiesTest, InterruptedRunDoesNotCountAnotherStudysCasesAsDone) {
     ASSERT_TRUE(
         flexfold::runStudy(parse("duration_s = 0.12\n" + std::string(kTorque)), o).complete);
     volatile std::sig_atomic_t flag = SIGINT;
-    o.interrupt = &flag;
+    o.control.stopFlag = &flag;
     const flexfold::StudySpec other = parse("duration_s = 0.13\n" + std::string(kTorque));
     const flexfold::StudyRunResult r = flexfold::runStudy(other, o);
     EXPECT_FALSE(r.complete);
@@ -644,6 +714,76 @@ fold_hinge = "locked"
         EXPECT_LT(amp[1], 1e-3 * expected) << id;  // nothing along the chord
         EXPECT_NEAR(c.at("window_tip_dominant_frequency_Hz")[2].get<double>(), F, 0.2) << id;
     }
+}
+
+// The largest displacement a posed mode shows is 12 % of the outer span, as
+// ModeShapePoses.h defines it: for the plate part, the deflection
+// sum_i phi_i(x, y) eta_i on its grid; for a rigid wing, a hinge angle times
+// the whole span outboard of the root. The shape keeps its signs.
+TEST_F(StudiesTest, ModeShapesArePosedAtTheirDisplayedAmplitude) {
+    const flexfold::StudySpec spec = parse(R"(
+study = "frequencies"
+scenario = "base.toml"
+fidelities = ["rigid", "linear"]
+[frequencies]
+fold_angles_deg = [30.0]
+root_hinge = "servo"
+root_stiffness_N_m_rad = 40.0
+fold_hinge = "locked"
+reported_modes = 2
+)");
+    flexfold::StudyOptions o;
+    o.outDir = dir_ + "/out";
+    ASSERT_TRUE(flexfold::runStudy(spec, o).complete);
+    const flexfold::PlateModelSpec& ps = spec.base.wing.outerPlate;
+    const flexfold::PlateModel plate(ps.planform, ps.material, ps.options);
+    const double a2 = ps.planform.span_m, target = 0.12 * a2;
+    double reach = a2;
+    for (const auto& p : spec.base.wing.innerPanels) reach += p.planform.span_m;
+    for (const flexfold::StudyCase& c : flexfold::makeStudyCases(spec)) {
+        const nlohmann::json j =
+            nlohmann::json::parse(readText(o.outDir + "/cases/" + c.id + "/case.json"));
+        const flexfold::ModeShapePoses modes(spec, c, o.outDir);
+        // Rigid: the root hinge is the only coordinate.
+        const int n = c.fidelity == Fidelity::Rigid ? 1 : 2;
+        ASSERT_EQ(modes.getNumModes(), n) << c.id;
+        const flexfold::FoldingWing& wing = modes.getWing();
+        for (int k = 0; k < n; ++k) {
+            EXPECT_DOUBLE_EQ(modes.getFrequency_Hz(k), j["frequencies_Hz"][k].get<double>());
+            const SimTK::State s = modes.calcPosedState(k);
+            const std::vector<double> hinge = j["mode_shapes"][k]["hinge_rad"];
+            const std::vector<double> eta = j["mode_shapes"][k]["eta"];
+            ASSERT_EQ(hinge.size(), 1u);  // the root servo; the fold hinge is locked
+            // The servo holds the root at 0 (no gravity in a frequencies study).
+            const double root = wing.getHingeAngle(s, 0);
+            const double scale = root / hinge[0];
+            EXPECT_GT(scale, 0) << c.id << k;
+            double wmax = 0;
+            if (c.fidelity != Fidelity::Rigid) {
+                const SimTK::Vector posedEta = wing.getOuterPlate().getModalAmplitudes(s);
+                ASSERT_EQ(size_t(posedEta.size()), eta.size());
+                for (size_t i = 0; i < eta.size(); ++i)
+                    EXPECT_NEAR(posedEta[int(i)], scale * eta[i], 1e-9 * scale)
+                        << c.id << k << " eta " << i;
+                for (int iu = 0; iu <= 10; ++iu)
+                    for (int iv = 0; iv <= 10; ++iv) {
+                        double x, y;
+                        plate.getPlanform().mapToPlane(iu / 10.0, iv / 10.0, x, y);
+                        double w = 0;
+                        for (int i = 0; i < posedEta.size(); ++i)
+                            w += plate.evalMode(i, x, y).w * posedEta[i];
+                        wmax = std::max(wmax, std::abs(w));
+                    }
+            }
+            EXPECT_NEAR(std::max(wmax, std::abs(root) * reach), target, 1e-9 * target) << c.id << k;
+        }
+        EXPECT_THAT([&] { modes.calcPosedState(n); },
+                    ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("out of range")));
+    }
+    const flexfold::StudySpec torque = parse(kTorque);
+    EXPECT_THAT(
+        [&] { flexfold::ModeShapePoses(torque, flexfold::makeStudyCases(torque)[0], o.outDir); },
+        ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("has no mode shapes")));
 }
 
 TEST_F(StudiesTest, CliRefusesAStudyOfAnotherKindAndRunsAFrequenciesStudy) {

@@ -221,7 +221,7 @@ ScenarioResult ScenarioRun::run(const ScenarioRunOptions& options) {
             writeFileAtomically(options.outDir + "/timeseries.csv",
                                 r.getRecorder().csvText(partial, header));
         }
-        writeFileAtomically(options.outDir + "/summary.json", res.toJson(sp));
+        res.writeSummary(options.outDir, sp);
     }
     return res;
 }

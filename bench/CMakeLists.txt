@@ -8,4 +8,7 @@ foreach(src ${FLEXFOLD_BENCH_SOURCES})
     target_link_libraries(${name} PRIVATE flexfold_render)
   endif()
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  # The source tree, for the shipped scenario and model files (not __FILE__,
+  # which a compiler cache may make relative).
+  target_compile_definitions(${name} PRIVATE FLEXFOLD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()

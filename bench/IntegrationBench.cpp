@@ -92,11 +92,9 @@ void integrate(const MultibodySystem& system, const State& s, double T,
     out.realizations = system.getNumRealizationsOfThisStage(Stage::Acceleration) - before;
 }
 
-// The source tree (this file is bench/IntegrationBench.cpp in it).
+// The source tree (FLEXFOLD_SOURCE_DIR, set by bench/CMakeLists.txt).
 std::string sourceDir() {
-    const std::string f = __FILE__;
-    const size_t k = f.rfind("/bench/");
-    return k == std::string::npos ? std::string(".") : f.substr(0, k);
+    return FLEXFOLD_SOURCE_DIR;
 }
 
 Outcome runFold(const IntegrationOptions& io) {

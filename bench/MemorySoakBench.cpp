@@ -60,8 +60,9 @@ using flexfold::test::residentBytes;
 constexpr long long kMemoryCap_MB = 1536;
 constexpr double kMB = 1024.0 * 1024.0;
 
-// The source tree (bench/..), for the shipped scenario and wing files.
-const std::string kSource = fs::path(__FILE__).parent_path().parent_path().string();
+// The source tree (FLEXFOLD_SOURCE_DIR, set by bench/CMakeLists.txt), for the
+// shipped scenario and wing files.
+const std::string kSource = FLEXFOLD_SOURCE_DIR;
 
 std::string scratch(const std::string& name) {
     const fs::path dir =

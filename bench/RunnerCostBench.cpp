@@ -26,10 +26,9 @@
 
 namespace {
 
+// The source tree (FLEXFOLD_SOURCE_DIR, set by bench/CMakeLists.txt).
 std::string sourceDir() {
-    const std::string f = __FILE__;
-    const size_t k = f.rfind("/bench/");
-    return k == std::string::npos ? std::string(".") : f.substr(0, k);
+    return FLEXFOLD_SOURCE_DIR;
 }
 
 struct Figures {

@@ -8,6 +8,7 @@
 
 #include "io/internal/TomlRead.h"
 #include "util/Require.h"
+#include "wing/internal/IntegratorTable.h"
 
 #include <cmath>
 #include <cstdint>
@@ -76,9 +77,9 @@ StudySpec parseStudyText(const std::string& text, const std::string& fileName,
     StudySpec sp;
     sp.fileName = fileName;
     TableReader top(root, fileName, "");
-    std::vector<std::string> topKeys = {"study", "description",       "scenario",
-                                        "model", "fidelities",        "duration_s",
-                                        "modes", "report_interval_s", "damping_ratio"};
+    std::vector<std::string> topKeys = {
+        "study",      "description", "scenario",          "model",         "fidelities",
+        "duration_s", "modes",       "report_interval_s", "damping_ratio", "integrator"};
     for (const internal::StudyKindEntry& e : internal::getStudyKinds()) topKeys.push_back(e.table);
     internal::checkKeysAndAngleUnits(root, top, topKeys);
     if (!top.has("study"))
@@ -145,6 +146,8 @@ StudySpec parseStudyText(const std::string& text, const std::string& fileName,
     }
     if (top.has("damping_ratio"))
         sp.base.dampingRatio = top.getDouble("damping_ratio", Range{0.0, 10.0, false, true}, "");
+    internal::readIntegratorTable(root, fileName, sp.base.duration_s, sp.base.integration,
+                                  sp.base.maxEnergyGrowth);
     sp.base.frames.enabled = false;
     sp.base.writeCsv = false;
 

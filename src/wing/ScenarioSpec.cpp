@@ -2,6 +2,7 @@
 
 #include "io/internal/TomlRead.h"
 #include "util/Require.h"
+#include "wing/internal/IntegratorTable.h"
 
 #include <algorithm>
 #include <cmath>
@@ -170,6 +171,40 @@ ScenarioHinge readHinge(const toml::table& root, const std::string& file, const 
     return h;
 }
 
+}  // namespace
+
+namespace internal {
+
+void readIntegratorTable(const toml::table& root, const std::string& file, double duration_s,
+                         IntegrationOptions& integration, double& maxEnergyGrowth) {
+    TableReader r = TableReader::optional(root, file, "integrator");
+    r.checkKeys({"method", "accuracy", "constraint_tolerance", "max_step_s", "spectral_radius",
+                 "max_energy_growth"});
+    IntegrationOptions& o = integration;
+    // A method starts from its defaults; without one, the given options go on.
+    if (r.has("method"))
+        o = IntegrationOptions::forMethod(
+            r.getString("method", o.method, integrationMethodNames()));
+    o.accuracy = r.getDouble("accuracy", o.accuracy, Range{1e-14, 1.0, false, true}, "");
+    o.constraintTolerance = r.getDouble("constraint_tolerance", o.constraintTolerance,
+                                        Range{0.0, 1.0, false, true}, "");
+    o.maxStep_s = r.getDouble("max_step_s", o.maxStep_s, Range::nonNegative(), "s");
+    if (o.maxStep_s > duration_s)
+        r.fail("max_step_s", "longer than the run; allowed: 0 (unlimited) or <= duration_s = " +
+                                 formatNumber(duration_s) + " s");
+    if (r.has("spectral_radius") && o.method != "generalized-alpha")
+        r.fail("spectral_radius",
+               "applies to method = \"generalized-alpha\" only (method is \"" + o.method + "\")");
+    o.spectralRadius =
+        r.getDouble("spectral_radius", o.spectralRadius, Range::closed(0.0, 1.0), "");
+    maxEnergyGrowth =
+        r.getDouble("max_energy_growth", maxEnergyGrowth, Range::closed(0.0, 1e6), "");
+}
+
+}  // namespace internal
+
+namespace {
+
 ScenarioSpec readScenarioDocument(const toml::table& root, const std::string& file,
                                   const std::string& baseDir) {
     ScenarioSpec sp;
@@ -219,28 +254,11 @@ ScenarioSpec readScenarioDocument(const toml::table& root, const std::string& fi
     }
 
     {
-        TableReader r = TableReader::optional(root, file, "integrator");
-        r.checkKeys({"method", "accuracy", "constraint_tolerance", "max_step_s", "spectral_radius",
-                     "max_energy_growth"});
         const ScenarioSpec defaults;
-        IntegrationOptions& o = sp.integration;
-        o = IntegrationOptions::forMethod(
-            r.getString("method", defaults.integration.method, integrationMethodNames()));
-        o.accuracy = r.getDouble("accuracy", o.accuracy, Range{1e-14, 1.0, false, true}, "");
-        o.constraintTolerance = r.getDouble("constraint_tolerance", o.constraintTolerance,
-                                            Range{0.0, 1.0, false, true}, "");
-        o.maxStep_s = r.getDouble("max_step_s", o.maxStep_s, Range::nonNegative(), "s");
-        if (o.maxStep_s > sp.duration_s)
-            r.fail("max_step_s", "longer than the run; allowed: 0 (unlimited) or <= duration_s = " +
-                                     formatNumber(sp.duration_s) + " s");
-        if (r.has("spectral_radius") && o.method != "generalized-alpha")
-            r.fail(
-                "spectral_radius",
-                "applies to method = \"generalized-alpha\" only (method is \"" + o.method + "\")");
-        o.spectralRadius =
-            r.getDouble("spectral_radius", o.spectralRadius, Range::closed(0.0, 1.0), "");
-        sp.maxEnergyGrowth =
-            r.getDouble("max_energy_growth", defaults.maxEnergyGrowth, Range::closed(0.0, 1e6), "");
+        sp.integration = defaults.integration;
+        sp.maxEnergyGrowth = defaults.maxEnergyGrowth;
+        internal::readIntegratorTable(root, file, sp.duration_s, sp.integration,
+                                      sp.maxEnergyGrowth);
     }
     {
         TableReader r = TableReader::optional(root, file, "gravity");

@@ -185,6 +185,27 @@ TEST_F(StudiesTest, TablesOfOtherStudiesUnknownKeysAndBadFidelitiesAreRefused) {
 
 // Each kind reads its own table: a key of another kind there is unknown,
 // named with the table (= the kind) and the known keys.
+TEST_F(StudiesTest, IntegratorTableOverridesTheScenarios) {
+    const std::string head =
+        "study = \"compare\"\nscenario = \"base.toml\"\n[compare]\noutputs = [\"w_tip_m\"]\n";
+    // The base scenario names no integrator: the default.
+    const flexfold::StudySpec d = parse(head);
+    EXPECT_EQ(d.base.integration.method, flexfold::ScenarioSpec().integration.method);
+    const flexfold::StudySpec rk =
+        parse(head + "[integrator]\nmethod = \"rk-merson\"\naccuracy = 1e-8\n");
+    EXPECT_EQ(rk.base.integration.method, "rk-merson");
+    EXPECT_EQ(rk.base.integration.accuracy, 1e-8);
+    // Without a method, the scenario's goes on and the key changes only itself.
+    const flexfold::StudySpec ga = parse(head + "[integrator]\nspectral_radius = 0.5\n");
+    EXPECT_EQ(ga.base.integration.method, "generalized-alpha");
+    EXPECT_EQ(ga.base.integration.spectralRadius, 0.5);
+    EXPECT_EQ(ga.base.integration.accuracy, d.base.integration.accuracy);
+    const std::string e = errorOf(head + "[integrator]\nmethod = \"rk3\"\nspectral_radius = 0.5\n");
+    EXPECT_THAT(e, HasSubstr("study.toml"));
+    EXPECT_THAT(e, HasSubstr("spectral_radius"));
+    EXPECT_THAT(errorOf(head + "[integrator]\nmethodd = \"rk3\"\n"), HasSubstr("methodd"));
+}
+
 TEST_F(StudiesTest, EachKindsTableRefusesTheKeysOfAnother) {
     const std::string fold =
         "fold_angles_deg = [0.0]\nroot_hinge = \"locked\"\n"

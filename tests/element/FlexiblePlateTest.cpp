@@ -29,6 +29,14 @@ using testing::HasSubstr;
 
 namespace {
 
+// A System whose only body is welded to Ground, to carry plates.
+struct WeldedPlateSystem {
+    MultibodySystem system;
+    SimbodyMatterSubsystem matter{system};
+    GeneralForceSubsystem forces{system};
+    MobilizedBody::Weld frame{matter.Ground(), Body::Rigid(MassProperties(1, Vec3(0), Inertia(1)))};
+};
+
 std::shared_ptr<const PlateModel> makePlate(double span, double chord, double nu, int ns = 6,
                                             int nc = 3, double leSweep = 0, double teSweep = 0,
                                             double thickness = 0.002) {
@@ -722,16 +730,13 @@ TEST(FlexiblePlate, PointForceDoesTheVirtualWorkOfThePlatePoint) {
     // Ritz deflection K⁻¹ φ(P) F (independent: the plate model's own solve).
     auto model = makePlate(0.2, 0.4, 0.3, 5, 3);
     for (Fidelity fid : {Fidelity::Linear, Fidelity::Nonlinear}) {
-        MultibodySystem system;
-        SimbodyMatterSubsystem matter(system);
-        GeneralForceSubsystem forces(system);
-        MobilizedBody::Weld frame(matter.Ground(),
-                                  Body::Rigid(MassProperties(1, Vec3(0), Inertia(1))));
+        WeldedPlateSystem welded;
+        MultibodySystem& system = welded.system;
         FlexiblePlateOptions o;
         o.fidelity = fid;
         o.numModes = 6;
         o.dampingRatio = {0.5};
-        FlexiblePlate plate(forces, frame, model, o);
+        FlexiblePlate plate(welded.forces, welded.frame, model, o);
         const double P = 0.02;
         plate.addPointForce(0.2, 0.2, Vec3(0, 0, 1), false, [P](double) { return P; });
         State s = system.realizeTopology();
@@ -823,15 +828,12 @@ TEST(FlexiblePlate, PrecomputedPointsGiveTheModalSums) {
     // a plate welded to Ground (so v_GP = v_rel).
     auto model = makePlate(0.2, 0.4, 0.3, 5, 3);
     for (Fidelity fid : {Fidelity::Linear, Fidelity::Nonlinear}) {
-        MultibodySystem system;
-        SimbodyMatterSubsystem matter(system);
-        GeneralForceSubsystem forces(system);
-        MobilizedBody::Weld frame(matter.Ground(),
-                                  Body::Rigid(MassProperties(1, Vec3(0), Inertia(1))));
+        WeldedPlateSystem welded;
+        MultibodySystem& system = welded.system;
         FlexiblePlateOptions o;
         o.fidelity = fid;
         o.numModes = 4;
-        FlexiblePlate plate(forces, frame, model, o);
+        FlexiblePlate plate(welded.forces, welded.frame, model, o);
         State s = system.realizeTopology();
         Vector eta(4), etad(4);
         for (int i = 0; i < 4; ++i) {
@@ -873,16 +875,13 @@ TEST(FlexiblePlate, PrecomputedPointsGiveTheModalSums) {
         EXPECT_THROW(plate.makePoint(5.0, 0.1), std::invalid_argument);
     }
     // A Point belongs to the plate that made it.
-    MultibodySystem system;
-    SimbodyMatterSubsystem matter(system);
-    GeneralForceSubsystem forces(system);
-    MobilizedBody::Weld frame(matter.Ground(), Body::Rigid(MassProperties(1, Vec3(0), Inertia(1))));
+    WeldedPlateSystem w;
     FlexiblePlateOptions o3, o5;
     o3.numModes = 3;
     o5.numModes = 5;
-    FlexiblePlate a(forces, frame, model, o3), b(forces, frame, model, o5);
-    State s = system.realizeTopology();
-    system.realize(s, Stage::Position);
+    FlexiblePlate a(w.forces, w.frame, model, o3), b(w.forces, w.frame, model, o5);
+    State s = w.system.realizeTopology();
+    w.system.realize(s, Stage::Position);
     try {
         b.calcDeflection(s, a.makePoint(0.1, 0.1));
         ADD_FAILURE() << "a Point of another plate was accepted";

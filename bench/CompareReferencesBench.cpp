@@ -33,7 +33,8 @@ using namespace SimTK;
 flexfold::SpinupOptions spinupOptions() {
     flexfold::SpinupOptions o;
     o.duration_s = 8;
-    o.accuracy = 1e-6;
+    o.accuracy = 1e-6;              // the direct model
+    o.integration.accuracy = 1e-6;  // FlexiblePlate and the chains (RK-Merson)
     return o;
 }
 

@@ -49,6 +49,12 @@ void IntegrationOptions::validate() const {
                                     " is outside [0, 1]");
 }
 
+std::string IntegrationOptions::describe() const {
+    return method +
+           (method == "generalized-alpha" ? " (rho_inf " + num(spectralRadius) + ")" : "") +
+           " at accuracy " + num(accuracy);
+}
+
 IntegrationOptions IntegrationOptions::forMethod(const std::string& method) {
     IntegrationOptions o;
     o.method = method;

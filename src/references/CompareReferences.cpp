@@ -4,6 +4,7 @@
 #include "flexfold/references/CompareReferences.h"
 
 #include "flexfold/element/FlexiblePlate.h"
+#include "flexfold/element/SystemStepper.h"
 #include "flexfold/references/CalculixDriver.h"
 #include "flexfold/references/DirectModel.h"
 #include "flexfold/references/RigidSegmentGrid.h"
@@ -13,6 +14,7 @@
 #include "flexfold/wing/FoldingWing.h"
 #include "flexfold/wing/Scenario.h"
 #include "references/internal/CalculixFrequencies.h"
+#include "references/internal/SpinupRun.h"
 #include "util/LineFit.h"
 #include "util/Require.h"
 #include "wing/internal/ScheduleMotion.h"
@@ -24,6 +26,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <set>
@@ -146,13 +149,29 @@ void measure(const Track& h, const Track& ref, bool useGround, CompareRow& row) 
     row.peakError = useGround ? kNaN : std::abs(peakAbs(h.w) - peak) / peak;
 }
 
-// Runs the chains of `segments` (ascending) with run(n), adds their rows
-// (measured against the Richardson extrapolation of the two finest, which
-// it returns) to rows.
+// The timed chain runs are the reference runs when they are integrated as
+// the reference asks or tighter (the chains have no constraint, so the
+// constraint tolerance does not matter).
+bool timedRunsServeAsReference(const CompareReferencesOptions& o) {
+    const IntegrationOptions &a = o.integration, &b = o.referenceIntegration;
+    return a.method == b.method && a.accuracy <= b.accuracy && a.maxStep_s == b.maxStep_s &&
+           (a.method != "generalized-alpha" || a.spectralRadius == b.spectralRadius);
+}
+
+// Runs added for the reference of a time-history scenario: the two finest
+// chains at the reference integration, unless the timed runs serve.
+int referenceRuns(const CompareReferencesOptions& o) {
+    return timedRunsServeAsReference(o) ? 0 : 2;
+}
+
+// Runs the chains of `segments` (ascending) with run(n, integration) at the
+// models' integration, timed, and adds their rows, measured against the
+// Richardson extrapolation of the two finest chains run at the reference
+// integration (which it returns).
 template <class Step, class Run>
-Track runSegmentChains(const std::string& scenario, const std::vector<int>& segments, int repeats,
-                       bool useGround, int extraDof, Step step, Run run,
-                       std::vector<CompareRow>& rows) {
+Track runSegmentChains(const std::string& scenario, const std::vector<int>& segments,
+                       const CompareReferencesOptions& o, bool useGround, int extraDof, Step step,
+                       Run run, std::vector<CompareRow>& rows) {
     const int n = int(segments.size());
     std::vector<Track> tracks;
     std::vector<CompareRow> segRows;
@@ -160,7 +179,7 @@ Track runSegmentChains(const std::string& scenario, const std::vector<int>& segm
         step(scenario + ": rigid segments, " + std::to_string(k) + " segments");
         CompareRow row;
         tracks.push_back(timed(
-            repeats, [&] { return run(k); }, row.time_s));
+            o.repeats, [&] { return run(k, o.integration); }, row.time_s));
         row.scenario = scenario;
         row.model = "rigid segments";
         row.resolution = std::to_string(k) + " segments";
@@ -168,7 +187,17 @@ Track runSegmentChains(const std::string& scenario, const std::vector<int>& segm
         row.dof = k + extraDof;
         segRows.push_back(row);
     }
-    Track ref = richardson(tracks[n - 2], segments[n - 2], tracks[n - 1], segments[n - 1]);
+    Track coarse = tracks[n - 2], fine = tracks[n - 1];
+    if (referenceRuns(o) > 0) {
+        const std::string how = " (" + o.referenceIntegration.describe() + ")";
+        step(scenario + ": reference chain, " + std::to_string(segments[n - 2]) + " segments" +
+             how);
+        coarse = run(segments[n - 2], o.referenceIntegration);
+        step(scenario + ": reference chain, " + std::to_string(segments[n - 1]) + " segments" +
+             how);
+        fine = run(segments[n - 1], o.referenceIntegration);
+    }
+    Track ref = richardson(coarse, segments[n - 2], fine, segments[n - 1]);
     for (int i = 0; i < n; ++i) {
         measure(tracks[i], ref, useGround, segRows[i]);
         segRows[i].inReference = i >= n - 2;
@@ -202,38 +231,52 @@ const Rotation& pinOnY() {
 
 struct SwingSetup {
     KaneBeam beam;
-    double tau0, f, duration, dt, accuracy;
+    double tau0, f, duration, dt;
+    double accuracy;                 // the direct model's
+    IntegrationOptions integration;  // the Simbody models'
 };
 
-// Steps a Simbody system to every report time, sampling with `sample`.
-template <class Sample>
-Track stepSystem(const MultibodySystem& system, State& s, const SwingSetup& w, double constraintTol,
-                 Sample sample) {
-    RungeKuttaMersonIntegrator integ(system);
-    integ.setAccuracy(w.accuracy);
-    if (constraintTol > 0) integ.setConstraintTolerance(constraintTol);
-    integ.initialize(s);
-    Track h;
-    // Reports at k dt and at the end (as DirectModel::simulate): a last
-    // partial interval is run, not dropped.
+// The models' integration for a FlexiblePlate run: its constraint tolerance
+// defaults to 1e-2 × the accuracy.
+IntegrationOptions withPlateConstraintTolerance(IntegrationOptions io) {
+    if (io.constraintTolerance == 0) io.constraintTolerance = 1e-2 * io.accuracy;
+    return io;
+}
+
+// The report times k dt and the end (as DirectModel::simulate: a last
+// partial interval is run, not dropped).
+std::vector<double> reportTimes(const SwingSetup& w) {
     const long n = std::max(1L, long(std::ceil(w.duration / w.dt - 1e-9)));
-    h.t.reserve(n + 1);
-    h.w.reserve(n + 1);
-    h.p.reserve(n + 1);
-    sample(integ.getState(), h);
-    for (long k = 1; k <= n; ++k) {
-        const double t = std::min(w.duration, k * w.dt);
-        while (integ.getTime() < t * (1 - 1e-14)) {
-            integ.stepTo(t);
-            if (integ.isSimulationOver() && integ.getTime() < t * (1 - 1e-14))
-                throw std::runtime_error(
-                    std::string("swing: the integrator stopped: ") +
-                    Integrator::getTerminationReasonString(integ.getTerminationReason()));
-        }
-        sample(integ.getState(), h);
-    }
-    h.steps = integ.getNumStepsTaken();
-    return h;
+    std::vector<double> t;
+    for (long k = 1; k <= n; ++k) t.push_back(std::min(w.duration, k * w.dt));
+    return t;
+}
+
+using TrackSample = std::function<void(const State&, Track&)>;
+
+// Adds to `system`, before its topology is realized, the reporter that
+// samples h at the report times (on the states the stepper interpolates
+// there, so that reports do not cut the steps).
+void addTrackReporter(MultibodySystem& system, const SwingSetup& w, Track& h,
+                      const TrackSample& sample) {
+    std::vector<double> times = reportTimes(w);
+    h.t.reserve(times.size() + 1);
+    h.w.reserve(times.size() + 1);
+    h.p.reserve(times.size() + 1);
+    system.addEventReporter(new internal::ReportTimesReporter(
+        std::move(times), [&h, sample](const State& st) { sample(st, h); }));
+}
+
+// Steps a Simbody system from s to the end of the run, sampling h at the
+// start (the reporter of addTrackReporter samples the rest).
+void stepSystem(const MultibodySystem& system, const State& s, const SwingSetup& w,
+                const IntegrationOptions& integration, const TrackSample& sample, Track& h) {
+    SystemStepper stepper(system, integration);
+    stepper.initialize(s);
+    sample(stepper.getState(), h);
+    internal::advanceSystemTo(stepper, w.duration, "swing: ");
+    if (h.t.back() < w.duration * (1 - 1e-12)) sample(stepper.getState(), h);
+    h.steps = stepper.getNumStepsTaken();
 }
 
 // The FlexiblePlate and direct-model runs of every time-history scenario:
@@ -260,40 +303,48 @@ Track swingFlexiblePlate(const SwingSetup& w, const std::shared_ptr<const PlateM
     po.fidelity = fid;
     po.numModes = fid == Fidelity::Rigid ? 1 : modes;  // (ignored by the rigid fidelity)
     FlexiblePlate plate(forces, hub, model, po);
-    State s = system.realizeTopology();
     const double L = w.beam.length_m, yc = 0.5 * w.beam.chord_m;
-    return stepSystem(system, s, w, 1e-2 * w.accuracy, [&](const State& st, Track& h) {
+    const TrackSample sample = [&](const State& st, Track& h) {
         h.t.push_back(st.getTime());
         h.w.push_back(plate.calcDeflection(st, L, yc));
         h.p.push_back(plate.findPointLocationInGround(st, L, yc));
-    });
+    };
+    Track h;
+    addTrackReporter(system, w, h, sample);
+    const State s = system.realizeTopology();
+    stepSystem(system, s, w, withPlateConstraintTolerance(w.integration), sample, h);
+    return h;
 }
 
 // A Kane-beam segment chain of n segments on `hub`, driven by the swing's
 // hinge torque; records the tip point (L, chord/2) as the other mechanisms do.
 Track runSegmentChain(MultibodySystem& system, GeneralForceSubsystem& forces, MobilizedBody& hub,
-                      const SwingSetup& w, int n) {
+                      const SwingSetup& w, int n, const IntegrationOptions& integration) {
     Force::Custom(forces, new HingeTorque(hub, w.tau0, w.f));
     const RigidSegmentPlate chain(forces, hub, RigidSegmentBeam::fromKaneBeam(w.beam), n);
-    State s = system.realizeTopology();
-    system.prescribe(s);  // the fold's prescribed root hinge; nothing in the swing
     const double L = w.beam.length_m, yc = 0.5 * w.beam.chord_m;
-    return stepSystem(system, s, w, 0, [&](const State& st, Track& h) {
+    const TrackSample sample = [&](const State& st, Track& h) {
         const Vec3 p_F = chain.findPointLocationInFrame(st, L, yc);
         h.t.push_back(st.getTime());
         h.w.push_back(p_F[2]);
         h.p.push_back(hub.getBodyTransform(st) * p_F);
-    });
+    };
+    Track h;
+    addTrackReporter(system, w, h, sample);
+    State s = system.realizeTopology();
+    system.prescribe(s);  // the fold's prescribed root hinge; nothing in the swing
+    stepSystem(system, s, w, integration, sample, h);
+    return h;
 }
 
-Track swingSegments(const SwingSetup& w, int n) {
+Track swingSegments(const SwingSetup& w, int n, const IntegrationOptions& integration) {
     MultibodySystem system;
     SimbodyMatterSubsystem matter(system);
     GeneralForceSubsystem forces(system);
     MobilizedBody::Pin hub(matter.Ground(), Transform(pinOnY()),
                            Body::Rigid(MassProperties(0, Vec3(0), Inertia(0))),
                            Transform(pinOnY()));
-    return runSegmentChain(system, forces, hub, w, n);
+    return runSegmentChain(system, forces, hub, w, n, integration);
 }
 
 Track swingDirect(const SwingSetup& w, const std::shared_ptr<const PlateModel>& model, Fidelity fid,
@@ -327,14 +378,14 @@ Track swingDirect(const SwingSetup& w, const std::shared_ptr<const PlateModel>& 
 // ----------------------------------------------------------------- fold ----
 
 struct FoldSetup {
-    SwingSetup run;      // the Kane beam, τ0, f, duration, report interval, accuracy
+    SwingSetup run;      // the Kane beam, τ0, f, duration, report interval, integration
     RigidPanel inner;    // beam-like inner panel
     AngleSchedule root;  // θ1(t)
 };
 
 FoldSetup makeFoldSetup(const CompareReferencesOptions& o, const KaneBeam& beam) {
     FoldSetup f{{beam, o.foldTorque_N_m, o.foldFrequency_Hz, o.foldDuration_s, o.reportInterval_s,
-                 o.accuracy},
+                 o.accuracy, o.integration},
                 RigidPanel(),
                 AngleSchedule()};
     f.inner.planform = Planform::rectangle(o.foldInnerSpan_m, beam.chord_m);
@@ -362,16 +413,20 @@ Track foldWing(const FoldSetup& w, const std::shared_ptr<const PlateModel>& mode
                      return tau0 * std::sin(2 * Pi * f * t);
                  })};
     const FoldingWing wing(forces, matter.updGround(), Transform(), g, wo);
-    State s = system.realizeTopology();
-    wing.setInitialState(s);
-    return stepSystem(system, s, w.run, 1e-2 * w.run.accuracy, [&](const State& st, Track& h) {
+    const TrackSample sample = [&](const State& st, Track& h) {
         h.t.push_back(st.getTime());
         h.w.push_back(wing.calcTipDeflection(st));
         h.p.push_back(wing.findTipLocationInGround(st));
-    });
+    };
+    Track h;
+    addTrackReporter(system, w.run, h, sample);
+    State s = system.realizeTopology();
+    wing.setInitialState(s);
+    stepSystem(system, s, w.run, withPlateConstraintTolerance(w.run.integration), sample, h);
+    return h;
 }
 
-Track foldSegments(const FoldSetup& w, int n) {
+Track foldSegments(const FoldSetup& w, int n, const IntegrationOptions& integration) {
     MultibodySystem system;
     SimbodyMatterSubsystem matter(system);
     GeneralForceSubsystem forces(system);
@@ -382,7 +437,7 @@ Track foldSegments(const FoldSetup& w, int n) {
     MobilizedBody::Pin hub(inner, Transform(pinOnY(), Vec3(a1, 0, 0)),
                            Body::Rigid(MassProperties(0, Vec3(0), Inertia(0))),
                            Transform(pinOnY()));
-    return runSegmentChain(system, forces, hub, w.run, n);
+    return runSegmentChain(system, forces, hub, w.run, n, integration);
 }
 
 Track foldDirect(const FoldSetup& w, const std::shared_ptr<const PlateModel>& model, Fidelity fid,
@@ -653,7 +708,18 @@ void CompareReferencesOptions::validate() const {
     requireRange(foldDuration_s, 0, 1e4, true, "the fold duration [s]");
     requireRange(foldRootAngle_rad, -Pi / 2, Pi / 2, false, "the fold scenario's root angle [rad]");
     requireRange(foldInnerSpan_m, 0, 100, true, "the fold scenario's inner span [m]");
-    requireRange(accuracy, 0, 0.01, true, "the integrator accuracy");
+    requireRange(accuracy, 0, 0.01, true, "the direct model's integrator accuracy");
+    for (const auto& [io, what] :
+         {std::pair<const IntegrationOptions*, const char*>{&integration, "integration"},
+          {&referenceIntegration, "reference integration"}}) {
+        requireRange(io->accuracy, 0, 0.01, true, std::string("the ") + what + " accuracy");
+        try {
+            io->validate();
+        } catch (const std::invalid_argument& e) {
+            throw std::invalid_argument("compare-references: " + std::string(what) + ": " +
+                                        e.what());
+        }
+    }
     requireRange(reportInterval_s, 0, 1, true, "the report interval [s]");
     requireRange(targetError, 0, 0.5, true, "the target error");
     require(repeats >= 1 && repeats <= 50,
@@ -689,15 +755,16 @@ CompareReferencesResult runCompareReferences(const CompareReferencesOptions& o) 
                      (has("frequencies") || has("spin-frequencies")) &&
                      internal::isCalculixFound(o.calculixExecutable);
     int total = 0, done = 0;
-    if (has("spinup")) total += nSeg + 2 * nMod + 3;
-    if (has("swing")) total += nSeg + 2 * nMod + 3;
+    const int nRef = referenceRuns(o);
+    if (has("spinup")) total += nSeg + nRef + 2 * nMod + 3;
+    if (has("swing")) total += nSeg + nRef + 2 * nMod + 3;
     if (has("frequencies"))
         total += 1 + int(o.ritzFunctions.size()) + int(o.gridStrips.size()) +
                  (ccx ? int(o.calculixMeshes.size()) : 0);
     if (has("spin-frequencies"))
         total += 3 * std::max<int>(1, int(o.ritzFunctions.size())) + 3 +
                  (ccx ? int(o.calculixMeshes.size()) : 0);
-    if (has("fold")) total += nSeg + 2 * nMod + 3;
+    if (has("fold")) total += nSeg + nRef + 2 * nMod + 3;
     auto step = [&](const std::string& what) {
         o.control.progress("compare-references", done, total, what);
         ++done;
@@ -713,10 +780,16 @@ CompareReferencesResult runCompareReferences(const CompareReferencesOptions& o) 
         so.profile.spinupTime_s = o.spinupTime_s;
         so.duration_s = o.spinupDuration_s;
         so.accuracy = o.accuracy;
+        so.integration = o.integration;
         so.reportInterval_s = o.reportInterval_s;
         const Track ref = runSegmentChains(
-            "spinup", segs, o.repeats, false, 0, step,
-            [&](int n) { return fromSpinup(runRigidSegmentSpinup(so, n)); }, res.rows);
+            "spinup", segs, o, false, 0, step,
+            [&](int n, const IntegrationOptions& io) {
+                SpinupOptions chain = so;
+                chain.integration = io;
+                return fromSpinup(runRigidSegmentSpinup(chain, n));
+            },
+            res.rows);
         double refMin = 0, tMin = 0;
         for (size_t k = 0; k < ref.t.size(); ++k)
             if (ref.w[k] < refMin) {
@@ -726,8 +799,9 @@ CompareReferencesResult runCompareReferences(const CompareReferencesOptions& o) 
         res.referencePeak_m = refMin;
         res.references.push_back("spinup: Richardson extrapolation of the " +
                                  std::to_string(segs[nSeg - 2]) + "- and " +
-                                 std::to_string(segs[nSeg - 1]) + "-segment histories; peak " +
-                                 num(refMin) + " m at t = " + num(tMin) +
+                                 std::to_string(segs[nSeg - 1]) + "-segment histories (" +
+                                 o.referenceIntegration.describe() + "); peak " + num(refMin) +
+                                 " m at t = " + num(tMin) +
                                  " s (|w|/L = " + num(std::abs(refMin) / beam.length_m) + ")");
         {
             step("spinup: rigid plate");
@@ -769,14 +843,16 @@ CompareReferencesResult runCompareReferences(const CompareReferencesOptions& o) 
                             o.swingFrequency_Hz,
                             o.swingDuration_s,
                             o.reportInterval_s,
-                            o.accuracy};
+                            o.accuracy,
+                            o.integration};
         const Track ref = runSegmentChains(
-            "swing", segs, o.repeats, true, 1, step, [&](int n) { return swingSegments(sw, n); },
+            "swing", segs, o, true, 1, step,
+            [&](int n, const IntegrationOptions& io) { return swingSegments(sw, n, io); },
             res.rows);
         res.references.push_back(
             "swing: Richardson extrapolation of the " + std::to_string(segs[nSeg - 2]) + "- and " +
-            std::to_string(segs[nSeg - 1]) + "-segment tip locations in Ground; peak |w| in F " +
-            num(peakAbs(ref.w)) + " m");
+            std::to_string(segs[nSeg - 1]) + "-segment tip locations in Ground (" +
+            o.referenceIntegration.describe() + "); peak |w| in F " + num(peakAbs(ref.w)) + " m");
         auto run = [&](Fidelity fid, int m, bool direct) {
             const std::string model =
                 fid == Fidelity::Rigid
@@ -1129,14 +1205,15 @@ CompareReferencesResult runCompareReferences(const CompareReferencesOptions& o) 
     if (has("fold")) {
         const FoldSetup fw = makeFoldSetup(o, beam);
         const Track ref = runSegmentChains(
-            "fold", segs, o.repeats, true, 1, step, [&](int n) { return foldSegments(fw, n); },
-            res.rows);
+            "fold", segs, o, true, 1, step,
+            [&](int n, const IntegrationOptions& io) { return foldSegments(fw, n, io); }, res.rows);
         res.references.push_back(
             "fold: Richardson extrapolation of the " + std::to_string(segs[nSeg - 2]) + "- and " +
-            std::to_string(segs[nSeg - 1]) + "-segment tip locations in Ground (inner panel " +
-            num(o.foldInnerSpan_m) + " m, root angle 0 -> " + num(o.foldRootAngle_rad) +
-            " rad -> 0, fold torque " + num(o.foldTorque_N_m) + " sin(2 pi " +
-            num(o.foldFrequency_Hz) + " t) N m); peak |w| in F " + num(peakAbs(ref.w)) + " m");
+            std::to_string(segs[nSeg - 1]) + "-segment tip locations in Ground (" +
+            o.referenceIntegration.describe() + "; inner panel " + num(o.foldInnerSpan_m) +
+            " m, root angle 0 -> " + num(o.foldRootAngle_rad) + " rad -> 0, fold torque " +
+            num(o.foldTorque_N_m) + " sin(2 pi " + num(o.foldFrequency_Hz) +
+            " t) N m); peak |w| in F " + num(peakAbs(ref.w)) + " m");
         auto run = [&](Fidelity fid, int m, bool direct) {
             const std::string model =
                 fid == Fidelity::Rigid
@@ -1184,6 +1261,14 @@ std::string csvNumber(double v) {
 nlohmann::ordered_json jsonNumber(double v) {
     return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
 }
+nlohmann::ordered_json integrationJson(const IntegrationOptions& io) {
+    nlohmann::ordered_json j = {{"method", io.method},
+                                {"accuracy", io.accuracy},
+                                {"constraint_tolerance", io.constraintTolerance},
+                                {"max_step_s", io.maxStep_s}};
+    if (io.method == "generalized-alpha") j["spectral_radius"] = io.spectralRadius;
+    return j;
+}
 }  // namespace
 
 void writeCompareReferencesCsv(const CompareReferencesResult& r, const std::string& path) {
@@ -1224,6 +1309,8 @@ void writeCompareReferencesJson(const CompareReferencesResult& r, const CompareR
                     {"fold_inner_span_m", o.foldInnerSpan_m},
                     {"calculix", o.calculix},
                     {"accuracy", o.accuracy},
+                    {"integration", integrationJson(o.integration)},
+                    {"reference_integration", integrationJson(o.referenceIntegration)},
                     {"report_interval_s", o.reportInterval_s},
                     {"target_error", o.targetError},
                     {"repeats", o.repeats}};
@@ -1331,6 +1418,8 @@ ForeshorteningLimitsResult runForeshorteningLimits(const ForeshorteningLimitsOpt
         so.profile.spinupTime_s = Ts;
         so.duration_s = o.durationFraction * Ts;
         so.accuracy = o.accuracy;
+        so.integration = IntegrationOptions::forMethod("rk-merson");
+        so.integration.accuracy = o.accuracy;
         so.numModes = o.numModes;
         auto progress = [&](const std::string& what) {
             o.control.progress("limits", done, total, "T_s = " + num(Ts) + " s, " + what);

@@ -82,8 +82,17 @@ void SpinupOptions::validate() const {
         std::isfinite(duration_s) && duration_s > 0 && duration_s <= 1e4,
         "spin-up: the duration " + num(duration_s) + " s is outside the allowed range (0, 1e4]");
     require(std::isfinite(accuracy) && accuracy > 0 && accuracy <= 0.1,
-            "spin-up: the integrator accuracy " + num(accuracy) +
+            "spin-up: the direct model's integrator accuracy " + num(accuracy) +
                 " is outside the allowed range (0, 0.1]");
+    require(std::isfinite(integration.accuracy) && integration.accuracy > 0 &&
+                integration.accuracy <= 0.1,
+            "spin-up: the integration accuracy " + num(integration.accuracy) +
+                " is outside the allowed range (0, 0.1]");
+    try {
+        integration.validate();
+    } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(std::string("spin-up: ") + e.what());
+    }
     require(
         std::isfinite(reportInterval_s) && reportInterval_s > 0 && reportInterval_s <= duration_s,
         "spin-up: the report interval " + num(reportInterval_s) +
@@ -113,33 +122,17 @@ SpinupResult runSpinup(const SpinupOptions& o) {
     po.numModes = o.numModes;
     FlexiblePlate plate(forces, hub, model, po);
     Motion::Custom(hub, new internal::PrescribedSpinupMotion(o.profile));
-    State s = system.realizeTopology();
-
-    RungeKuttaMersonIntegrator integ(system);
-    integ.setAccuracy(o.accuracy);
-    integ.initialize(s);
-    internal::SpinupStepper m;
-    m.advanceTo = [&](double t) {
-        while (integ.getTime() < t * (1 - 1e-14)) {
-            integ.stepTo(t);
-            if (integ.isSimulationOver() && integ.getTime() < t * (1 - 1e-14))
-                throw std::runtime_error(
-                    std::string("the integrator stopped: ") +
-                    Integrator::getTerminationReasonString(integ.getTerminationReason()));
-        }
-    };
-    m.time = [&] { return integ.getTime(); };
-    m.sample = [&] {
-        const State& st = integ.getState();
-        SpinupSample smp;
-        smp.t_s = st.getTime();
-        smp.tipDeflection_m = plate.calcDeflection(st, L, yTip);
-        smp.hubAngle_rad = hub.getAngle(st);
-        smp.hubRate_rad_s = hub.getRate(st);
-        return smp;
-    };
-    m.numSteps = [&] { return integ.getNumStepsTaken(); };
-    return internal::runSpinupLoop(o, model->getNaturalFrequency_rad_s(0), m);
+    return internal::runSystemSpinup(
+        o, system,
+        [&](const State& st) {
+            SpinupSample smp;
+            smp.t_s = st.getTime();
+            smp.tipDeflection_m = plate.calcDeflection(st, L, yTip);
+            smp.hubAngle_rad = hub.getAngle(st);
+            smp.hubRate_rad_s = hub.getRate(st);
+            return smp;
+        },
+        [&](const State&) { return model->getNaturalFrequency_rad_s(0); });
 }
 
 void writeSpinupCsv(const SpinupResult& r, const std::string& path) {

@@ -191,8 +191,7 @@ std::vector<double> RigidSegmentPlate::calcClampedFrequencies_rad_s(const State&
 
 // ----------------------------------------------------------------- spin-up ----
 
-SpinupResult runRigidSegmentSpinup(const SpinupOptions& o, int numSegments,
-                                   SegmentIntegrator which) {
+SpinupResult runRigidSegmentSpinup(const SpinupOptions& o, int numSegments) {
     o.validate();
     const RigidSegmentBeam beam = RigidSegmentBeam::fromKaneBeam(o.beam);
     const double L = beam.length_m, yTip = 0.5 * beam.chord_m;
@@ -206,44 +205,22 @@ SpinupResult runRigidSegmentSpinup(const SpinupOptions& o, int numSegments,
                            Transform(jointRotation()));
     Motion::Custom(hub, new internal::PrescribedSpinupMotion(o.profile));
     const RigidSegmentPlate plate(forces, hub, beam, numSegments);
-    State s = system.realizeTopology();
-
-    std::unique_ptr<Integrator> integ;
-    if (which == SegmentIntegrator::CPodes)
-        integ = std::make_unique<CPodesIntegrator>(system, CPodes::BDF, CPodes::Newton);
-    else
-        integ = std::make_unique<RungeKuttaMersonIntegrator>(system);
-    integ->setAccuracy(o.accuracy);
-    integ->initialize(s);
-    double firstFrequency = 0;
-    {
-        // The chain's lowest frequency, for the result.
-        State s0 = integ->getState();
-        system.realize(s0, Stage::Position);
-        firstFrequency = plate.calcClampedFrequencies_rad_s(s0)[0];
-    }
-    internal::SpinupStepper m;
-    m.advanceTo = [&](double t) {
-        while (integ->getTime() < t * (1 - 1e-14)) {
-            integ->stepTo(t);
-            if (integ->isSimulationOver() && integ->getTime() < t * (1 - 1e-14))
-                throw std::runtime_error(
-                    std::string("the integrator stopped: ") +
-                    Integrator::getTerminationReasonString(integ->getTerminationReason()));
-        }
-    };
-    m.time = [&] { return integ->getTime(); };
-    m.sample = [&] {
-        const State& st = integ->getState();
-        SpinupSample smp;
-        smp.t_s = st.getTime();
-        smp.tipDeflection_m = plate.calcDeflection(st, L, yTip);
-        smp.hubAngle_rad = hub.getAngle(st);
-        smp.hubRate_rad_s = hub.getRate(st);
-        return smp;
-    };
-    m.numSteps = [&] { return integ->getNumStepsTaken(); };
-    return internal::runSpinupLoop(o, firstFrequency, m);
+    return internal::runSystemSpinup(
+        o, system,
+        [&](const State& st) {
+            SpinupSample smp;
+            smp.t_s = st.getTime();
+            smp.tipDeflection_m = plate.calcDeflection(st, L, yTip);
+            smp.hubAngle_rad = hub.getAngle(st);
+            smp.hubRate_rad_s = hub.getRate(st);
+            return smp;
+        },
+        [&](const State& initial) {
+            // The chain's lowest frequency, for the result.
+            State s0 = initial;
+            system.realize(s0, Stage::Position);
+            return plate.calcClampedFrequencies_rad_s(s0)[0];
+        });
 }
 
 }  // namespace flexfold

@@ -747,7 +747,7 @@ TEST(Membrane, KaneSpinupIsUnchangedForTheBeamLikePlate) {
         Motion::Custom(hub, new flexfold::internal::PrescribedSpinupMotion(fibre.profile));
         State s = system.realizeTopology();
         RungeKuttaMersonIntegrator integ(system);
-        integ.setAccuracy(fibre.accuracy);
+        integ.setAccuracy(fibre.integration.accuracy);
         integ.initialize(s);
         const double L = fibre.beam.length_m, yTip = 0.5 * fibre.beam.chord_m;
         double maxDiff = 0, minTip = 0;

@@ -585,7 +585,7 @@ TEST(DirectModelVsFlexiblePlate, KaneSpinup) {
         o.profile.finalRate_rad_s = Os;
         o.duration_s = 8;
         o.numModes = 4;
-        o.accuracy = 1e-8;
+        o.accuracy = o.integration.accuracy = 1e-8;
         for (Fidelity fid : {Fidelity::Linear, Fidelity::Nonlinear}) {
             o.fidelity = fid;
             const SpinupResult fp = flexfold::runSpinup(o);
@@ -614,7 +614,7 @@ TEST(DirectModelVsFlexiblePlate, NonlinearSpinupDifferenceIsThirdOrderInDeflecti
         o.profile.finalRate_rad_s = Os;
         o.duration_s = 8;
         o.numModes = 4;
-        o.accuracy = 1e-9;
+        o.accuracy = o.integration.accuracy = 1e-9;
         const SpinupResult fp = flexfold::runSpinup(o);
         const SpinupResult dm = flexfold::runDirectSpinup(o);
         amp.push_back(std::abs(fp.minTipDeflection_m));
@@ -884,10 +884,10 @@ TEST(RigidSegmentPlate, SpinupAgreesWithTheNonlinearPlateModels) {
         o.profile.finalRate_rad_s = Os;
         o.duration_s = 8;
         o.numModes = 4;
-        o.accuracy = 1e-6;
+        o.integration.accuracy = 1e-6;
         const SpinupResult s8 = flexfold::runRigidSegmentSpinup(o, 8);
         const SpinupResult s16 = flexfold::runRigidSegmentSpinup(o, 16);
-        o.accuracy = 1e-8;
+        o.accuracy = o.integration.accuracy = 1e-8;
         const SpinupResult fp = flexfold::runSpinup(o);
         const SpinupResult dm = flexfold::runDirectSpinup(o);
         ASSERT_FALSE(s8.diverged || s16.diverged || fp.diverged || dm.diverged);

@@ -34,6 +34,9 @@ struct IntegrationOptions {
     double spectralRadius = 0.8;     ///< generalized-alpha only: rho_inf in [0, 1]
     /** Throws std::invalid_argument naming the bad value and its range. */
     void validate() const;
+    /** For reports: "rk-merson at accuracy 1e-06", "generalized-alpha
+     * (rho_inf 0.8) at accuracy 1e-06". */
+    std::string describe() const;
     /** Default options of `method` (the accuracy 1e-6 of every method);
      * throws std::invalid_argument naming an unknown method and the known
      * ones. */

@@ -56,9 +56,15 @@
  * the segment chain of equal accuracy (the model's own error, and the target
  * error).
  *
+ * Integration (CompareReferencesOptions): the Simbody models under comparison
+ * (FlexiblePlate, FoldingWing, the timed segment chains) share `integration`;
+ * the direct model has its own integrator at `accuracy`; the reference
+ * chains run at `referenceIntegration`.
+ *
  * Throws std::invalid_argument for bad options (naming the value and the
  * allowed range). Units: SI.
  */
+#include "flexfold/element/SystemStepper.h"
 #include "flexfold/references/KaneSpinup.h"
 #include "flexfold/studies/Campbell.h"
 #include "flexfold/util/RunControl.h"
@@ -115,7 +121,24 @@ struct CompareReferencesOptions {
     /** A non-empty subset of compareReferencesScenarios(). */
     std::vector<std::string> scenarios = {"spinup", "swing", "frequencies", "spin-frequencies",
                                           "fold"};
-    double accuracy = 1e-6;          ///< integrator accuracy, (0, 0.01]
+    /** Accuracy of the direct model's own integrator (DormandPrince45,
+     * relative and absolute tolerance), (0, 0.01]. */
+    double accuracy = 1e-6;
+    /** Time integration of the Simbody models under comparison: FlexiblePlate
+     * (spin-up, swing), FoldingWing (fold) and every rigid-segment chain that
+     * is timed, all with the same choice so that their costs compare
+     * (SystemStepper.h); accuracy in (0, 0.01]. A constraint tolerance of 0
+     * is 1e-2 × the accuracy for FlexiblePlate and FoldingWing (the chains
+     * have no constraint). */
+    IntegrationOptions integration = IntegrationOptions::forMethod("rk-merson");
+    /** Time integration of the reference runs, the two finest chains
+     * (Richardson-extrapolated); accuracy in (0, 0.01]. They are run once
+     * more at this setting (untimed) unless `integration` is the same method
+     * at the same or a tighter accuracy. RK-Merson at 1e-6 is converged for
+     * the chains: their stiff joints hold it at its stability limit, and
+     * tightening it to 1e-8 moves the errors measured against the reference
+     * by at most 1e-5 of the peak, against model errors of 3e-4 and more. */
+    IntegrationOptions referenceIntegration = {"rk-merson", 1e-6};
     double reportInterval_s = 0.01;  ///< (0, 1], and at most the duration of each selected run
     double targetError = 0.01;       ///< the matched accuracy, (0, 0.5]
     int repeats = 1;                 ///< timed runs per model (median), [1, 50]

@@ -201,7 +201,8 @@ private:
 
 /** The Kane-Ryan-Banerjee spin-up of SpinStudies.h (same beam, schedule,
  * hub sign, report times and tip point (L, c/2)) run with the direct model
- * at options.fidelity (linear, nonlinear) and options.numModes. */
+ * at options.fidelity (linear, nonlinear) and options.numModes, integrated
+ * at options.accuracy (options.integration is the Simbody models'). */
 SpinupResult runDirectSpinup(const SpinupOptions& options);
 
 }  // namespace flexfold

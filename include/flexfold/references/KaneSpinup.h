@@ -12,11 +12,16 @@
  * the rotating frame, normal to the undeformed plate; the hub turns the
  * plate towards its +z side, so a lagging tip has w < 0 (Kane's sign).
  *
+ * Integration: the Simbody models (FlexiblePlate here, the segment chain)
+ * step with a SystemStepper of SpinupOptions::integration; the direct model
+ * has its own integrator, at SpinupOptions::accuracy.
+ *
  * Every option is checked; a bad one throws std::invalid_argument naming
  * the value and the allowed range. Units: SI (rad, rad/s, s, m).
  */
 #include "flexfold/element/FlexiblePlate.h"
 #include "flexfold/element/PlateModel.h"
+#include "flexfold/element/SystemStepper.h"
 #include "flexfold/util/Gnuplot.h"
 #include "flexfold/util/RunControl.h"
 
@@ -58,8 +63,15 @@ struct SpinupOptions {
     Fidelity fidelity = Fidelity::Nonlinear;  ///< linear or nonlinear
     int numModes = 4;                         ///< 1..basis (≥ 3 nonlinear)
     double duration_s = 20;                   ///< (0, 1e4]
-    double accuracy = 1e-6;                   ///< integrator accuracy, (0, 0.1]
-    double reportInterval_s = 0.01;           ///< (0, duration]
+    /** Time integration of the Simbody models: runSpinup (FlexiblePlate) and
+     * runRigidSegmentSpinup (the segment chain), through a SystemStepper;
+     * accuracy in (0, 0.1]. */
+    IntegrationOptions integration = IntegrationOptions::forMethod("rk-merson");
+    /** Accuracy of the direct model's own integrator (runDirectSpinup:
+     * DormandPrince45, relative and absolute tolerance), (0, 0.1]; the
+     * Simbody models ignore it. */
+    double accuracy = 1e-6;
+    double reportInterval_s = 0.01;  ///< (0, duration]
     /** Progress every 5% of the duration (task "spinup", simulated seconds);
      * a stop request ends the run at the next report, with interrupted =
      * true in the result. */
@@ -93,7 +105,8 @@ struct SpinupResult {
     double firstFrequency_rad_s = 0;  ///< ω1 of the beam model
 };
 
-/** Runs the spin-up (RungeKuttaMerson, manual stepping to each report). */
+/** Runs the spin-up with FlexiblePlate (options.integration, stepping to
+ * each report). */
 SpinupResult runSpinup(const SpinupOptions& options);
 
 /** CSV: t_s, tip_deflection_m, hub_angle_rad, hub_rate_rad_s; a diverged

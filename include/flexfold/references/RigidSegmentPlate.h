@@ -103,18 +103,11 @@ private:
     std::vector<SimTK::MobilizedBodyIndex> segments_;
 };
 
-/** Integrator for the segment model's spin-up. */
-enum class SegmentIntegrator {
-    RungeKuttaMerson,  ///< explicit, as runSpinup (cost grows as n² with the stiff joints)
-    CPodes             ///< implicit BDF (SimTK::CPodesIntegrator), for fine chains
-};
-
 /** The Kane-Ryan-Banerjee spin-up of SpinStudies.h (same beam, schedule,
  * hub on −y_F, report times, tip point (L, c/2), divergence criteria) with
- * the rigid-segment model of numSegments joints. options.fidelity and
- * options.numModes are ignored. */
-SpinupResult runRigidSegmentSpinup(
-    const SpinupOptions& options, int numSegments,
-    SegmentIntegrator integrator = SegmentIntegrator::RungeKuttaMerson);
+ * the rigid-segment model of numSegments joints, integrated with
+ * options.integration. options.fidelity, options.numModes and
+ * options.accuracy (the direct model's) are ignored. */
+SpinupResult runRigidSegmentSpinup(const SpinupOptions& options, int numSegments);
 
 }  // namespace flexfold

@@ -4,11 +4,13 @@
 // plate): the hub schedule θ(t) as a Simbody Motion, the report times, and
 // the loop that steps to each report, records the tip deflection and stops
 // on divergence. Internal to the library.
+#include "flexfold/element/SystemStepper.h"
 #include "flexfold/references/KaneSpinup.h"
 
 #include "SimTKsimbody.h"
 
 #include <functional>
+#include <string>
 #include <vector>
 
 namespace flexfold {
@@ -60,6 +62,35 @@ struct SpinupStepper {
  * options.progress after each report. */
 SpinupResult runSpinupLoop(const SpinupOptions& options, double firstFrequency_rad_s,
                            const SpinupStepper& stepper);
+
+/** Advances an initialized SystemStepper to t [s] (SystemStepper::stepTo may
+ * return earlier); throws std::runtime_error, prefixed by `what`, when the
+ * simulation ends before t. */
+void advanceSystemTo(SystemStepper& stepper, double t_s, const std::string& what);
+
+/** Calls record(state) at each of the given report times (ascending, > the
+ * initial time), on the states the stepper interpolates there, so that
+ * reports do not cut the steps. Add it to the System before its topology is
+ * realized. */
+class ReportTimesReporter : public SimTK::ScheduledEventReporter {
+public:
+    ReportTimesReporter(std::vector<double> times_s,
+                        std::function<void(const SimTK::State&)> record);
+    SimTK::Real getNextEventTime(const SimTK::State& state, bool includeCurrentTime) const override;
+    void handleEvent(const SimTK::State& state) const override { record_(state); }
+
+private:
+    std::vector<double> times_;
+    std::function<void(const SimTK::State&)> record_;
+};
+
+/** The spin-up of a Simbody model on `system` (its topology not yet
+ * realized): records sample(state) at the report times, integrates with a
+ * SystemStepper of options.integration from the default state, and stops as
+ * runSpinupLoop does. firstFrequency(initial state) gives the result's ω1. */
+SpinupResult runSystemSpinup(const SpinupOptions& options, SimTK::MultibodySystem& system,
+                             const std::function<SpinupSample(const SimTK::State&)>& sample,
+                             const std::function<double(const SimTK::State&)>& firstFrequency);
 
 }  // namespace internal
 }  // namespace flexfold

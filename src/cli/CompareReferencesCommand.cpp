@@ -3,6 +3,7 @@
 // references (a thin layer over flexfold::runCompareReferences and
 // flexfold::runForeshorteningLimits; see docs/reference-models.md, section 5).
 #include "cli/Commands.h"
+#include "cli/IntegratorOptions.h"
 
 #include "flexfold/references/CompareReferences.h"
 
@@ -29,6 +30,8 @@ struct CompareArgs {
     bool noCalculix = false;
     std::vector<double> limitsTimes;
     double foldRootAngle_deg = 0.3 * 180 / M_PI;
+    IntegratorArgs integrator;
+    double accuracy = CompareReferencesOptions().integration.accuracy;
 };
 
 std::string pct(double v) {
@@ -62,6 +65,8 @@ void runCompareCommand(CompareArgs a) {
     }
     o.foldRootAngle_rad = a.foldRootAngle_deg * M_PI / 180;
     if (a.noCalculix) o.calculix = false;
+    applyIntegratorArgs(a.integrator, o.integration, "compare-references");
+    o.integration.accuracy = o.accuracy = a.accuracy;
     const auto start = std::chrono::steady_clock::now();
     auto elapsed = [&] {
         return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -95,7 +100,12 @@ void runCompareCommand(CompareArgs a) {
         for (const std::string& m : r.messages)
             std::fprintf(stderr, "compare-references: %s\n", m.c_str());
 
-        std::printf("Accuracy against cost (wall time of one run, median of %d):\n\n", o.repeats);
+        std::printf("Accuracy against cost (wall time of one run, median of %d):\n", o.repeats);
+        std::printf(
+            "integration: FlexiblePlate, FoldingWing and segment chains %s; direct model "
+            "DormandPrince45 at accuracy %g; reference chains %s\n\n",
+            o.integration.describe().c_str(), o.accuracy,
+            o.referenceIntegration.describe().c_str());
         std::printf(
             "| scenario | model | resolution | time [s] | steps | peak error | history error | "
             "note |\n");
@@ -209,7 +219,13 @@ void addCompareReferencesCommand(CLI::App& app) {
     sub->add_option("--fold-inner-span", o.foldInnerSpan_m,
                     "fold: span of the rigid inner panel [m]")
         ->capture_default_str();
-    sub->add_option("--accuracy", o.accuracy, "integrator accuracy of every model")
+    addIntegratorOptions(*sub, a->integrator, o.integration,
+                         "the Simbody models compared (FlexiblePlate, FoldingWing, segment "
+                         "chains; the reference chains stay at " +
+                             o.referenceIntegration.describe() + ")");
+    sub->add_option("--accuracy", a->accuracy,
+                    "integrator accuracy of every model compared (--integrator and the direct "
+                    "model's DormandPrince45)")
         ->capture_default_str();
     sub->add_option("--report-interval", o.reportInterval_s, "sample interval [s]")
         ->capture_default_str();

@@ -3,6 +3,7 @@
 // benchmark (a thin layer over flexfold::runSpinup; see docs/spin-studies.md).
 // A diverged run is a result of the study (exit code 0), reported as such.
 #include "cli/Commands.h"
+#include "cli/IntegratorOptions.h"
 #include "cli/Interrupt.h"
 
 #include "flexfold/references/KaneSpinup.h"
@@ -29,7 +30,8 @@ struct SpinupArgs {
     int modes = 4;
     int spanwise = 12;
     double duration = 20;
-    double accuracy = 1e-6;
+    double accuracy = SpinupOptions().integration.accuracy;
+    IntegratorArgs integrator;
     double reportInterval = 0.01;
     std::string outDir = "spinup-out";
     bool json = false;
@@ -43,7 +45,8 @@ void runSpinupCommand(const SpinupArgs& a) {
     o.numModes = a.modes;
     o.beam.spanwiseFunctions = a.spanwise;
     o.duration_s = a.duration;
-    o.accuracy = a.accuracy;
+    applyIntegratorArgs(a.integrator, o.integration, "spinup");
+    o.integration.accuracy = a.accuracy;
     o.reportInterval_s = a.reportInterval;
     o.validate();
     // On a terminal the line is rewritten in place; to a file or pipe, one line each.
@@ -79,6 +82,9 @@ void runSpinupCommand(const SpinupArgs& a) {
         j["modes"] = a.modes;
         j["duration_s"] = a.duration;
         j["accuracy"] = a.accuracy;
+        j["integrator"] = o.integration.method;
+        if (o.integration.method == "generalized-alpha")
+            j["spectral_radius"] = o.integration.spectralRadius;
         j["first_frequency_rad_s"] = r.firstFrequency_rad_s;
         j["min_tip_deflection_m"] = r.minTipDeflection_m;
         j["max_tip_deflection_m"] = r.maxTipDeflection_m;
@@ -106,7 +112,8 @@ void runSpinupCommand(const SpinupArgs& a) {
     if (r.diverged)
         std::printf("  DIVERGED: %s\n", r.stopReason.c_str());
     else
-        std::printf("  completed %g s in %d steps\n", r.endTime_s, r.numSteps);
+        std::printf("  completed %g s in %d steps (%s, accuracy %g)\n", r.endTime_s, r.numSteps,
+                    o.integration.method.c_str(), o.integration.accuracy);
 }
 
 void addSpinupCommand(CLI::App& app) {
@@ -126,7 +133,8 @@ void addSpinupCommand(CLI::App& app) {
         ->capture_default_str();
     sub->add_option("--duration", a->duration, "simulated time [s], in (0, 1e4]")
         ->capture_default_str();
-    sub->add_option("--accuracy", a->accuracy, "integrator accuracy (RungeKuttaMerson)")
+    addIntegratorOptions(*sub, a->integrator, SpinupOptions().integration, "the FlexiblePlate");
+    sub->add_option("--accuracy", a->accuracy, "accuracy of the --integrator, in (0, 0.1]")
         ->capture_default_str();
     sub->add_option("--report-interval", a->reportInterval, "sample interval of the history [s]")
         ->capture_default_str();

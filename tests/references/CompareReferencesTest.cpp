@@ -188,6 +188,67 @@ TEST(CompareReferences, SmallStudyIsCompleteAndSelfConsistent) {
     std::filesystem::remove_all(dir);
 }
 
+// The models under comparison on generalized-alpha: FlexiblePlate and the
+// timed chains take it, the reference does not. Its two chains are run once
+// more at RK-Merson 1e-6 (two more runs), so the reference is the RK-Merson
+// study's to rounding; FlexiblePlate's error moves by the integration error
+// of generalized-alpha at 1e-6 (measured 0.03 % of the peak on the 20 s
+// spin-up, SpinStudies.GeneralizedAlphaSpinupAgreesWithRungeKuttaMerson),
+// and the stiff chains need a fraction of RK-Merson's steps. RK-Merson
+// tighter than the reference serves as the reference itself (no more runs).
+TEST(CompareReferences, GeneralizedAlphaModelsKeepTheRungeKuttaMersonReference) {
+    CompareReferencesOptions o = smallOptions();
+    o.scenarios = {"spinup"};
+    int calls = 0, lastTotal = 0;
+    o.control.onProgress = [&](const flexfold::ProgressReport& p) {
+        ++calls;
+        lastTotal = int(p.total);
+    };
+    const CompareReferencesResult rk = runCompareReferences(o);
+    EXPECT_EQ(lastTotal, 3 + 2 + 3) << "3 chains, 2 FlexiblePlate + 2 direct, 1 rigid";
+    calls = 0;
+    o.integration = flexfold::IntegrationOptions::forMethod("generalized-alpha");
+    const CompareReferencesResult ga = runCompareReferences(o);
+    EXPECT_EQ(lastTotal, 3 + 2 + 2 + 3) << "and the two reference chains";
+    EXPECT_EQ(calls, lastTotal + 1);
+    EXPECT_NEAR(ga.referencePeak_m, rk.referencePeak_m, 1e-12);
+    ASSERT_EQ(ga.references.size(), 1u);
+    EXPECT_THAT(ga.references[0],
+                HasSubstr("8-segment histories (rk-merson at accuracy 1e-06); peak"));
+    const CompareRow *fpRk = find(rk, "spinup", "nonlinear FlexiblePlate", 3),
+                     *fpGa = find(ga, "spinup", "nonlinear FlexiblePlate", 3);
+    const CompareRow *c8Rk = find(rk, "spinup", "rigid segments", 8),
+                     *c8Ga = find(ga, "spinup", "rigid segments", 8);
+    ASSERT_TRUE(fpRk && fpGa && c8Rk && c8Ga);
+    std::printf(
+        "[ measured ] spin-up, 8 s: nonlinear FlexiblePlate error %.4f %% (RK-Merson) / %.4f %% "
+        "(generalized-alpha); 8-segment chain %ld / %ld steps\n",
+        100 * fpRk->historyError, 100 * fpGa->historyError, c8Rk->steps, c8Ga->steps);
+    EXPECT_NEAR(fpGa->historyError, fpRk->historyError, 5e-4);
+    EXPECT_TRUE(c8Ga->inReference);
+    EXPECT_LT(c8Ga->steps, c8Rk->steps / 4);
+    const CompareRow* dRk = find(rk, "spinup", "nonlinear direct", 3);
+    const CompareRow* dGa = find(ga, "spinup", "nonlinear direct", 3);
+    ASSERT_TRUE(dRk && dGa);
+    EXPECT_NEAR(dGa->historyError, dRk->historyError, 1e-12) << "the direct model's own integrator";
+
+    const std::string dir = tempDir("ga");
+    writeCompareReferencesJson(ga, o, dir + "/c.json");
+    const nlohmann::json j = nlohmann::json::parse(readAll(dir + "/c.json"));
+    EXPECT_EQ(j["options"]["integration"]["method"], "generalized-alpha");
+    EXPECT_EQ(j["options"]["integration"]["spectral_radius"].get<double>(), 0.8);
+    EXPECT_EQ(j["options"]["reference_integration"]["method"], "rk-merson");
+    EXPECT_EQ(j["options"]["reference_integration"]["accuracy"].get<double>(), 1e-6);
+    EXPECT_EQ(j["options"]["accuracy"].get<double>(), 1e-6);
+    std::filesystem::remove_all(dir);
+
+    o.integration = flexfold::IntegrationOptions::forMethod("rk-merson");
+    o.integration.accuracy = 1e-7;
+    const CompareReferencesResult tight = runCompareReferences(o);
+    EXPECT_EQ(lastTotal, 3 + 2 + 3);
+    EXPECT_NEAR(tight.referencePeak_m, rk.referencePeak_m, 1e-5 * std::abs(rk.referencePeak_m));
+}
+
 // The grid-of-equal-accuracy ratio is against the cheapest Ritz basis
 // whatever the order of the options, and says when the grid it needs lies
 // beyond the grids run (none of 4x2 .. 8x4 reaches 1 %).
@@ -280,7 +341,20 @@ TEST(CompareReferences, RefusesBadOptions) {
     refused([](CompareReferencesOptions& o) { o.scenarios.clear(); }, "no scenario given");
     refused([](CompareReferencesOptions& o) { o.repeats = 0; },
             "repeats = 0 is outside the allowed range [1, 50]");
-    refused([](CompareReferencesOptions& o) { o.accuracy = 0; }, "the integrator accuracy = 0");
+    refused([](CompareReferencesOptions& o) { o.accuracy = 0; },
+            "the direct model's integrator accuracy = 0");
+    refused([](CompareReferencesOptions& o) { o.integration.method = "leapfrog"; },
+            "compare-references: integration: integration method 'leapfrog' is not one of");
+    refused([](CompareReferencesOptions& o) { o.integration.accuracy = 0.05; },
+            "the integration accuracy = 0.05 is outside the allowed range (0, 0.01]");
+    refused(
+        [](CompareReferencesOptions& o) {
+            o.integration = flexfold::IntegrationOptions::forMethod("generalized-alpha");
+            o.integration.spectralRadius = 2;
+        },
+        "compare-references: integration: spectral radius rho_inf = 2 is outside [0, 1]");
+    refused([](CompareReferencesOptions& o) { o.referenceIntegration.accuracy = 0; },
+            "the reference integration accuracy = 0 is outside");
     refused([](CompareReferencesOptions& o) { o.targetError = 0.9; }, "the target error = 0.9");
     refused([](CompareReferencesOptions& o) { o.swingTorque_N_m = 0; }, "the swing torque = 0 N m");
     refused([](CompareReferencesOptions& o) { o.spinupDuration_s = -1; },
@@ -328,6 +402,21 @@ TEST(CompareReferencesCli, RefusesBadOptionsWithClearMessages) {
     EXPECT_EQ(r.exitCode, 2);
     EXPECT_THAT(
         r.err, HasSubstr("--fold-root-angle = 100 deg is outside the allowed range [-90, 90] deg"));
+    EXPECT_FALSE(std::filesystem::exists(dir + "/o"));
+    r = runCli("compare-references --integrator leapfrog --out " + dir + "/o");
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_THAT(r.err, HasSubstr("--integrator: leapfrog not in"));
+    r = runCli("compare-references --spectral-radius 0.5 --out " + dir + "/o");
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_THAT(r.err, HasSubstr("compare-references: --spectral-radius applies to --integrator "
+                                 "generalized-alpha only, not to 'rk-merson'"));
+    r = runCli("compare-references --integrator generalized-alpha --spectral-radius -0.1 --out " +
+               dir + "/o");
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_THAT(r.err, HasSubstr("--spectral-radius: rho_inf = -0.1 is outside the allowed range"));
+    r = runCli("compare-references --accuracy 0.05 --out " + dir + "/o");
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_THAT(r.err, HasSubstr("accuracy = 0.05 is outside the allowed range (0, 0.01]"));
     EXPECT_FALSE(std::filesystem::exists(dir + "/o"));
     r = runCli("compare-references --limits-only --limits-times 5 --out " + dir + "/o");
     EXPECT_EQ(r.exitCode, 2);
@@ -450,6 +539,31 @@ TEST(CompareReferencesCli, NewScenariosWriteTheirRows) {
         << "spin: 2 nonlinear FP, direct, linear FP and direct; fold: 3 chains + 5";
     EXPECT_EQ(j["options"]["scenarios"], nlohmann::json({"spin-frequencies", "fold"}));
     EXPECT_NEAR(j["options"]["fold_root_angle_rad"].get<double>(), 0.3, 1e-12);
+    EXPECT_EQ(j["options"]["integration"]["method"], "rk-merson");
+    EXPECT_THAT(r.out, HasSubstr("integration: FlexiblePlate, FoldingWing and segment chains "
+                                 "rk-merson at accuracy 1e-06"));
+    std::filesystem::remove_all(dir);
+}
+
+TEST(CompareReferencesCli, TakesTheIntegratorOfTheModels) {
+    const std::string dir = tempDir("cli_ga");
+    const flexfold::test::CliRun r = runCli(
+        "compare-references --quick --scenarios fold --integrator generalized-alpha "
+        "--spectral-radius 0.5 --accuracy 1e-5 --out " +
+        dir + "/o");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_THAT(r.out, HasSubstr("integration: FlexiblePlate, FoldingWing and segment chains "
+                                 "generalized-alpha (rho_inf 0.5) at accuracy 1e-05; direct model "
+                                 "DormandPrince45 at accuracy 1e-05; reference chains rk-merson "
+                                 "at accuracy 1e-06"));
+    EXPECT_THAT(r.err,
+                HasSubstr("fold: reference chain, 16 segments (rk-merson at accuracy 1e-06)"));
+    const nlohmann::json j = nlohmann::json::parse(readAll(dir + "/o/compare-references.json"));
+    EXPECT_EQ(j["options"]["integration"]["method"], "generalized-alpha");
+    EXPECT_EQ(j["options"]["integration"]["spectral_radius"].get<double>(), 0.5);
+    EXPECT_EQ(j["options"]["integration"]["accuracy"].get<double>(), 1e-5);
+    EXPECT_EQ(j["options"]["accuracy"].get<double>(), 1e-5);
+    EXPECT_EQ(j["rows"].size(), 8u);
     std::filesystem::remove_all(dir);
 }
 

@@ -416,6 +416,63 @@ TEST(SpinStudies, KaneSpinupTableOfTheReadme) {
     EXPECT_LT(spread, 1.25e-3);
 }
 
+// The spin-up with generalized-alpha (rho_inf 0.8) against RK-Merson at 1e-8,
+// an independent integrator that is converged here (its 1e-6 and 1e-10
+// histories agree to 1e-5 of the peak): at accuracy 1e-6 the tip history
+// agrees within 0.1 % of the peak, RMS over the reports (measured 0.035 %),
+// in fewer steps (measured 646 against 1199 for RK-Merson at 1e-6). The
+// error falls at the method's order: the local error ~h³ is held at the
+// accuracy, so the global error ~h² falls by 10^(2/3) = 4.6 per decade
+// (measured 4.3 from 1e-6 to 1e-7). The linear model diverges at the same
+// time (9.17 s, LinearSpinupDivergesAndStopsCleanly).
+TEST(SpinStudies, GeneralizedAlphaSpinupAgreesWithRungeKuttaMerson) {
+    SpinupOptions o;
+    o.profile.finalRate_rad_s = 6;
+    o.fidelity = Fidelity::Nonlinear;
+    o.numModes = 4;
+    ASSERT_EQ(o.integration.method, "rk-merson") << "the default (KaneSpinupTableOfTheReadme)";
+    const SpinupResult rk6 = flexfold::runSpinup(o);
+    o.integration.accuracy = 1e-8;
+    const SpinupResult ref = flexfold::runSpinup(o);
+    ASSERT_FALSE(ref.diverged) << ref.stopReason;
+    double peak = 0;
+    for (const auto& s : ref.history) peak = std::max(peak, std::abs(s.tipDeflection_m));
+    auto rmsError = [&](const SpinupResult& r) {
+        EXPECT_EQ(r.history.size(), ref.history.size());
+        double sum = 0;
+        for (size_t k = 0; k < ref.history.size(); ++k) {
+            EXPECT_NEAR(r.history[k].t_s, ref.history[k].t_s, 1e-12);
+            const double d = r.history[k].tipDeflection_m - ref.history[k].tipDeflection_m;
+            sum += d * d;
+        }
+        return std::sqrt(sum / double(ref.history.size())) / peak;
+    };
+    EXPECT_LT(rmsError(rk6), 1e-5);
+    o.integration = flexfold::IntegrationOptions::forMethod("generalized-alpha");
+    ASSERT_EQ(o.integration.spectralRadius, 0.8);
+    const SpinupResult ga6 = flexfold::runSpinup(o);
+    o.integration.accuracy = 1e-7;
+    const SpinupResult ga7 = flexfold::runSpinup(o);
+    ASSERT_FALSE(ga6.diverged || ga7.diverged) << ga6.stopReason << ga7.stopReason;
+    const double e6 = rmsError(ga6), e7 = rmsError(ga7);
+    std::printf(
+        "spin-up, generalized-alpha against RK-Merson 1e-8: RMS %.4f %% of the peak at 1e-6 "
+        "(%d steps; RK-Merson 1e-6: %d), %.4f %% at 1e-7 (%d steps)\n",
+        100 * e6, ga6.numSteps, rk6.numSteps, 100 * e7, ga7.numSteps);
+    EXPECT_LT(e6, 1e-3);
+    EXPECT_LT(ga6.numSteps, rk6.numSteps);
+    EXPECT_GT(e6 / e7, 3.0);
+    EXPECT_LT(e6 / e7, 6.5);
+    EXPECT_NEAR(ga6.timeOfMin_s, ref.timeOfMin_s, 0.0105);
+
+    o.integration.accuracy = 1e-6;
+    o.fidelity = Fidelity::Linear;
+    o.numModes = 3;
+    const SpinupResult lin = flexfold::runSpinup(o);
+    EXPECT_TRUE(lin.diverged);
+    EXPECT_NEAR(lin.endTime_s, 9.17, 0.05);
+}
+
 TEST(SpinStudies, LinearSpinupDivergesAndStopsCleanly) {
     SpinupOptions o;
     o.profile.finalRate_rad_s = 6;
@@ -465,6 +522,19 @@ TEST(SpinStudies, SpinupRefusesBadOptions) {
     o = SpinupOptions();
     o.reportInterval_s = 30;
     refuses(o, "report interval 30");
+    o = SpinupOptions();
+    o.integration.method = "leapfrog";
+    refuses(o, "spin-up: integration method 'leapfrog' is not one of rk-merson");
+    o = SpinupOptions();
+    o.integration.accuracy = 0.5;
+    refuses(o, "spin-up: the integration accuracy 0.5 is outside the allowed range (0, 0.1]");
+    o = SpinupOptions();
+    o.integration = flexfold::IntegrationOptions::forMethod("generalized-alpha");
+    o.integration.spectralRadius = 1.5;
+    refuses(o, "spin-up: spectral radius rho_inf = 1.5 is outside [0, 1]");
+    o = SpinupOptions();
+    o.accuracy = 0;
+    refuses(o, "spin-up: the direct model's integrator accuracy 0 is outside");
 }
 
 // ------------------------------------------------------------------ CLI ----
@@ -549,6 +619,14 @@ TEST(SpinStudiesCli, BadArgumentsExitWithCode2AndNameTheValue) {
         {"spinup --fidelity wobbly --out \"" + out + "\"", "wobbly"},
         {"spinup --duration 0 --out \"" + out + "\"", "duration 0"},
         {"spinup --modes 0 --out \"" + out + "\"", "numModes = 0"},
+        {"spinup --integrator leapfrog --out \"" + out + "\"", "--integrator: leapfrog not in"},
+        {"spinup --integrator generalized-alpha --spectral-radius 1.5 --out \"" + out + "\"",
+         "--spectral-radius: rho_inf = 1.5 is outside the allowed range [0, 1]"},
+        {"spinup --spectral-radius 0.5 --out \"" + out + "\"",
+         "--spectral-radius applies to --integrator generalized-alpha only, not to "
+         "'rk-merson'"},
+        {"spinup --integrator generalized-alpha --accuracy 0.5 --out \"" + out + "\"",
+         "integration accuracy 0.5"},
         {"campbell nonexistent-model.toml --out \"" + out + "\"", "nonexistent-model.toml"},
         {"campbell x.toml --fidelity rigid --out \"" + out + "\"", "rigid"},
         {"campbell x.toml --omega-max-ratio -2 --out \"" + out + "\"", "-2"},
@@ -561,5 +639,23 @@ TEST(SpinStudiesCli, BadArgumentsExitWithCode2AndNameTheValue) {
         EXPECT_TRUE(r.out.empty()) << c.args;
     }
     EXPECT_FALSE(std::filesystem::exists(out + "/spinup.csv"));
+    std::filesystem::remove_all(out);
+}
+
+TEST(SpinStudiesCli, SpinupTakesTheIntegrator) {
+    const std::string out = tempPath("spinup_ga_out");
+    const CliRun r = runCli(
+        "spinup --duration 3 --integrator generalized-alpha --spectral-radius 0.5 --accuracy 1e-5 "
+        "--out \"" +
+        out + "\" --json");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j.at("integrator"), "generalized-alpha");
+    EXPECT_EQ(j.at("spectral_radius").get<double>(), 0.5);
+    EXPECT_EQ(j.at("accuracy").get<double>(), 1e-5);
+    EXPECT_FALSE(j.at("diverged").get<bool>());
+    const CliRun t = runCli("spinup --duration 3 --out \"" + out + "\"");
+    ASSERT_EQ(t.exitCode, 0) << t.err;
+    EXPECT_THAT(t.out, HasSubstr("steps (rk-merson, accuracy 1e-06)"));
     std::filesystem::remove_all(out);
 }

@@ -123,15 +123,7 @@ SpinupResult runSpinup(const SpinupOptions& o) {
     FlexiblePlate plate(forces, hub, model, po);
     Motion::Custom(hub, new internal::PrescribedSpinupMotion(o.profile));
     return internal::runSystemSpinup(
-        o, system,
-        [&](const State& st) {
-            SpinupSample smp;
-            smp.t_s = st.getTime();
-            smp.tipDeflection_m = plate.calcDeflection(st, L, yTip);
-            smp.hubAngle_rad = hub.getAngle(st);
-            smp.hubRate_rad_s = hub.getRate(st);
-            return smp;
-        },
+        o, system, internal::makeSpinupSample(plate, hub, L, yTip),
         [&](const State&) { return model->getNaturalFrequency_rad_s(0); });
 }
 

@@ -205,22 +205,13 @@ SpinupResult runRigidSegmentSpinup(const SpinupOptions& o, int numSegments) {
                            Transform(jointRotation()));
     Motion::Custom(hub, new internal::PrescribedSpinupMotion(o.profile));
     const RigidSegmentPlate plate(forces, hub, beam, numSegments);
-    return internal::runSystemSpinup(
-        o, system,
-        [&](const State& st) {
-            SpinupSample smp;
-            smp.t_s = st.getTime();
-            smp.tipDeflection_m = plate.calcDeflection(st, L, yTip);
-            smp.hubAngle_rad = hub.getAngle(st);
-            smp.hubRate_rad_s = hub.getRate(st);
-            return smp;
-        },
-        [&](const State& initial) {
-            // The chain's lowest frequency, for the result.
-            State s0 = initial;
-            system.realize(s0, Stage::Position);
-            return plate.calcClampedFrequencies_rad_s(s0)[0];
-        });
+    return internal::runSystemSpinup(o, system, internal::makeSpinupSample(plate, hub, L, yTip),
+                                     [&](const State& initial) {
+                                         // The chain's lowest frequency, for the result.
+                                         State s0 = initial;
+                                         system.realize(s0, Stage::Position);
+                                         return plate.calcClampedFrequencies_rad_s(s0)[0];
+                                     });
 }
 
 }  // namespace flexfold

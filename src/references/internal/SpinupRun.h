@@ -84,6 +84,22 @@ private:
     std::function<void(const SimTK::State&)> record_;
 };
 
+/** The sample of a Simbody spin-up: the tip deflection of `plate` (any
+ * model with calcDeflection(state, x, y)) at (x_m, y_m), the tip (L, c/2), and the hub's
+ * angle and rate. The plate and hub must outlive the returned function. */
+template <class Plate>
+std::function<SpinupSample(const SimTK::State&)> makeSpinupSample(
+    const Plate& plate, const SimTK::MobilizedBody::Pin& hub, double x_m, double y_m) {
+    return [&plate, &hub, x_m, y_m](const SimTK::State& st) {
+        SpinupSample smp;
+        smp.t_s = st.getTime();
+        smp.tipDeflection_m = plate.calcDeflection(st, x_m, y_m);
+        smp.hubAngle_rad = hub.getAngle(st);
+        smp.hubRate_rad_s = hub.getRate(st);
+        return smp;
+    };
+}
+
 /** The spin-up of a Simbody model on `system` (its topology not yet
  * realized): records sample(state) at the report times, integrates with a
  * SystemStepper of options.integration from the default state, and stops as

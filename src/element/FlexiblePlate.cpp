@@ -424,7 +424,11 @@ void FlexiblePlate::checkOwnPoint(const Point& p, const char* what) const {
 }
 
 FlexiblePlate::Point FlexiblePlate::makePoint(double x, double y) const {
-    checkPoint(*data_->model, x, y, "makePoint");
+    return makePointFor(x, y, "makePoint");
+}
+
+FlexiblePlate::Point FlexiblePlate::makePointFor(double x, double y, const char* what) const {
+    checkPoint(*data_->model, x, y, what);
     const int n = data_->n;
     Point p;
     p.x_ = x;
@@ -502,30 +506,25 @@ Vec3 FlexiblePlate::findPointVelocityInGround(const State& s, const Point& p) co
 }
 
 double FlexiblePlate::calcDeflection(const State& s, double x, double y) const {
-    checkPoint(*data_->model, x, y, "calcDeflection");
-    return calcDeflection(s, makePoint(x, y));
+    return calcDeflection(s, makePointFor(x, y, "calcDeflection"));
 }
 
 Vec2 FlexiblePlate::calcInPlaneDisplacement(const State& s, double x, double y) const {
-    checkPoint(*data_->model, x, y, "calcInPlaneDisplacement");
-    const Point p = makePoint(x, y);
+    const Point p = makePointFor(x, y, "calcInPlaneDisplacement");
     const Vec3 r = findPointLocationInFrame(s, p);
     return Vec2(r[0] - x, r[1] - y);
 }
 
 Vec3 FlexiblePlate::findPointLocationInFrame(const State& s, double x, double y) const {
-    checkPoint(*data_->model, x, y, "findPointLocationInFrame");
-    return findPointLocationInFrame(s, makePoint(x, y));
+    return findPointLocationInFrame(s, makePointFor(x, y, "findPointLocationInFrame"));
 }
 
 Vec3 FlexiblePlate::findPointLocationInGround(const State& s, double x, double y) const {
-    checkPoint(*data_->model, x, y, "findPointLocationInGround");
-    return findPointLocationInGround(s, makePoint(x, y));
+    return findPointLocationInGround(s, makePointFor(x, y, "findPointLocationInGround"));
 }
 
 Vec3 FlexiblePlate::findPointVelocityInGround(const State& s, double x, double y) const {
-    checkPoint(*data_->model, x, y, "findPointVelocityInGround");
-    return findPointVelocityInGround(s, makePoint(x, y));
+    return findPointVelocityInGround(s, makePointFor(x, y, "findPointVelocityInGround"));
 }
 
 double FlexiblePlate::calcStrainEnergy(const State& s) const {

@@ -870,8 +870,10 @@ TEST(FlexiblePlate, PrecomputedPointsGiveTheModalSums) {
         EXPECT_NEAR(v[0], uxd, 1e-14);
         EXPECT_NEAR(v[1], uyd, 1e-14);
         EXPECT_NEAR(v[2], wd, 1e-12 * std::abs(wd));
-        // The (x, y) forms are the same numbers.
-        EXPECT_EQ(plate.calcDeflection(s, x, y), plate.calcDeflection(s, p));
+        // The (x, y) forms against the same independent sums.
+        EXPECT_NEAR(plate.calcDeflection(s, x, y), w, tol);
+        EXPECT_NEAR(plate.calcInPlaneDisplacement(s, x, y)[0], ux, 1e-15);
+        EXPECT_NEAR(plate.findPointVelocityInGround(s, x, y)[2], wd, 1e-12 * std::abs(wd));
         EXPECT_THROW(plate.makePoint(5.0, 0.1), std::invalid_argument);
     }
     // A Point belongs to the plate that made it.

@@ -205,6 +205,7 @@ public:
 private:
     void requireModel(const SimTK::State& state, const char* what) const;
     void checkOwnPoint(const Point& point, const char* what) const;
+    Point makePointFor(double x_m, double y_m, const char* what) const;  // checks, naming `what`
     std::shared_ptr<internal::PlateData> data_;
 };
 

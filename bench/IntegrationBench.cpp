@@ -4,7 +4,7 @@
 //           frames off; the scenario runner's own sampling reporter active)
 //   spinup  the Kane-Ryan-Banerjee spin-up, Omega_s = 6 rad/s, 20 s, 4 modes
 //   swing   the torque-driven swing of compare-references (120 N m,
-//           0.25 Hz, 5 s, 3 modes)
+//           0.25 Hz, 5 s, 3 modes; its builder, references/internal/SwingRun.h)
 // all nonlinear FlexiblePlate. For each choice (RK-Merson, RK3, CPodes,
 // generalized-alpha at several rho_inf) and accuracy it prints wall time
 // (median of --repeats runs), steps, realize(Acceleration) calls of the whole
@@ -23,6 +23,7 @@
 #include "flexfold/wing/FoldingWing.h"
 #include "flexfold/wing/Scenario.h"
 #include "references/internal/SpinupRun.h"
+#include "references/internal/SwingRun.h"
 
 #include "SimTKsimbody.h"
 
@@ -71,6 +72,12 @@ struct Outcome {
     History h;
 };
 
+// The first line of an exception's message, at most 120 characters.
+std::string firstLine(const std::exception& e) {
+    const std::string why = e.what();
+    return why.substr(0, std::min<size_t>(why.find('\n'), 120));
+}
+
 // Advances system from s to T with the stepper; times it.
 void integrate(const MultibodySystem& system, const State& s, double T,
                const IntegrationOptions& io, Outcome& out) {
@@ -84,8 +91,7 @@ void integrate(const MultibodySystem& system, const State& s, double T,
         if (!out.ok) out.why = st.getTerminationReason();
     } catch (const std::exception& e) {
         out.ok = false;
-        out.why = e.what();
-        out.why = out.why.substr(0, std::min<size_t>(out.why.find('\n'), 120));
+        out.why = firstLine(e);
     }
     out.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
     out.steps = st.getNumStepsTaken();
@@ -136,45 +142,24 @@ Outcome runSpinup(const IntegrationOptions& io) {
     return out;
 }
 
-class HingeTorque : public Force::Custom::Implementation {
-public:
-    HingeTorque(const MobilizedBody& body, double tau0, double f)
-        : body_(body), tau0_(tau0), f_(f) {}
-    void calcForce(const State& s, Vector_<SpatialVec>&, Vector_<Vec3>&,
-                   Vector& mobilityForces) const override {
-        body_.applyOneMobilityForce(s, MobilizerUIndex(0),
-                                    tau0_ * std::sin(2 * Pi * f_ * s.getTime()), mobilityForces);
-    }
-    Real calcPotentialEnergy(const State&) const override { return 0; }
-
-private:
-    MobilizedBody body_;
-    double tau0_, f_;
-};
-
-Outcome runSwing(const IntegrationOptions& ioIn) {
-    flexfold::KaneBeam beam;
-    const auto model = beam.makePlateModel();
-    MultibodySystem system;
-    SimbodyMatterSubsystem matter(system);
-    GeneralForceSubsystem forces(system);
-    const Rotation R(UnitVec3(0, 1, 0), ZAxis);
-    MobilizedBody::Pin hub(matter.Ground(), Transform(R),
-                           Body::Rigid(MassProperties(0, Vec3(0), Inertia(0))), Transform(R));
-    Force::Custom(forces, new HingeTorque(hub, 120, 0.25));
-    flexfold::FlexiblePlateOptions po;
-    po.fidelity = flexfold::Fidelity::Nonlinear;
-    po.numModes = 3;
-    flexfold::FlexiblePlate plate(forces, hub, model, po);
+// The swing of compare-references, run by its own builder; the wall time is
+// that of the stepping.
+Outcome runSwing(const IntegrationOptions& io) {
+    namespace fi = flexfold::internal;
+    const fi::SwingSetup w{flexfold::KaneBeam(), 120, 0.25, 5.0, 0.01, 1e-6, io};
     Outcome out;
-    const double L = beam.length_m, y = 0.5 * beam.chord_m;
-    system.addEventReporter(new TipReporter(
-        0.01, [&plate, L, y](const State& s) { return plate.calcDeflection(s, L, y); }, &out.h));
-    State s = system.realizeTopology();
-    IntegrationOptions io = ioIn;
-    if (io.constraintTolerance <= 0)
-        io.constraintTolerance = 1e-2 * io.accuracy;  // as compare-references
-    integrate(system, s, 5.0, io, out);
+    try {
+        const fi::Track h =
+            fi::swingFlexiblePlate(w, w.beam.makePlateModel(), flexfold::Fidelity::Nonlinear, 3);
+        out.ok = true;
+        out.wall = h.stepping_s;
+        out.steps = h.steps;
+        out.realizations = h.realizations;
+        out.h.t = h.t;
+        out.h.w = h.w;
+    } catch (const std::exception& e) {
+        out.why = firstLine(e);
+    }
     return out;
 }
 

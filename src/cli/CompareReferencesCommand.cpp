@@ -4,6 +4,7 @@
 // flexfold::runForeshorteningLimits; see docs/reference-models.md, section 5).
 #include "cli/Commands.h"
 #include "cli/IntegratorOptions.h"
+#include "cli/Interrupt.h"
 
 #include "flexfold/references/CompareReferences.h"
 
@@ -77,9 +78,12 @@ void runCompareCommand(CompareArgs a) {
                      int(p.total), p.task == "limits" ? "limits: " : "", p.detail.c_str(),
                      elapsed());
     };
+    InterruptGuard guard;  // SIGINT/SIGTERM: stop before the next run, write the runs done
     o.control.onProgress = progress;
+    o.control.stopFlag = guard.getFlag();
     ForeshorteningLimitsOptions lo;
     lo.control.onProgress = progress;
+    lo.control.stopFlag = guard.getFlag();
     if (!a.limitsTimes.empty()) lo.spinupTimes_s = a.limitsTimes;
     // Check everything before the first run.
     if (!a.limitsOnly) o.validate();
@@ -94,6 +98,11 @@ void runCompareCommand(CompareArgs a) {
         const std::string png = (dir / "compare-references.png").string();
         writeCompareReferencesCsv(r, csv);
         writeCompareReferencesJson(r, o, json);
+        if (r.interrupted) {
+            std::fprintf(stderr, "compare-references: %s\n", r.stopReason.c_str());
+            guard.throwIfInterrupted("compare-references", "the runs done are in " + csv + " and " +
+                                                               json + " (marked partial)");
+        }
         const PlotOutcome plot = plotCompareReferences(r, csv, png);
         std::fprintf(stderr, "compare-references: wrote %s, %s; %s\n", csv.c_str(), json.c_str(),
                      plot.message.c_str());
@@ -128,6 +137,12 @@ void runCompareCommand(CompareArgs a) {
         const std::string json = (dir / "foreshortening-limits.json").string();
         writeForeshorteningLimitsCsv(r, csv);
         writeForeshorteningLimitsJson(r, json);
+        if (r.interrupted) {
+            std::fprintf(stderr, "compare-references: limits: %s\n", r.stopReason.c_str());
+            guard.throwIfInterrupted(
+                "compare-references",
+                "the limits done are in " + csv + " and " + json + " (marked partial)");
+        }
         std::fprintf(stderr, "compare-references: wrote %s, %s\n", csv.c_str(), json.c_str());
         std::printf(
             "\nLimits of the second-order foreshortening (Kane spin-up, Omega_s = %g rad/s):\n\n",

@@ -1,7 +1,7 @@
 #pragma once
 /** @file
  * SIGINT / SIGTERM for the long-running flexfold commands (run, render,
- * campbell, spinup, the study commands): a signal only sets a flag; the
+ * campbell, spinup, compare-references, the study commands): a signal only sets a flag; the
  * computation polls it at its next safe point (a report, a linearisation),
  * stops there, writes what it has as complete files marked as partial, and
  * the command then throws Interrupted, which main() turns into exit code
@@ -11,7 +11,7 @@
  * Use in a command's callback:
  *
  *     InterruptGuard guard;                   // handlers on, flag cleared
- *     options.interrupt = guard.getFlag();    // library polls *flag != 0
+ *     options.control.stopFlag = guard.getFlag();  // RunControl: polls *flag != 0
  *     Result r = runSomething(options);       // stops early, files marked
  *     writeOutputs(r);                        // complete files, with a partial note
  *     guard.throwIfInterrupted("campbell");   // -> exit code 130 / 143
@@ -57,8 +57,8 @@ public:
     InterruptGuard& operator=(const InterruptGuard&) = delete;
 
     /** The flag the handlers set to the signal number (0: none). Pass it to
-     * the library (ScenarioRunOptions::control, SpinupOptions::interrupt,
-     * CampbellOptions::interrupt), which stops when *flag != 0. */
+     * the library as RunControl::stopFlag (the options' `control` of every
+     * long computation), which stops when *flag != 0. */
     const volatile std::sig_atomic_t* getFlag() const;
     bool isInterrupted() const { return getSignal() != 0; }
     /** SIGINT, SIGTERM, or 0. */

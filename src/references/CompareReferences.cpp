@@ -170,7 +170,14 @@ CompareReferencesResult runCompareReferences(const CompareReferencesOptions& o) 
     internal::CompareRun run(o, calculixUsed);
     for (const internal::CompareScenario* s : requested) run.total += s->countRuns(run);
     CompareReferencesResult res;
-    for (const internal::CompareScenario* s : requested) s->run(run, res);
+    try {
+        for (const internal::CompareScenario* s : requested) s->run(run, res);
+    } catch (const internal::RunsStopped& e) {
+        res.interrupted = true;
+        res.stopReason = std::string(e.what()) + " after " + std::to_string(run.getDone()) +
+                         " of " + std::to_string(run.total) + " runs";
+        return res;
+    }
     o.control.progress("compare-references", run.total, run.total, "done");
     return res;
 }
@@ -205,6 +212,7 @@ nlohmann::ordered_json integrationJson(const IntegrationOptions& io) {
 
 void writeCompareReferencesCsv(const CompareReferencesResult& r, const std::string& path) {
     std::ostringstream os;
+    if (r.interrupted) os << "# partial: " << r.stopReason << '\n';
     os << "scenario,model,resolution,size,dof,time_s,steps,peak_error,history_error,diverged,in_"
           "reference,note\n";
     for (const CompareRow& row : r.rows)
@@ -267,6 +275,8 @@ void writeCompareReferencesJson(const CompareReferencesResult& r, const CompareR
     j["references"] = r.references;
     j["messages"] = r.messages;
     j["spinup_reference_peak_m"] = jsonNumber(r.referencePeak_m);
+    j["complete"] = !r.interrupted;
+    if (r.interrupted) j["stop_reason"] = r.stopReason;
     writeFileAtomically(path, j.dump(2) + "\n");
 }
 
@@ -344,47 +354,54 @@ ForeshorteningLimitsResult runForeshorteningLimits(const ForeshorteningLimitsOpt
     int done = 0;
     const KaneBeam beam;
     double sxy_fp = 0, sxy_d = 0, sxx = 0;
-    for (double Ts : o.spinupTimes_s) {
-        SpinupOptions so;
-        so.profile.finalRate_rad_s = o.finalRate_rad_s;
-        so.profile.spinupTime_s = Ts;
-        so.duration_s = o.durationFraction * Ts;
-        so.accuracy = o.accuracy;
-        so.integration = IntegrationOptions::forMethod("rk-merson");
-        so.integration.accuracy = o.accuracy;
-        so.numModes = o.numModes;
-        auto progress = [&](const std::string& what) {
-            o.control.progress("limits", done, total, "T_s = " + num(Ts) + " s, " + what);
-            ++done;
-        };
-        progress(std::to_string(segs[0]) + " segments");
-        const double w1 = runRigidSegmentSpinup(so, segs[0]).minTipDeflection_m;
-        progress(std::to_string(segs[1]) + " segments");
-        const double w2 = runRigidSegmentSpinup(so, segs[1]).minTipDeflection_m;
-        progress("direct model");
-        const SpinupResult d = runDirectSpinup(so);
-        progress("FlexiblePlate");
-        const SpinupResult f = runSpinup(so);
-        ForeshorteningLimitsRow row;
-        const double a = double(segs[0]) * segs[0], b = double(segs[1]) * segs[1];
-        row.spinupTime_s = Ts;
-        row.peakAcceleration_rad_s2 = 2 * o.finalRate_rad_s / Ts;
-        row.reference_m = (b * w2 - a * w1) / (b - a);
-        row.correction_m = row.reference_m - w2;
-        row.deflectionOverSpan = std::abs(row.reference_m) / beam.length_m;
-        row.direct_m = d.diverged ? kNaN : d.minTipDeflection_m;
-        row.flexiblePlate_m = f.diverged ? kNaN : f.minTipDeflection_m;
-        row.directExcess =
-            (std::abs(row.direct_m) - std::abs(row.reference_m)) / std::abs(row.reference_m);
-        row.flexiblePlateExcess =
-            (std::abs(row.flexiblePlate_m) - std::abs(row.reference_m)) / std::abs(row.reference_m);
-        const double x2 = row.deflectionOverSpan * row.deflectionOverSpan;
-        if (std::isfinite(row.directExcess) && std::isfinite(row.flexiblePlateExcess)) {
-            sxx += x2 * x2;
-            sxy_fp += row.flexiblePlateExcess * x2;
-            sxy_d += row.directExcess * x2;
+    try {
+        for (double Ts : o.spinupTimes_s) {
+            SpinupOptions so;
+            so.profile.finalRate_rad_s = o.finalRate_rad_s;
+            so.profile.spinupTime_s = Ts;
+            so.duration_s = o.durationFraction * Ts;
+            so.accuracy = o.accuracy;
+            so.integration = IntegrationOptions::forMethod("rk-merson");
+            so.integration.accuracy = o.accuracy;
+            so.numModes = o.numModes;
+            auto progress = [&](const std::string& what) {
+                if (o.control.stopRequested()) throw internal::RunsStopped(o.control.stopReason());
+                o.control.progress("limits", done, total, "T_s = " + num(Ts) + " s, " + what);
+                ++done;
+            };
+            progress(std::to_string(segs[0]) + " segments");
+            const double w1 = runRigidSegmentSpinup(so, segs[0]).minTipDeflection_m;
+            progress(std::to_string(segs[1]) + " segments");
+            const double w2 = runRigidSegmentSpinup(so, segs[1]).minTipDeflection_m;
+            progress("direct model");
+            const SpinupResult d = runDirectSpinup(so);
+            progress("FlexiblePlate");
+            const SpinupResult f = runSpinup(so);
+            ForeshorteningLimitsRow row;
+            const double a = double(segs[0]) * segs[0], b = double(segs[1]) * segs[1];
+            row.spinupTime_s = Ts;
+            row.peakAcceleration_rad_s2 = 2 * o.finalRate_rad_s / Ts;
+            row.reference_m = (b * w2 - a * w1) / (b - a);
+            row.correction_m = row.reference_m - w2;
+            row.deflectionOverSpan = std::abs(row.reference_m) / beam.length_m;
+            row.direct_m = d.diverged ? kNaN : d.minTipDeflection_m;
+            row.flexiblePlate_m = f.diverged ? kNaN : f.minTipDeflection_m;
+            row.directExcess =
+                (std::abs(row.direct_m) - std::abs(row.reference_m)) / std::abs(row.reference_m);
+            row.flexiblePlateExcess = (std::abs(row.flexiblePlate_m) - std::abs(row.reference_m)) /
+                                      std::abs(row.reference_m);
+            const double x2 = row.deflectionOverSpan * row.deflectionOverSpan;
+            if (std::isfinite(row.directExcess) && std::isfinite(row.flexiblePlateExcess)) {
+                sxx += x2 * x2;
+                sxy_fp += row.flexiblePlateExcess * x2;
+                sxy_d += row.directExcess * x2;
+            }
+            res.rows.push_back(row);
         }
-        res.rows.push_back(row);
+    } catch (const internal::RunsStopped& e) {
+        res.interrupted = true;
+        res.stopReason = std::string(e.what()) + " after " + std::to_string(done) + " of " +
+                         std::to_string(total) + " runs";
     }
     res.flexiblePlateCoefficient = sxx > 0 ? sxy_fp / sxx : kNaN;
     res.directCoefficient = sxx > 0 ? sxy_d / sxx : kNaN;
@@ -396,12 +413,13 @@ ForeshorteningLimitsResult runForeshorteningLimits(const ForeshorteningLimitsOpt
         res.flexiblePlateAt.push_back(at(res.flexiblePlateCoefficient));
         res.directAt.push_back(at(res.directCoefficient));
     }
-    o.control.progress("limits", total, total, "done");
+    if (!res.interrupted) o.control.progress("limits", total, total, "done");
     return res;
 }
 
 void writeForeshorteningLimitsCsv(const ForeshorteningLimitsResult& r, const std::string& path) {
     std::ostringstream os;
+    if (r.interrupted) os << "# partial: " << r.stopReason << '\n';
     os << "spinup_time_s,peak_acceleration_rad_s2,reference_m,correction_m,deflection_over_span,"
           "direct_m,"
           "flexibleplate_m,direct_excess,flexibleplate_excess\n";
@@ -439,6 +457,8 @@ void writeForeshorteningLimitsJson(const ForeshorteningLimitsResult& r, const st
     }
     j["flexibleplate_deflection_over_span_at_levels"] = fp;
     j["direct_deflection_over_span_at_levels"] = d;
+    j["complete"] = !r.interrupted;
+    if (r.interrupted) j["stop_reason"] = r.stopReason;
     writeFileAtomically(path, j.dump(2) + "\n");
 }
 

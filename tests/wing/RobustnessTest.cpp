@@ -18,8 +18,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -270,6 +272,39 @@ TEST(Interrupt, SigintStopsSpinupAndKeepsTheSamples) {
     expectNoTemporaryFiles(out);
 }
 
+TEST(Interrupt, SigintStopsCompareReferencesAndKeepsTheRunsDone) {
+    const std::string out = scratch() + "/compare";
+    const Child c = spawn({"compare-references", "--quick", "--scenarios", "spinup,swing",
+                           "--no-calculix", "--out", out},
+                          "compare.err");
+    // "[2/N]": the second run has begun, so the first one's row is done.
+    ASSERT_TRUE(waitForOutput(c, "[2/", 300)) << readFile(c.errPath);
+    ASSERT_EQ(::kill(c.pid, SIGINT), 0);
+    const int code = waitExit(c, 300);
+    const std::string err = readFile(c.errPath);
+    EXPECT_EQ(code, 130) << err;
+    EXPECT_THAT(err, HasSubstr("compare-references: interrupted by SIGINT"));
+    EXPECT_THAT(err, HasSubstr("(marked partial)"));
+    // The CSV: the mark, the header, one complete line per run done.
+    const std::string text = readFile(out + "/compare-references.csv");
+    EXPECT_EQ(text.rfind("# partial: interrupted by SIGINT after ", 0), 0u) << text.substr(0, 120);
+    EXPECT_EQ(text.back(), '\n');
+    const size_t lines = size_t(std::count(text.begin(), text.end(), '\n'));
+    EXPECT_GE(lines, 3u) << text;  // mark, header, at least one row
+    const nlohmann::json j = nlohmann::json::parse(readFile(out + "/compare-references.json"));
+    EXPECT_FALSE(j["complete"].get<bool>());
+    const std::string why = j["stop_reason"].get<std::string>();
+    EXPECT_THAT(why, HasSubstr("interrupted by SIGINT after"));
+    int done = 0, total = 0;
+    ASSERT_EQ(std::sscanf(why.c_str() + why.find("after"), "after %d of %d runs", &done, &total), 2)
+        << why;
+    EXPECT_GE(done, 2);
+    EXPECT_LT(done, total);  // stopped before the end
+    EXPECT_EQ(j["rows"].size(), lines - 2);
+    EXPECT_FALSE(fs::exists(out + "/compare-references.png"));  // no plot of a partial result
+    expectNoTemporaryFiles(out);
+}
+
 // ========================================================= failed runs ==
 
 TEST(FailedRun, EnergyGrowingWithoutBoundStopsTheRun) {
@@ -329,11 +364,12 @@ TEST(FailedRun, EnergyPumpedInByAnUnaccountedForceIsDetected) {
 
 TEST(FailedRun, ConstraintThatCannotBeSatisfiedStopsTheRun) {
     // CPodes asked to hold the foreshortening constraint to 1e-14 at
-    // accuracy 1e-3: the error it reaches is far above that.
-    const std::string file =
-        writeFile("constraint.toml",
-                  scenario("nonlinear", 1.0,
-                           "method = \"cpodes\"\naccuracy = 1e-3\nconstraint_tolerance = 1e-14"));
+    // accuracy 1e-3, its reports interpolated between its long steps: the
+    // error of the reported states is far above that.
+    const std::string file = writeFile(
+        "constraint.toml", scenario("nonlinear", 1.0,
+                                    "method = \"cpodes\"\naccuracy = 1e-3\nconstraint_tolerance = "
+                                    "1e-14\ninterpolate_reports = true"));
     const std::string out = scratch() + "/constraint";
     const CliRun r = runToEnd({"run", file, "--out", out, "--no-render"}, "constraint.err");
     EXPECT_EQ(r.exitCode, 1) << r.err;

@@ -181,6 +181,10 @@ struct CompareReferencesResult {
     std::vector<std::string> references;  ///< per scenario, what the reference is
     std::vector<std::string> messages;    ///< e.g. why CalculiX was skipped
     double referencePeak_m = 0;           ///< spin-up reference peak tip deflection
+    /** Stopped at a stop request (options.control), before a run: `rows` holds
+     * the runs done; the scenario in progress has no reference or ratios. */
+    bool interrupted = false;
+    std::string stopReason;  ///< "interrupted by SIGINT after 12 of 37 runs"
 };
 
 /** The scenario names, in the order they run: spinup, swing, frequencies,
@@ -194,11 +198,14 @@ const std::vector<std::string>& compareReferencesScenarios();
 std::shared_ptr<const PlateModel> makeCompareReferencesPlate(
     int spanwiseFunctions, ForeshorteningModel foreshortening = ForeshorteningModel::FibreWise);
 
-/** Runs every scenario and model of `options` (see the file comment). */
+/** Runs every scenario and model of `options` (see the file comment). A stop
+ * request (options.control) is honoured before each run: the result is then
+ * marked interrupted. */
 CompareReferencesResult runCompareReferences(const CompareReferencesOptions& options);
 
 /** CSV, one row per CompareRow (header: scenario,model,resolution,size,dof,
- * time_s,steps,peak_error,history_error,diverged,in_reference,note).
+ * time_s,steps,peak_error,history_error,diverged,in_reference,note); an
+ * interrupted result starts with a line "# partial: <stop reason>".
  * Written atomically. */
 void writeCompareReferencesCsv(const CompareReferencesResult& result, const std::string& path);
 /** JSON {options, rows, ratios, references, messages}. Written atomically. */
@@ -243,6 +250,10 @@ struct ForeshorteningLimitsResult {
      * beyond 1). */
     std::vector<double> levels = {0.01, 0.05, 0.10};
     std::vector<double> flexiblePlateAt, directAt;
+    /** Stopped at a stop request before a run: `rows` holds the spin-up
+     * times done, the fit is over them. */
+    bool interrupted = false;
+    std::string stopReason;  ///< "interrupted by SIGINT after 5 of 24 runs"
 };
 
 ForeshorteningLimitsResult runForeshorteningLimits(const ForeshorteningLimitsOptions& options);

@@ -46,6 +46,7 @@ bool CompareRun::has(const std::string& scenario) const {
 }
 
 void CompareRun::step(const std::string& what) {
+    if (options.control.stopRequested()) throw RunsStopped(options.control.stopReason());
     options.control.progress("compare-references", done_, total, what);
     ++done_;
 }

@@ -16,6 +16,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,11 @@ namespace flexfold {
 namespace internal {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/** Thrown by CompareRun::step at a stop request. */
+struct RunsStopped : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
 
 /** What every scenario of one compare-references run reads, and the run's
  * progress. */
@@ -39,8 +45,11 @@ public:
     int total = 0;                                 ///< the runs of every requested scenario
     /** Whether `scenario` is requested. */
     bool has(const std::string& scenario) const;
-    /** Reports progress before the next run (`what`: the run). */
+    /** Reports progress before the next run (`what`: the run); throws
+     * RunsStopped when a stop was requested (options.control). */
     void step(const std::string& what);
+    /** The runs begun so far. */
+    int getDone() const { return done_; }
     /** Adds, once per run, the message that the CalculiX models are left out
      * when they were asked for and ccx is not found. */
     void noteCalculixSkipped(CompareReferencesResult& result);

@@ -1,18 +1,26 @@
 // What a scenario run costs, and how much of it is the runner's own work, on
 // the flagship fold (examples/scenarios/fold-0-40-0.toml, frames off,
-// 8 s simulated), for the default integration and the former default
-// (RK-Merson 1e-6), in one process:
+// 8 s simulated), for each integration choice, in one process:
 //   full      ScenarioRun::run as `flexfold run` executes it: the sampler at
 //             every report (health checks, validity monitor, energy ledger,
 //             CSV row, progress) and the CSV and summary written
+//   reports   the same System and integration delivering a State at every
+//             report time to a reporter that does nothing: the integration
+//             with the run's output times (interpolated states, or steps
+//             ended at the reports with interpolate_reports = false)
 //   bare      the same System (bodies, forces, work integrals) and
-//             integration with one report at the end: what the integration
-//             alone costs
-//   runner share = (full - bare) / full
+//             integration with one report at the end: the integration alone
+//   runner share = (full - reports) / full: sampling, monitors, ledger, CSV
+//   output times = (reports - bare) / full: what the report times cost the
+//             integration
+//   step ratio = (full / its steps) / (bare / its steps)
 // Medians of --repeats runs (default 5). Not a timed test: the figures are
 // ratios measured in the same run.
 //
-//   build/bench/RunnerCostBench [--repeats N] [--methods generalized-alpha,rk-merson]
+//   build/bench/RunnerCostBench [--repeats N] [--methods LIST]
+// LIST: comma-separated method names; a name followed by "/step-ends" runs
+// with interpolate_reports = false (default:
+// generalized-alpha,generalized-alpha/step-ends,rk-merson).
 #include "flexfold/wing/Scenario.h"
 
 #include <algorithm>
@@ -38,38 +46,46 @@ struct Figures {
     double tipMax = 0, residual = 0, scale = 0;
 };
 
-Figures measure(const flexfold::ScenarioSpec& spec, int repeats, const std::string& outDir) {
-    std::vector<double> walls;
-    Figures f;
-    for (int k = 0; k < repeats; ++k) {
-        flexfold::ScenarioRun run(spec);
-        flexfold::ScenarioRunOptions o;
-        o.outDir = outDir;
-        const auto c0 = std::chrono::steady_clock::now();
-        const flexfold::ScenarioResult r = run.run(o);
-        walls.push_back(
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count());
-        if (!r.complete) {
-            std::fprintf(stderr, "RunnerCostBench: the run failed: %s\n", r.failure.c_str());
-            std::exit(1);
-        }
-        f.steps = r.steps;
-        f.rows = r.rows;
-        f.realizations = r.realizations;
-        f.tipMax = r.maxAbsTipDeflection_m;
-        f.residual = r.energyResidual_J;
-        f.scale = r.energyScale_J;
+// A reporter that takes the State and does nothing with it.
+class NullReporter : public SimTK::PeriodicEventReporter {
+public:
+    explicit NullReporter(double interval) : SimTK::PeriodicEventReporter(interval) {}
+    void handleEvent(const SimTK::State&) const override {}
+};
+
+// One run; nullReportInterval > 0: a NullReporter at that interval is added.
+void runOnce(const flexfold::ScenarioSpec& spec, const std::string& outDir,
+             double nullReportInterval, std::vector<double>& walls, Figures& f) {
+    flexfold::ScenarioRun run(spec);
+    if (nullReportInterval > 0)
+        run.updSystem().addEventReporter(new NullReporter(nullReportInterval));
+    flexfold::ScenarioRunOptions o;
+    o.outDir = outDir;
+    const auto c0 = std::chrono::steady_clock::now();
+    const flexfold::ScenarioResult r = run.run(o);
+    walls.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count());
+    if (!r.complete) {
+        std::fprintf(stderr, "RunnerCostBench: the run failed: %s\n", r.failure.c_str());
+        std::exit(1);
     }
-    std::sort(walls.begin(), walls.end());
-    f.wall = walls[walls.size() / 2];
-    return f;
+    f.steps = r.steps;
+    f.rows = r.rows;
+    f.realizations = r.realizations;
+    f.tipMax = r.maxAbsTipDeflection_m;
+    f.residual = r.energyResidual_J;
+    f.scale = r.energyScale_J;
+}
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
     int repeats = 5;
-    std::string methods = "generalized-alpha,rk-merson";
+    std::string methods = "generalized-alpha,generalized-alpha/step-ends,rk-merson";
     for (int i = 1; i < argc; ++i) {
         if (!std::strcmp(argv[i], "--repeats") && i + 1 < argc) {
             repeats = std::atoi(argv[++i]);
@@ -91,22 +107,39 @@ int main(int argc, char** argv) {
         (std::filesystem::temp_directory_path() / "flexfold-runner-cost-bench").string();
     std::printf("flagship fold, %g s simulated, %d modes, frames off; medians of %d runs\n",
                 base.duration_s, base.numModes, repeats);
-    std::printf("%-30s %9s %9s %7s %6s %13s %12s %13s\n", "integration", "full [s]", "bare [s]",
-                "runner", "steps", "realizations", "x real time", "energy resid.");
+    std::printf("%-32s %8s %8s %8s %7s %7s %6s %6s %6s %6s %10s\n", "integration", "full [s]",
+                "reports", "bare [s]", "runner", "output", "step", "steps", "bare", "x real",
+                "energy res");
     std::stringstream list(methods);
     std::string m;
     while (std::getline(list, m, ',')) {
+        const std::string suffix = "/step-ends";
+        const bool stepEnds = m.size() > suffix.size() &&
+                              m.compare(m.size() - suffix.size(), suffix.size(), suffix) == 0;
+        const std::string method = stepEnds ? m.substr(0, m.size() - suffix.size()) : m;
         flexfold::ScenarioSpec full = base;
-        full.integration = flexfold::IntegrationOptions::forMethod(m);
+        full.integration = flexfold::IntegrationOptions::forMethod(method);
+        full.integration.interpolateReports = !stepEnds;
         flexfold::ScenarioSpec bare = full;
         bare.reportInterval_s = bare.duration_s;
-        const Figures a = measure(full, repeats, out + "/full");
-        const Figures b = measure(bare, repeats, out + "/bare");
+        // The three runs interleaved, so that a change of the machine's load
+        // falls on all three alike.
+        Figures a, r, b;
+        std::vector<double> wa, wr, wb;
+        for (int k = 0; k < repeats; ++k) {
+            runOnce(full, out + "/full", 0, wa, a);
+            runOnce(bare, out + "/reports", full.reportInterval_s, wr, r);
+            runOnce(bare, out + "/bare", 0, wb, b);
+        }
+        a.wall = median(wa);
+        r.wall = median(wr);
+        b.wall = median(wb);
         char name[64];
         std::snprintf(name, sizeof name, "%s %g", m.c_str(), full.integration.accuracy);
-        std::printf("%-30s %9.4f %9.4f %6.1f%% %6d %13ld %12.1f %13.3g\n", name, a.wall, b.wall,
-                    100 * (a.wall - b.wall) / a.wall, a.steps, a.realizations,
-                    base.duration_s / a.wall, a.residual / a.scale);
+        std::printf("%-32s %8.4f %8.4f %8.4f %6.1f%% %6.1f%% %6.2f %6d %6d %6.1f %10.3g\n", name,
+                    a.wall, r.wall, b.wall, 100 * (a.wall - r.wall) / a.wall,
+                    100 * (r.wall - b.wall) / a.wall, (a.wall / a.steps) / (b.wall / b.steps),
+                    a.steps, b.steps, base.duration_s / a.wall, a.residual / a.scale);
     }
     std::filesystem::remove_all(out);
     return 0;

@@ -52,7 +52,8 @@ void IntegrationOptions::validate() const {
 std::string IntegrationOptions::describe() const {
     return method +
            (method == "generalized-alpha" ? " (rho_inf " + num(spectralRadius) + ")" : "") +
-           " at accuracy " + num(accuracy);
+           " at accuracy " + num(accuracy) +
+           (interpolateReports ? "" : ", steps ended at the reports");
 }
 
 IntegrationOptions IntegrationOptions::forMethod(const std::string& method) {
@@ -90,6 +91,7 @@ SystemStepper::SystemStepper(const SimTK::System& system, const IntegrationOptio
         d.ga->setAccuracy(options.accuracy);
         d.ga->setConstraintTolerance(ctol);
         if (options.maxStep_s > 0) d.ga->setMaximumStepSize(options.maxStep_s);
+        d.ga->setAllowInterpolation(options.interpolateReports);
         return;
     }
     using namespace SimTK;
@@ -106,6 +108,7 @@ SystemStepper::SystemStepper(const SimTK::System& system, const IntegrationOptio
     d.integ->setAccuracy(options.accuracy);
     d.integ->setConstraintTolerance(ctol);
     if (options.maxStep_s > 0) d.integ->setMaximumStepSize(options.maxStep_s);
+    d.integ->setAllowInterpolation(options.interpolateReports);
     d.ts = std::make_unique<TimeStepper>(system, *d.integ);
     d.ts->setReportAllSignificantStates(true);
 }

@@ -24,6 +24,7 @@ std::string ScenarioResult::toJson(const ScenarioSpec& spec) const {
     j["accuracy"] = spec.integration.accuracy;
     if (spec.integration.method == "generalized-alpha")
         j["spectral_radius"] = spec.integration.spectralRadius;
+    j["interpolate_reports"] = spec.integration.interpolateReports;
     j["steps"] = steps;
     j["realizations"] = realizations;
     j["rows"] = rows;

@@ -173,18 +173,29 @@ ScenarioHinge readHinge(const toml::table& root, const std::string& file, const 
 
 }  // namespace
 
+IntegrationOptions defaultScenarioIntegration() {
+    IntegrationOptions o = IntegrationOptions::forMethod("generalized-alpha");
+    o.interpolateReports = false;
+    return o;
+}
+
 namespace internal {
 
 void readIntegratorTable(const toml::table& root, const std::string& file, double duration_s,
                          IntegrationOptions& integration, double& maxEnergyGrowth) {
     TableReader r = TableReader::optional(root, file, "integrator");
     r.checkKeys({"method", "accuracy", "constraint_tolerance", "max_step_s", "spectral_radius",
-                 "max_energy_growth"});
+                 "interpolate_reports", "max_energy_growth"});
     IntegrationOptions& o = integration;
     // A method starts from its defaults; without one, the given options go on.
-    if (r.has("method"))
+    // Interpolated reports are a setting of the run's output, not of the
+    // method: they carry over.
+    if (r.has("method")) {
+        const bool interpolate = o.interpolateReports;
         o = IntegrationOptions::forMethod(
             r.getString("method", o.method, integrationMethodNames()));
+        o.interpolateReports = interpolate;
+    }
     o.accuracy = r.getDouble("accuracy", o.accuracy, Range{1e-14, 1.0, false, true}, "");
     o.constraintTolerance = r.getDouble("constraint_tolerance", o.constraintTolerance,
                                         Range{0.0, 1.0, false, true}, "");
@@ -197,6 +208,7 @@ void readIntegratorTable(const toml::table& root, const std::string& file, doubl
                "applies to method = \"generalized-alpha\" only (method is \"" + o.method + "\")");
     o.spectralRadius =
         r.getDouble("spectral_radius", o.spectralRadius, Range::closed(0.0, 1.0), "");
+    o.interpolateReports = r.getBool("interpolate_reports", o.interpolateReports);
     maxEnergyGrowth =
         r.getDouble("max_energy_growth", maxEnergyGrowth, Range::closed(0.0, 1e6), "");
 }

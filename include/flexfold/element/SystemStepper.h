@@ -32,6 +32,11 @@ struct IntegrationOptions {
     double constraintTolerance = 0;  ///< [0, 1]; 0: = accuracy
     double maxStep_s = 0;            ///< largest step [s], ≥ 0; 0: unlimited
     double spectralRadius = 0.8;     ///< generalized-alpha only: rho_inf in [0, 1]
+    /** true: a scheduled report between two steps gets an interpolated State
+     * (the steps ignore the report times); false: every step that reaches a
+     * report time ends there, so a report sees a state the method computed
+     * (realized through Acceleration, at the cost of shorter steps). */
+    bool interpolateReports = true;
     /** Throws std::invalid_argument naming the bad value and its range. */
     void validate() const;
     /** For reports: "rk-merson at accuracy 1e-06", "generalized-alpha

@@ -45,6 +45,9 @@ struct ScenarioFrames {
     double deformationScale = 1;
 };
 
+/** The scenario runner's default integration (ScenarioSpec::integration). */
+IntegrationOptions defaultScenarioIntegration();
+
 struct ScenarioSpec {
     std::string fileName;  ///< the scenario file (for messages)
     std::string description;
@@ -56,11 +59,13 @@ struct ScenarioSpec {
     double duration_s = 1;
     double reportInterval_s = 0.01;
     /** The [integrator] table: method, accuracy, constraint tolerance,
-     * largest step, spectral radius (SystemStepper.h). Default:
-     * generalized-alpha, ρ∞ = 0.8, accuracy 1e-6: the cheapest choice that
+     * largest step, spectral radius, interpolated reports (SystemStepper.h).
+     * Default: generalized-alpha, ρ∞ = 0.8, accuracy 1e-6, steps ended at
+     * the report times (every CSV row a state the method computed, already
+     * realized, so a sample costs no realization): the cheapest choice that
      * keeps the tip and hinge histories of the shipped scenarios within
      * 0.1 % of a converged run (docs/integration.md). */
-    IntegrationOptions integration = IntegrationOptions::forMethod("generalized-alpha");
+    IntegrationOptions integration = defaultScenarioIntegration();
     /** The run stops ("energy growing without bound") when the energy the
      * integration created, E − E0 − W_act − W_load + D_damp, exceeds this
      * fraction of the energy scale (ScenarioResult::energyScale_J). Energy

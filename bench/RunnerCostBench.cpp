@@ -18,9 +18,10 @@
 // ratios measured in the same run.
 //
 //   build/bench/RunnerCostBench [--repeats N] [--methods LIST]
-// LIST: comma-separated method names; a name followed by "/step-ends" runs
-// with interpolate_reports = false (default:
-// generalized-alpha,generalized-alpha/step-ends,rk-merson).
+// LIST: comma-separated entries, "file" (the scenario file's own
+// [integrator]) or METHOD[@ACCURACY][/interpolated]: the method's defaults
+// (accuracy 1e-6), steps ended at the reports unless "/interpolated".
+// Default: file,generalized-alpha,generalized-alpha/interpolated,rk-merson.
 #include "flexfold/wing/Scenario.h"
 
 #include <algorithm>
@@ -43,7 +44,7 @@ struct Figures {
     double wall = 0;  // median [s]
     int steps = 0, rows = 0;
     long realizations = 0;
-    double tipMax = 0, residual = 0, scale = 0;
+    double tipMax = 0, residual = 0, maxResidual = 0, scale = 0;
 };
 
 // A reporter that takes the State and does nothing with it.
@@ -73,6 +74,7 @@ void runOnce(const flexfold::ScenarioSpec& spec, const std::string& outDir,
     f.realizations = r.realizations;
     f.tipMax = r.maxAbsTipDeflection_m;
     f.residual = r.energyResidual_J;
+    f.maxResidual = r.maxAbsEnergyResidual_J;
     f.scale = r.energyScale_J;
 }
 
@@ -85,7 +87,7 @@ double median(std::vector<double> v) {
 
 int main(int argc, char** argv) {
     int repeats = 5;
-    std::string methods = "generalized-alpha,generalized-alpha/step-ends,rk-merson";
+    std::string methods = "file,generalized-alpha,generalized-alpha/interpolated,rk-merson";
     for (int i = 1; i < argc; ++i) {
         if (!std::strcmp(argv[i], "--repeats") && i + 1 < argc) {
             repeats = std::atoi(argv[++i]);
@@ -107,19 +109,43 @@ int main(int argc, char** argv) {
         (std::filesystem::temp_directory_path() / "flexfold-runner-cost-bench").string();
     std::printf("flagship fold, %g s simulated, %d modes, frames off; medians of %d runs\n",
                 base.duration_s, base.numModes, repeats);
-    std::printf("%-32s %8s %8s %8s %7s %7s %6s %6s %6s %6s %10s\n", "integration", "full [s]",
+    std::printf("%-38s %8s %8s %8s %7s %7s %6s %6s %6s %6s %10s %10s\n", "integration", "full [s]",
                 "reports", "bare [s]", "runner", "output", "step", "steps", "bare", "x real",
-                "energy res");
+                "final res.", "max res.");
+    std::printf(
+        "  (file: the scenario's [integrator]; /interpolated: interpolate_reports = "
+        "true, otherwise steps end at the reports; residuals of the energy balance\n"
+        "   E - E0 - W + D [J], at the end and the largest over the run)\n");
     std::stringstream list(methods);
     std::string m;
     while (std::getline(list, m, ',')) {
-        const std::string suffix = "/step-ends";
-        const bool stepEnds = m.size() > suffix.size() &&
-                              m.compare(m.size() - suffix.size(), suffix.size(), suffix) == 0;
-        const std::string method = stepEnds ? m.substr(0, m.size() - suffix.size()) : m;
         flexfold::ScenarioSpec full = base;
-        full.integration = flexfold::IntegrationOptions::forMethod(method);
-        full.integration.interpolateReports = !stepEnds;
+        if (m != "file") {
+            const std::string suffix = "/interpolated";
+            const bool interpolated =
+                m.size() > suffix.size() &&
+                m.compare(m.size() - suffix.size(), suffix.size(), suffix) == 0;
+            std::string method = interpolated ? m.substr(0, m.size() - suffix.size()) : m;
+            double accuracy = 0;
+            if (const size_t at = method.find('@'); at != std::string::npos) {
+                char* end = nullptr;
+                accuracy = std::strtod(method.c_str() + at + 1, &end);
+                if (!end || *end != '\0' || !(accuracy > 0)) {
+                    std::fprintf(stderr, "RunnerCostBench: bad accuracy in '%s'\n", m.c_str());
+                    return 2;
+                }
+                method.resize(at);
+            }
+            try {
+                full.integration = flexfold::IntegrationOptions::forMethod(method);
+                if (accuracy > 0) full.integration.accuracy = accuracy;
+                full.integration.interpolateReports = interpolated;
+                full.integration.validate();
+            } catch (const std::exception& e) {
+                std::fprintf(stderr, "RunnerCostBench: %s\n", e.what());
+                return 2;
+            }
+        }
         flexfold::ScenarioSpec bare = full;
         bare.reportInterval_s = bare.duration_s;
         // The three runs interleaved, so that a change of the machine's load
@@ -135,11 +161,13 @@ int main(int argc, char** argv) {
         r.wall = median(wr);
         b.wall = median(wb);
         char name[64];
-        std::snprintf(name, sizeof name, "%s %g", m.c_str(), full.integration.accuracy);
-        std::printf("%-32s %8.4f %8.4f %8.4f %6.1f%% %6.1f%% %6.2f %6d %6d %6.1f %10.3g\n", name,
-                    a.wall, r.wall, b.wall, 100 * (a.wall - r.wall) / a.wall,
+        std::snprintf(name, sizeof name, "%s %g",
+                      m == "file" ? full.integration.method.c_str() : m.c_str(),
+                      full.integration.accuracy);
+        std::printf("%-38s %8.4f %8.4f %8.4f %6.1f%% %6.1f%% %6.2f %6d %6d %6.1f %10.3g %10.3g\n",
+                    name, a.wall, r.wall, b.wall, 100 * (a.wall - r.wall) / a.wall,
                     100 * (r.wall - b.wall) / a.wall, (a.wall / a.steps) / (b.wall / b.steps),
-                    a.steps, b.steps, base.duration_s / a.wall, a.residual / a.scale);
+                    a.steps, b.steps, base.duration_s / a.wall, a.residual, a.maxResidual);
     }
     std::filesystem::remove_all(out);
     return 0;

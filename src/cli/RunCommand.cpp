@@ -192,9 +192,9 @@ void runScenarioCommand(const ScenarioCommandArgs& a) {
     for (double q : res.finalAngles_deg) std::printf(" %.3f", q);
     std::printf(
         " deg\n  energy: E0 = %.6g J, E = %.6g J, actuator work %.6g J, damping loss %.6g J, "
-        "residual %.3g J\n",
+        "residual %.3g J (largest over the run %.3g J)\n",
         res.initialEnergy_J, res.finalEnergy_J, res.actuatorWork_J, res.dampingLoss_J,
-        res.energyResidual_J);
+        res.energyResidual_J, res.maxAbsEnergyResidual_J);
     std::printf("  outputs in %s\n", a.outDir.c_str());
     const std::string where =
         "t = " + std::to_string(res.endTime_s) + " s; partial results in " + a.outDir;

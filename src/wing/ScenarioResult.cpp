@@ -40,6 +40,7 @@ std::string ScenarioResult::toJson(const ScenarioSpec& spec) const {
     e["load_work_J"] = loadWork_J;
     e["damping_loss_J"] = dampingLoss_J;
     e["residual_J"] = energyResidual_J;
+    e["max_abs_residual_J"] = maxAbsEnergyResidual_J;
     e["scale_J"] = energyScale_J;
     e["relative_residual"] = energyScale_J > 0 ? energyResidual_J / energyScale_J : 0.0;
     j["energy"] = e;

@@ -201,6 +201,7 @@ ScenarioResult ScenarioRun::run(const ScenarioRunOptions& options) {
     res.loadWork_J = e.loadWork();
     res.dampingLoss_J = e.dampingLoss();
     res.energyResidual_J = e.residual();
+    res.maxAbsEnergyResidual_J = e.maxAbsResidual();
     res.energyScale_J = e.scale();
     res.plateValidity = r.getWorstValidity();
     res.timeOfWorstValidity_s = r.getTimeOfWorstValidity();

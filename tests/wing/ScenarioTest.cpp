@@ -321,6 +321,64 @@ TEST(Scenario, IntegratorTableChoosesTheMethodAndItsDefaults) {
     expectError(noTable + "[integrator]\nmethod = \"euler\"\n",
                 {"test.toml", "method", "euler", "generalized-alpha", "rk-merson"});
     EXPECT_THROW(IntegrationOptions::forMethod("euler"), std::invalid_argument);
+    // Steps end at the reports unless the file asks for interpolation; the
+    // setting is the run's, kept when a method is named.
+    EXPECT_FALSE(d.integration.interpolateReports);
+    EXPECT_FALSE(rk.integration.interpolateReports);
+    EXPECT_TRUE(parse(noTable + "[integrator]\ninterpolate_reports = true\nmethod = \"rk3\"\n")
+                    .integration.interpolateReports);
+    expectError(noTable + "[integrator]\ninterpolate_reports = 1\n",
+                {"test.toml", "interpolate_reports"});
+}
+
+// interpolate_reports = false ends a step at every report time (at least one
+// step per report interval, every row a computed state); true lets the steps
+// run past the reports (reports every millisecond: far fewer steps than rows). The two
+// histories agree (both converged), and the summary says which was used.
+TEST(Scenario, ReportsEndTheStepsOrAreInterpolated) {
+    ScenarioSpec base = parse(scenarioText());
+    base.fidelity = Fidelity::Rigid;
+    base.duration_s = 2.0;
+    base.reportInterval_s = 0.001;
+    base.integration = ScenarioSpec().integration;
+    std::vector<std::vector<double>> theta(2);
+    ScenarioResult res[2];
+    for (int k = 0; k < 2; ++k) {
+        ScenarioSpec sp = base;
+        sp.integration.interpolateReports = k == 1;
+        ScenarioRun run(sp);
+        ScenarioRunOptions o;
+        o.outDir = scratch() + "/reports-" + std::to_string(k);
+        res[k] = run.run(o);
+        ASSERT_TRUE(res[k].complete) << res[k].failure;
+        const nlohmann::json j = nlohmann::json::parse(readFile(o.outDir + "/summary.json"));
+        EXPECT_EQ(j["interpolate_reports"].get<bool>(), k == 1);
+        std::istringstream csv(readFile(o.outDir + "/timeseries.csv"));
+        std::string line;
+        std::getline(csv, line);  // comment
+        std::getline(csv, line);  // header
+        ASSERT_EQ(line.rfind("t_s,theta1_deg,theta2_deg,", 0), 0u) << line;
+        while (std::getline(csv, line)) {
+            std::istringstream in(line);
+            std::string t, a1, a2;
+            std::getline(in, t, ',');
+            std::getline(in, a1, ',');
+            std::getline(in, a2, ',');
+            theta[size_t(k)].push_back(std::stod(a2));
+        }
+    }
+    EXPECT_EQ(res[0].rows, 2001);
+    EXPECT_EQ(res[1].rows, 2001);
+    EXPECT_GE(res[0].steps, res[0].rows - 1);
+    EXPECT_LT(res[1].steps, (res[1].rows - 1) / 2);
+    ASSERT_EQ(theta[0].size(), theta[1].size());
+    double peak = 0, worst = 0;
+    for (size_t i = 0; i < theta[0].size(); ++i) {
+        peak = std::max(peak, std::abs(theta[0][i]));
+        worst = std::max(worst, std::abs(theta[0][i] - theta[1][i]));
+    }
+    EXPECT_GT(peak, 1.0);  // degrees: the fold moves
+    EXPECT_LT(worst, 1e-4 * peak);
 }
 
 // The default integration against a converged one (RK-Merson at 1e-9) on a

@@ -44,7 +44,8 @@ struct ScenarioResult {
     /** E_final − E_0 − W_act − W_load + D_damp (0 up to the integrator
      * error: the work integrals are integrated with the motion; stops'
      * losses are in here too). */
-    double energyResidual_J = 0;
+    double energyResidual_J = 0;        ///< at the end of the run
+    double maxAbsEnergyResidual_J = 0;  ///< the largest |residual| over the samples
     double energyScale_J = 0;  ///< for the relative residual: max(max |W(t)|, D, max KE + strain)
     /** The outer plate's worst validity over the samples (PlateValidity.h). */
     PlateValidity plateValidity;

@@ -31,6 +31,7 @@ void EnergyLedger::add(double actuatorWork, double loadWork, double dampingLoss,
     E_ = energy;
     maxKE_ = std::max(maxKE_, kineticEnergy);
     maxStrain_ = std::max(maxStrain_, strainEnergy);
+    maxAbsResidual_ = std::max(maxAbsResidual_, std::abs(residual()));
 }
 
 double EnergyLedger::residual() const {

@@ -41,6 +41,8 @@ public:
     double dampingLoss() const { return damping_; }
     /** E - E0 - W_act - W_load + D: energy created by the integration. */
     double residual() const;
+    /** The largest |residual()| over the samples. */
+    double maxAbsResidual() const { return maxAbsResidual_; }
     /** max(max over the run of |W_act| + |W_load|, D, max KE + max
      * strain): the energy that moved (work that lifts the wing against
      * gravity and lowers it again counts, though it nets to zero). */
@@ -49,7 +51,7 @@ public:
 private:
     bool started_ = false;
     double actuator_ = 0, load_ = 0, damping_ = 0, maxWork_ = 0;
-    double E0_ = 0, E_ = 0, maxKE_ = 0, maxStrain_ = 0;
+    double E0_ = 0, E_ = 0, maxKE_ = 0, maxStrain_ = 0, maxAbsResidual_ = 0;
 };
 
 /** The health checks of a run; each throws RunStopped with the reason. */

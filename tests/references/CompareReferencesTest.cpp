@@ -271,7 +271,7 @@ TEST(CompareReferences, GridRatioIsAgainstTheCheapestRitzBasisAndSaysWhenExtrapo
 
 // A duration that is not a multiple of the report interval: the Simbody runs
 // (chains, FlexiblePlate) report at the end too, as the direct model does,
-// instead of stopping at the last whole interval (0.2 s for 0.24 s before).
+// not only at the last whole interval (0.2 s of a 0.24 s run).
 TEST(CompareReferences, RunsToTheEndOfALastPartialReportInterval) {
     auto peakOf = [](double duration) {
         CompareReferencesOptions o;

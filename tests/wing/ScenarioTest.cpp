@@ -385,8 +385,8 @@ TEST(Scenario, ReportsEndTheStepsOrAreInterpolated) {
 // free, torque-driven fold of the nonlinear plate: the hinge angle and the
 // tip's height agree to 0.1 % RMS of their peaks; the tip deflection, a
 // fraction of a millimetre that no integrator at accuracy 1e-6 resolves to
-// that level, to no worse than twice the error of the former default
-// (RK-Merson 1e-6); and the energy balance of each run closes.
+// that level, to no worse than twice the error of RK-Merson 1e-6; and the
+// energy balance of each run closes.
 TEST(Scenario, DefaultIntegrationAgreesWithAConvergedRun) {
     ScenarioSpec base = parse(scenarioText());
     base.fidelity = Fidelity::Nonlinear;
@@ -394,7 +394,7 @@ TEST(Scenario, DefaultIntegrationAgreesWithAConvergedRun) {
     base.integration = ScenarioSpec().integration;  // the default
     ASSERT_EQ(base.integration.method, "generalized-alpha");
     std::vector<ScenarioSpec> specs(3, base);
-    specs[1].integration = IntegrationOptions::forMethod("rk-merson");  // the former default
+    specs[1].integration = IntegrationOptions::forMethod("rk-merson");
     specs[2].integration = IntegrationOptions::forMethod("rk-merson");
     specs[2].integration.accuracy = 1e-9;
     const std::vector<std::string> cols = {"theta2_deg", "tip_z_m", "w_tip_m"};

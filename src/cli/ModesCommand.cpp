@@ -4,8 +4,7 @@
 
 #include "flexfold/element/PlateModel.h"
 #include "flexfold/io/ModelFile.h"
-
-#include <nlohmann/json.hpp>
+#include "flexfold/io/PlateModesJson.h"
 
 #include <cmath>
 #include <cstdio>
@@ -46,49 +45,15 @@ void runModes(const ModesArgs& args) {
         throw std::invalid_argument("modes: --modes " + std::to_string(args.modes) +
                                     " is out of range; allowed: 1.." + std::to_string(available) +
                                     " (the basis size)");
-    const Planform& pf = pm.getPlanform();
-    const Material& mat = pm.getMaterial();
-    const Eigen::Vector2d com = pm.getCenterOfMass();
 
     if (args.json) {
-        nlohmann::json j;
-        j["model_file"] = args.modelFile;
-        j["description"] = spec.description;
-        j["planform"] = {{"span_m", pf.span_m},
-                         {"root_chord_m", pf.rootChord_m},
-                         {"tip_chord_m", pf.tipChord()},
-                         {"leading_edge_sweep_deg", pf.leadingEdgeSweep_rad * kRadToDeg},
-                         {"trailing_edge_sweep_deg", pf.trailingEdgeSweep_rad * kRadToDeg},
-                         {"area_m2", pf.area()}};
-        j["material"] = {{"youngs_modulus_Pa", mat.youngsModulus_Pa},
-                         {"poisson_ratio", mat.poissonRatio},
-                         {"density_kg_m3", mat.density_kg_m3},
-                         {"thickness_m", mat.thickness_m},
-                         {"flexural_rigidity_N_m", mat.flexuralRigidity()},
-                         {"areal_density_kg_m2", mat.arealDensity()}};
-        j["basis"] = {{"kind", toString(spec.options.basis)},
-                      {"spanwise", spec.options.spanwiseFunctions},
-                      {"chordwise", spec.options.chordwiseFunctions},
-                      {"functions", pm.getNumBasisFunctions()},
-                      {"chordwise_reference", toString(spec.options.chordwiseReference)}};
-        j["quadrature"] = {{"span", pm.getQuadratureOrderSpan()},
-                           {"chord", pm.getQuadratureOrderChord()}};
-        j["mass_kg"] = pm.getMass_kg();
-        j["center_of_mass_m"] = {com(0), com(1)};
-        nlohmann::json f = nlohmann::json::array(), l = nlohmann::json::array(),
-                       w = nlohmann::json::array();
-        for (int i = 0; i < n; ++i) {
-            f.push_back(pm.getNaturalFrequency_Hz(i));
-            l.push_back(pm.getLambda(i));
-            w.push_back(pm.getNaturalFrequency_rad_s(i));
-        }
-        j["frequencies_Hz"] = f;
-        j["lambda"] = l;
-        j["omega_rad_s"] = w;
-        std::cout << j.dump(2) << '\n';
+        std::cout << plateModesJson(spec, pm, args.modelFile, n) << '\n';
         return;
     }
 
+    const Planform& pf = pm.getPlanform();
+    const Material& mat = pm.getMaterial();
+    const Eigen::Vector2d com = pm.getCenterOfMass();
     std::printf("model: %s\n", args.modelFile.c_str());
     if (!spec.description.empty()) std::printf("  %s\n", spec.description.c_str());
     std::printf(

@@ -1,13 +1,17 @@
-// Tests of the plate model file reader (ModelFile.h) and the reusable TOML
-// helpers (internal/TomlRead.h): values read and converted once (degrees to
+// Tests of the plate model file reader (ModelFile.h), the modes JSON of a
+// plate model (PlateModesJson.h) and the reusable TOML helpers
+// (internal/TomlRead.h): values read and converted once (degrees to
 // radians), and every bad input refused with a message naming the file, the
 // key, the value and what is allowed.
 #include "flexfold/io/ModelFile.h"
+#include "flexfold/io/PlateModesJson.h"
 
 #include "io/internal/TomlRead.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -183,6 +187,54 @@ TEST(ModelFile, ExamplePlatesGiveTheReadmeFrequencies) {
     const flexfold::PlateModel pm3(s3.planform, s3.material, s3.options);
     std::printf("section3-outer-plate.toml: lambda_1 = %.4f\n", pm3.getLambda(0));
     EXPECT_NEAR(pm3.getLambda(0), 3.493, 0.5e-3);
+}
+
+// The modes JSON: every key against the model it was made from.
+TEST(ModelFile, PlateModesJsonHoldsTheModelAndItsFirstModes) {
+    const std::string path =
+        std::string(FLEXFOLD_SOURCE_DIR) + "/examples/models/section4-outer-plate.toml";
+    const PlateModelSpec spec = flexfold::loadPlateModelFile(path);
+    const flexfold::PlateModel pm(spec.planform, spec.material, spec.options);
+    const nlohmann::json j = nlohmann::json::parse(flexfold::plateModesJson(spec, pm, path, 3));
+    EXPECT_EQ(j.at("model_file"), path);
+    EXPECT_EQ(j.at("description"), spec.description);
+    const nlohmann::json& pf = j.at("planform");
+    EXPECT_EQ(pf.at("span_m").get<double>(), spec.planform.span_m);
+    EXPECT_EQ(pf.at("root_chord_m").get<double>(), spec.planform.rootChord_m);
+    EXPECT_EQ(pf.at("tip_chord_m").get<double>(), spec.planform.tipChord());
+    EXPECT_NEAR(pf.at("leading_edge_sweep_deg").get<double>(), 27, 1e-12);
+    EXPECT_NEAR(pf.at("trailing_edge_sweep_deg").get<double>(), -4, 1e-12);
+    EXPECT_EQ(pf.at("area_m2").get<double>(), spec.planform.area());
+    const nlohmann::json& mat = j.at("material");
+    EXPECT_EQ(mat.at("youngs_modulus_Pa").get<double>(), spec.material.youngsModulus_Pa);
+    EXPECT_EQ(mat.at("poisson_ratio").get<double>(), spec.material.poissonRatio);
+    EXPECT_EQ(mat.at("density_kg_m3").get<double>(), spec.material.density_kg_m3);
+    EXPECT_EQ(mat.at("thickness_m").get<double>(), spec.material.thickness_m);
+    EXPECT_EQ(mat.at("flexural_rigidity_N_m").get<double>(), spec.material.flexuralRigidity());
+    EXPECT_EQ(mat.at("areal_density_kg_m2").get<double>(), spec.material.arealDensity());
+    const nlohmann::json& basis = j.at("basis");
+    EXPECT_EQ(basis.at("kind"), flexfold::toString(spec.options.basis));
+    EXPECT_EQ(basis.at("spanwise").get<int>(), spec.options.spanwiseFunctions);
+    EXPECT_EQ(basis.at("chordwise").get<int>(), spec.options.chordwiseFunctions);
+    EXPECT_EQ(basis.at("functions").get<int>(), pm.getNumBasisFunctions());
+    EXPECT_EQ(basis.at("chordwise_reference"), flexfold::toString(spec.options.chordwiseReference));
+    EXPECT_EQ(j.at("quadrature").at("span").get<int>(), pm.getQuadratureOrderSpan());
+    EXPECT_EQ(j.at("quadrature").at("chord").get<int>(), pm.getQuadratureOrderChord());
+    EXPECT_EQ(j.at("mass_kg").get<double>(), pm.getMass_kg());
+    EXPECT_EQ(j.at("center_of_mass_m")[0].get<double>(), pm.getCenterOfMass()(0));
+    EXPECT_EQ(j.at("center_of_mass_m")[1].get<double>(), pm.getCenterOfMass()(1));
+    ASSERT_EQ(j.at("frequencies_Hz").size(), 3u);
+    ASSERT_EQ(j.at("lambda").size(), 3u);
+    ASSERT_EQ(j.at("omega_rad_s").size(), 3u);
+    for (int i = 0; i < 3; ++i) {
+        EXPECT_EQ(j.at("frequencies_Hz")[i].get<double>(), pm.getNaturalFrequency_Hz(i));
+        EXPECT_EQ(j.at("lambda")[i].get<double>(), pm.getLambda(i));
+        EXPECT_EQ(j.at("omega_rad_s")[i].get<double>(), pm.getNaturalFrequency_rad_s(i));
+    }
+    // A number of modes outside 1..basis size is refused.
+    EXPECT_THROW(flexfold::plateModesJson(spec, pm, path, 0), std::invalid_argument);
+    EXPECT_THROW(flexfold::plateModesJson(spec, pm, path, pm.getNumModes() + 1),
+                 std::invalid_argument);
 }
 
 // Other readers pick the plate tables out of a larger document.

@@ -8,8 +8,6 @@
 #include "flexfold/io/ModelFile.h"
 #include "flexfold/studies/Campbell.h"
 
-#include <nlohmann/json.hpp>
-
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -65,36 +63,14 @@ void runCampbellCommand(const CampbellArgs& a) {
         guard.throwIfInterrupted(
             "campbell", r.stopReason + "; the points done are in " + csv + " (marked partial)");
     }
-    const PlotOutcome plot = plotCampbell(r, csv, png);
-    std::fprintf(stderr, "campbell: wrote %s; %s\n", csv.c_str(), plot.message.c_str());
+    CsvPlotFiles files;
+    files.csvPath = csv;
+    files.pngPath = png;
+    files.plot = plotCampbell(r, csv, png);
+    std::fprintf(stderr, "campbell: wrote %s; %s\n", csv.c_str(), files.plot.message.c_str());
 
     if (a.json) {
-        nlohmann::json j;
-        j["model_file"] = a.modelFile;
-        j["axis"] = toString(r.axis);
-        j["fidelity"] = a.fidelity;
-        j["omega0_rad_s"] = r.omega0_rad_s;
-        j["omega_rad_s"] = r.spinRate_rad_s;
-        nlohmann::json curves = nlohmann::json::array();
-        for (size_t c = 0; c < r.curves.size(); ++c) {
-            nlohmann::json cj;
-            cj["fidelity"] = toString(r.curves[c].fidelity);
-            cj["frequencies_Hz"] = r.curves[c].frequencies_Hz;
-            cj["growth_rate_1_s"] = r.curves[c].growthRate_1_s;
-            if (r.spinRate_rad_s.size() >= 2 &&
-                r.spinRate_rad_s[1] <= 0.3 * r.omega0_rad_s * (1 + 1e-9))
-                cj["stiffening_slope"] = calcStiffeningSlope(r, int(c));
-            curves.push_back(cj);
-        }
-        if (r.curves.size() == 1) {
-            j["frequencies_Hz"] = r.curves[0].frequencies_Hz;
-            j["growth_rate_1_s"] = r.curves[0].growthRate_1_s;
-        }
-        j["curves"] = curves;
-        j["csv"] = csv;
-        j["plot"] = plot.written ? nlohmann::json(png) : nlohmann::json(nullptr);
-        j["plot_message"] = plot.message;
-        std::cout << j.dump(2) << '\n';
+        std::cout << campbellResultJson(r, o, a.modelFile, files) << '\n';
         return;
     }
 

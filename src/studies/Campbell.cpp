@@ -7,6 +7,8 @@
 #include "util/LineFit.h"
 #include "util/Require.h"
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -209,6 +211,39 @@ PlotOutcome plotCampbell(const CampbellResult& r, const std::string& csvPath,
     }
     g << "\nunset multiplot";
     return plotWithGnuplot(g.str(), pngPath);
+}
+
+std::string campbellResultJson(const CampbellResult& result, const CampbellOptions& options,
+                               const std::string& modelFile, const CsvPlotFiles& files) {
+    // nlohmann::json writes the keys in alphabetical order and a non-finite
+    // number as null.
+    nlohmann::json j;
+    j["model_file"] = modelFile;
+    j["axis"] = toString(result.axis);
+    j["fidelity"] = options.fidelities.size() == 1 ? toString(options.fidelities[0]) : "all";
+    j["omega0_rad_s"] = result.omega0_rad_s;
+    j["omega_rad_s"] = result.spinRate_rad_s;
+    // The slope needs two points in the range calcStiffeningSlope fits by default.
+    const bool hasSlope = result.spinRate_rad_s.size() >= 2 &&
+                          result.spinRate_rad_s[1] <= 0.3 * result.omega0_rad_s * (1 + 1e-9);
+    nlohmann::json curves = nlohmann::json::array();
+    for (size_t c = 0; c < result.curves.size(); ++c) {
+        nlohmann::json cj;
+        cj["fidelity"] = toString(result.curves[c].fidelity);
+        cj["frequencies_Hz"] = result.curves[c].frequencies_Hz;
+        cj["growth_rate_1_s"] = result.curves[c].growthRate_1_s;
+        if (hasSlope) cj["stiffening_slope"] = calcStiffeningSlope(result, int(c));
+        curves.push_back(cj);
+    }
+    if (result.curves.size() == 1) {
+        j["frequencies_Hz"] = result.curves[0].frequencies_Hz;
+        j["growth_rate_1_s"] = result.curves[0].growthRate_1_s;
+    }
+    j["curves"] = curves;
+    j["csv"] = files.csvPath;
+    j["plot"] = files.plot.written ? nlohmann::json(files.pngPath) : nlohmann::json(nullptr);
+    j["plot_message"] = files.plot.message;
+    return j.dump(2);
 }
 
 }  // namespace flexfold

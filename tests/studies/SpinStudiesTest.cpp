@@ -260,6 +260,61 @@ TEST(SpinStudies, CampbellRefusesBadOptions) {
         testing::ThrowsMessage<std::invalid_argument>(HasSubstr("plotCampbell: numRoots = 0")));
 }
 
+TEST(SpinStudies, CampbellResultJsonHoldsTheResultAndTheFiles) {
+    CampbellResult r;
+    r.axis = SpinAxis::PlateNormal;
+    r.omega0_rad_s = 10;
+    r.spinRate_rad_s = {0, 1, 2};
+    flexfold::CampbellCurve c;
+    c.fidelity = Fidelity::Nonlinear;
+    c.frequencies_Hz = {{1.5, 4}, {1.6, 4.1}, {1.7, 4.2}};
+    c.growthRate_1_s = {{0, 0}, {0, NAN}, {0, 0}};
+    r.curves = {c};
+    CampbellOptions o;
+    o.fidelities = {Fidelity::Nonlinear};
+    flexfold::CsvPlotFiles files;
+    files.csvPath = "/out/campbell.csv";
+    files.pngPath = "/out/campbell.png";
+    files.plot.message = "gnuplot not found";
+    const nlohmann::json j =
+        nlohmann::json::parse(flexfold::campbellResultJson(r, o, "plate.toml", files));
+    EXPECT_EQ(j.at("model_file"), "plate.toml");
+    EXPECT_EQ(j.at("axis"), "normal");
+    EXPECT_EQ(j.at("fidelity"), "nonlinear");
+    EXPECT_EQ(j.at("omega0_rad_s").get<double>(), 10);
+    EXPECT_EQ(j.at("omega_rad_s").get<std::vector<double>>(), r.spinRate_rad_s);
+    ASSERT_EQ(j.at("curves").size(), 1u);
+    const nlohmann::json& cj = j.at("curves")[0];
+    EXPECT_EQ(cj.at("fidelity"), "nonlinear");
+    EXPECT_EQ(cj.at("frequencies_Hz")[2][1].get<double>(), 4.2);
+    EXPECT_TRUE(cj.at("growth_rate_1_s")[1][1].is_null());  // non-finite: null
+    // Ω = 1 rad/s is within 0.3 ω0: the curve has its stiffening slope.
+    EXPECT_DOUBLE_EQ(cj.at("stiffening_slope").get<double>(), flexfold::calcStiffeningSlope(r, 0));
+    // One curve: its frequencies also at the top.
+    EXPECT_EQ(j.at("frequencies_Hz"), cj.at("frequencies_Hz"));
+    EXPECT_EQ(j.at("growth_rate_1_s"), cj.at("growth_rate_1_s"));
+    EXPECT_EQ(j.at("csv"), "/out/campbell.csv");
+    EXPECT_TRUE(j.at("plot").is_null());  // not drawn
+    EXPECT_EQ(j.at("plot_message"), "gnuplot not found");
+
+    // Two fidelities, points beyond 0.3 ω0: "all", no top-level frequencies
+    // and no slope; a drawn plot is named.
+    r.spinRate_rad_s = {0, 5, 10};
+    flexfold::CampbellCurve lin = c;
+    lin.fidelity = Fidelity::Linear;
+    r.curves = {lin, c};
+    o.fidelities = {Fidelity::Linear, Fidelity::Nonlinear};
+    files.plot.written = true;
+    const nlohmann::json k =
+        nlohmann::json::parse(flexfold::campbellResultJson(r, o, "plate.toml", files));
+    EXPECT_EQ(k.at("fidelity"), "all");
+    ASSERT_EQ(k.at("curves").size(), 2u);
+    EXPECT_EQ(k.at("curves")[0].at("fidelity"), "linear");
+    EXPECT_FALSE(k.at("curves")[0].contains("stiffening_slope"));
+    EXPECT_FALSE(k.contains("frequencies_Hz"));
+    EXPECT_EQ(k.at("plot"), "/out/campbell.png");
+}
+
 // -------------------------------------------------------------- spin-up ----
 
 TEST(SpinStudies, SpinupProfileIsKanesAndItsDerivativesAreExact) {

@@ -91,4 +91,15 @@ void writeCampbellCsv(const CampbellResult& result, const std::string& path);
 PlotOutcome plotCampbell(const CampbellResult& result, const std::string& csvPath,
                          const std::string& pngPath, int numRoots = 2);
 
+/** The JSON text (two-space indent) of a Campbell diagram: model_file (as
+ * the caller names it), axis, fidelity ("all" when options asks for more
+ * than one), omega0_rad_s, omega_rad_s (the spin rates), curves (per
+ * fidelity: fidelity, frequencies_Hz, growth_rate_1_s and, when the second
+ * spin rate is within 0.3 omega0, the calcStiffeningSlope), with one curve
+ * also its frequencies_Hz and growth_rate_1_s at the top, and the files:
+ * csv, plot (the PNG, or null when none was drawn), plot_message. Keys in
+ * alphabetical order, non-finite numbers as null. */
+std::string campbellResultJson(const CampbellResult& result, const CampbellOptions& options,
+                               const std::string& modelFile, const CsvPlotFiles& files);
+
 }  // namespace flexfold

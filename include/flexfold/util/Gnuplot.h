@@ -17,6 +17,14 @@ struct PlotOutcome {
     std::string message;   ///< what was done, or why not (gnuplot missing, ...)
 };
 
+/** The files a caller wrote for a result, as its JSON report names them:
+ * the CSV, and the plot's PNG with the outcome of drawing it. */
+struct CsvPlotFiles {
+    std::string csvPath;
+    std::string pngPath;  ///< reported only when plot.written
+    PlotOutcome plot;
+};
+
 /** gnuplot's single-quoted string literal of s. */
 std::string gnuplotQuote(const std::string& s);
 

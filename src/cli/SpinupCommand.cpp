@@ -7,8 +7,7 @@
 #include "cli/Interrupt.h"
 
 #include "flexfold/references/KaneSpinup.h"
-
-#include <nlohmann/json.hpp>
+#include "flexfold/references/SpinupJson.h"
 
 #include <cstdio>
 #include <filesystem>
@@ -71,36 +70,14 @@ void runSpinupCommand(const SpinupArgs& a) {
     char title[160];
     std::snprintf(title, sizeof title, "Kane spin-up, Omega_s = %g rad/s, %s, %d modes", a.omegaS,
                   a.fidelity.c_str(), a.modes);
-    const PlotOutcome plot = plotSpinup(r, csv, png, title);
-    std::fprintf(stderr, "spinup: wrote %s; %s\n", csv.c_str(), plot.message.c_str());
+    CsvPlotFiles files;
+    files.csvPath = csv;
+    files.pngPath = png;
+    files.plot = plotSpinup(r, csv, png, title);
+    std::fprintf(stderr, "spinup: wrote %s; %s\n", csv.c_str(), files.plot.message.c_str());
 
     if (a.json) {
-        nlohmann::json j;
-        j["omega_s_rad_s"] = a.omegaS;
-        j["spinup_time_s"] = a.spinupTime;
-        j["fidelity"] = a.fidelity;
-        j["modes"] = a.modes;
-        j["duration_s"] = a.duration;
-        j["accuracy"] = a.accuracy;
-        j["integrator"] = o.integration.method;
-        if (o.integration.method == "generalized-alpha")
-            j["spectral_radius"] = o.integration.spectralRadius;
-        j["first_frequency_rad_s"] = r.firstFrequency_rad_s;
-        j["min_tip_deflection_m"] = r.minTipDeflection_m;
-        j["max_tip_deflection_m"] = r.maxTipDeflection_m;
-        j["time_of_min_s"] = r.timeOfMin_s;
-        j["time_of_max_s"] = r.timeOfMax_s;
-        if (r.endTime_s >= a.spinupTime - 1e-9)
-            j["tip_deflection_at_spinup_end_m"] = r.tipDeflectionAtSpinupEnd_m;
-        j["diverged"] = r.diverged;
-        j["stop_reason"] = r.stopReason;
-        j["end_time_s"] = r.endTime_s;
-        j["steps"] = r.numSteps;
-        j["samples"] = r.history.size();
-        j["csv"] = csv;
-        j["plot"] = plot.written ? nlohmann::json(png) : nlohmann::json(nullptr);
-        j["plot_message"] = plot.message;
-        std::cout << j.dump(2) << '\n';
+        std::cout << spinupResultJson(r, o, files) << '\n';
         return;
     }
     std::printf(

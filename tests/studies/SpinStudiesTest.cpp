@@ -1,10 +1,11 @@
 // SpinStudies: the Campbell and Kane spin-up drivers against independent
 // values (beam theory: Southwell coefficients, the exact ω² − Ω² of the
 // linear model, a quasi-static Galerkin solution of the rotating beam
-// written here), their files, and the `flexfold campbell` / `flexfold spinup`
+// written here), their files and JSON reports, and the `flexfold campbell` / `flexfold spinup`
 // subcommands (JSON parsed, bad arguments refused with exit code 2).
 #include "flexfold/io/ModelFile.h"
 #include "flexfold/references/KaneSpinup.h"
+#include "flexfold/references/SpinupJson.h"
 #include "flexfold/studies/Campbell.h"
 #include "support/TestSupport.h"
 
@@ -590,6 +591,65 @@ TEST(SpinStudies, SpinupRefusesBadOptions) {
     o = SpinupOptions();
     o.accuracy = 0;
     refuses(o, "spin-up: the direct model's integrator accuracy 0 is outside");
+}
+
+TEST(SpinStudies, SpinupResultJsonHoldsTheOptionsTheResultAndTheFiles) {
+    SpinupOptions o;
+    o.profile.finalRate_rad_s = 4;
+    o.profile.spinupTime_s = 10;
+    o.fidelity = Fidelity::Linear;
+    o.numModes = 3;
+    o.duration_s = 12;
+    SpinupResult r;
+    r.history.resize(7);
+    r.minTipDeflection_m = -0.25;
+    r.timeOfMin_s = 3;
+    r.maxTipDeflection_m = NAN;
+    r.timeOfMax_s = 4;
+    r.tipDeflectionAtSpinupEnd_m = -0.1;
+    r.diverged = true;
+    r.endTime_s = 9;  // before Ts
+    r.stopReason = "tip deflection exceeds the beam length";
+    r.numSteps = 123;
+    r.firstFrequency_rad_s = 3.5;
+    flexfold::CsvPlotFiles files;
+    files.csvPath = "/out/spinup.csv";
+    files.pngPath = "/out/spinup.png";
+    files.plot.written = true;
+    files.plot.message = "wrote /out/spinup.png";
+    const nlohmann::json j = nlohmann::json::parse(flexfold::spinupResultJson(r, o, files));
+    EXPECT_EQ(j.at("omega_s_rad_s").get<double>(), 4);
+    EXPECT_EQ(j.at("spinup_time_s").get<double>(), 10);
+    EXPECT_EQ(j.at("fidelity"), "linear");
+    EXPECT_EQ(j.at("modes").get<int>(), 3);
+    EXPECT_EQ(j.at("duration_s").get<double>(), 12);
+    EXPECT_EQ(j.at("accuracy").get<double>(), o.integration.accuracy);
+    EXPECT_EQ(j.at("integrator"), o.integration.method);
+    EXPECT_FALSE(j.contains("spectral_radius"));  // rk-merson
+    EXPECT_EQ(j.at("first_frequency_rad_s").get<double>(), 3.5);
+    EXPECT_EQ(j.at("min_tip_deflection_m").get<double>(), -0.25);
+    EXPECT_TRUE(j.at("max_tip_deflection_m").is_null());  // non-finite: null
+    EXPECT_EQ(j.at("time_of_min_s").get<double>(), 3);
+    EXPECT_EQ(j.at("time_of_max_s").get<double>(), 4);
+    EXPECT_FALSE(j.contains("tip_deflection_at_spinup_end_m"));  // Ts not reached
+    EXPECT_TRUE(j.at("diverged").get<bool>());
+    EXPECT_EQ(j.at("stop_reason"), r.stopReason);
+    EXPECT_EQ(j.at("end_time_s").get<double>(), 9);
+    EXPECT_EQ(j.at("steps").get<int>(), 123);
+    EXPECT_EQ(j.at("samples").get<size_t>(), 7u);
+    EXPECT_EQ(j.at("csv"), "/out/spinup.csv");
+    EXPECT_EQ(j.at("plot"), "/out/spinup.png");
+    EXPECT_EQ(j.at("plot_message"), "wrote /out/spinup.png");
+
+    // Ts reached, generalized-alpha, no plot drawn.
+    r.endTime_s = 12;
+    o.integration = flexfold::IntegrationOptions::forMethod("generalized-alpha");
+    files.plot.written = false;
+    const nlohmann::json k = nlohmann::json::parse(flexfold::spinupResultJson(r, o, files));
+    EXPECT_EQ(k.at("tip_deflection_at_spinup_end_m").get<double>(), -0.1);
+    EXPECT_EQ(k.at("integrator"), "generalized-alpha");
+    EXPECT_EQ(k.at("spectral_radius").get<double>(), o.integration.spectralRadius);
+    EXPECT_TRUE(k.at("plot").is_null());
 }
 
 // ------------------------------------------------------------------ CLI ----

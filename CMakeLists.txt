@@ -85,7 +85,8 @@ target_link_libraries(flexfold_util PUBLIC ${Simbody_LIBRARIES})
 flexfold_add_layer(element PUBLIC_DEPS flexfold_util Eigen3::Eigen)
 flexfold_add_layer(io PUBLIC_DEPS flexfold_element
   PRIVATE_DEPS tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
-flexfold_add_layer(wing PUBLIC_DEPS flexfold_io PRIVATE_DEPS tomlplusplus::tomlplusplus)
+flexfold_add_layer(wing PUBLIC_DEPS flexfold_io
+  PRIVATE_DEPS tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 flexfold_add_layer(studies PUBLIC_DEPS flexfold_wing
   PRIVATE_DEPS tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 flexfold_add_layer(references PUBLIC_DEPS flexfold_studies PRIVATE_DEPS nlohmann_json::nlohmann_json)

@@ -34,14 +34,14 @@ void runRenderModes(const RenderModesArgs& a) {
     o.height_px = a.height;
     const PlateModelSpec spec = loadPlateModelFile(a.modelFile);
     auto model = std::make_shared<PlateModel>(spec.planform, spec.material, spec.options);
+    PlateModeShapeImages images;
     try {
-        o.validate(*model);
-    } catch (const std::invalid_argument& e) {
+        images = renderPlateModeShapes(model, a.outDir, o, [](const std::string& path) {
+            std::cerr << "render-modes: wrote " << path << "\n";
+        });
+    } catch (const std::invalid_argument& e) {  // the options, checked before anything is drawn
         throw std::invalid_argument(std::string("render-modes: ") + e.what());
     }
-    const PlateModeShapeImages images = renderPlateModeShapes(
-        model, a.outDir, o,
-        [](const std::string& path) { std::cerr << "render-modes: wrote " << path << "\n"; });
     std::cout << "render-modes: " << a.modes << " mode shapes and the contact sheet "
               << images.contactSheet << "\n";
 #endif

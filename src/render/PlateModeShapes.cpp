@@ -22,7 +22,7 @@ void PlateModeShapeImagesOptions::validate(const PlateModel& model) const {
                                     " is outside the allowed range 16..8192 per side");
     const int most = std::min(12, model.getNumModes());
     if (numModes < 1 || numModes > most)
-        throw std::invalid_argument("--modes " + std::to_string(numModes) +
+        throw std::invalid_argument("mode count " + std::to_string(numModes) +
                                     " is outside the allowed range 1.." + std::to_string(most));
     if (!(amplitudeFraction > 0 && amplitudeFraction <= 1))
         throw std::invalid_argument("mode amplitude fraction " + std::to_string(amplitudeFraction) +

@@ -90,9 +90,9 @@ TEST(PlateModeShapes, BadOptionsAreRefusedWithTheValue) {
     refused(o, {"480x9000", "16..8192"});
     o = {};
     o.numModes = 0;
-    refused(o, {"--modes 0", "1..12"});
+    refused(o, {"mode count 0", "1..12"});
     o.numModes = 13;
-    refused(o, {"--modes 13", "1..12"});
+    refused(o, {"mode count 13", "1..12"});
     o = {};
     o.amplitudeFraction = 0;
     refused(o, {"amplitude", "(0, 1]"});

@@ -33,7 +33,8 @@ struct PlateModeShapeImages {
  * missing): each mode scaled so that its largest |w| over a 21 × 21 grid of
  * the planform is amplitudeFraction × span, an isometric camera, the caption
  * "mode i: f Hz, lambda λ". `written` (may be empty) hears each mode image's
- * path when it is written. */
+ * path when it is written. Throws std::invalid_argument (options.validate)
+ * before anything is drawn or created. */
 PlateModeShapeImages renderPlateModeShapes(
     const std::shared_ptr<const PlateModel>& model, const std::string& outDir,
     const PlateModeShapeImagesOptions& options,

@@ -52,6 +52,7 @@ set(FLEXFOLD_WARNINGS -Wall -Wextra -Wpedantic -Wshadow=local -Wnon-virtual-dtor
 #
 #   util  <  element  <  io  <  wing  <  studies  <  references
 #                 \________ render (util, element only)
+#   scenes: studies and render (the pictures of scenarios and studies)
 function(flexfold_add_layer layer)
   cmake_parse_arguments(L "" "" "PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
   file(GLOB sources CONFIGURE_DEPENDS src/${layer}/*.cpp src/${layer}/internal/*.cpp)
@@ -100,6 +101,9 @@ if(FLEXFOLD_BUILD_RENDER)
   # which makes every image black.
   flexfold_add_layer(render PUBLIC_DEPS flexfold_element PRIVATE_DEPS PkgConfig::OSMESA PNG::PNG)
   target_compile_definitions(flexfold_render PUBLIC FLEXFOLD_HAVE_RENDER=1)
+  # What the wing's scenarios and the studies look like: the one layer that
+  # uses both the physics layers and the renderer.
+  flexfold_add_layer(scenes PUBLIC_DEPS flexfold_studies flexfold_render)
 endif()
 
 # ----------------------------------------------------------------- cli ----
@@ -107,8 +111,8 @@ file(GLOB FLEXFOLD_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(flexfold ${FLEXFOLD_CLI_SOURCES})
 target_include_directories(flexfold PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(flexfold PRIVATE flexfold_references CLI11::CLI11 nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
-if(TARGET flexfold_render)
-  target_link_libraries(flexfold PRIVATE flexfold_render)
+if(TARGET flexfold_scenes)
+  target_link_libraries(flexfold PRIVATE flexfold_scenes)
 endif()
 target_compile_options(flexfold PRIVATE ${FLEXFOLD_WARNINGS})
 
@@ -118,8 +122,8 @@ foreach(src ${FLEXFOLD_EXAMPLES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE flexfold_references)
-  if(TARGET flexfold_render)
-    target_link_libraries(${name} PRIVATE flexfold_render)
+  if(TARGET flexfold_scenes)
+    target_link_libraries(${name} PRIVATE flexfold_scenes)
   endif()
   target_compile_options(${name} PRIVATE ${FLEXFOLD_WARNINGS})
 endforeach()

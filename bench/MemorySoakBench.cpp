@@ -11,10 +11,10 @@
 //
 // Benchmarks (one iteration each: the run is the measurement):
 //   RenderSoak/frames:N     the flagship scenario's wing (Section 4, 6
-//                           modes) drawn as `flexfold run` draws it (640 x
-//                           480, antialiasing 2, plate surface 41 x 25,
-//                           caption), N frames written as PNG by a
-//                           FrameReporter, then assembled into an MP4 and a
+//                           modes) drawn as `flexfold run` draws it (its
+//                           ScenarioRenderer: 640 x 480, antialiasing 2,
+//                           plate surface 41 x 25, captions), N frames
+//                           written as PNG, then assembled into an MP4 and a
 //                           GIF (ffmpeg). The states are made, not
 //                           integrated: the fold follows the scenario's
 //                           prescribed schedule in time and the modal
@@ -31,8 +31,7 @@
 //
 //   run: build/bench/MemorySoakBench
 #include "flexfold/render/FrameReporter.h"
-#include "flexfold/render/OffscreenRenderer.h"
-#include "flexfold/render/PlateSurface.h"
+#include "flexfold/scenes/ScenarioRenderer.h"
 #include "flexfold/studies/Studies.h"
 #include "flexfold/wing/Scenario.h"
 
@@ -88,16 +87,8 @@ void RenderSoak(benchmark::State& state) {
     std::vector<long long> ffmpegPeaks;
     for (auto _ : state) {
         flexfold::ScenarioRun run(spec);
-        auto renderer = std::make_shared<flexfold::OffscreenRenderer>(
-            spec.frames.width_px, spec.frames.height_px, spec.frames.antialiasing);
-        renderer->setBackgroundGradient(SimTK::Vec3(0.78, 0.83, 0.90),
-                                        SimTK::Vec3(0.97, 0.97, 0.98));
-        renderer->setCamera(flexfold::Camera::isometric().setUpAxis(SimTK::ZAxis));
-        renderer->setFreezeAutomaticView(true);
+        const flexfold::ScenarioRenderer drawing(run, dir, "soak");
         const flexfold::FlexiblePlate& plate = run.getWing().getOuterPlate();
-        renderer->addSurfaceSource(std::make_shared<flexfold::PlateSurfaceSource>(plate, 41, 25));
-        flexfold::FrameReporter reporter(run.getSystem(), renderer, dir, 1.0 / spec.frames.fps);
-        reporter.setTimeCaption("soak  t = %.2f s");
         SimTK::State s = run.getInitialState();
         for (int i = 0; i < frames; ++i) {
             const double t = std::fmod(double(i) / spec.frames.fps, spec.duration_s);
@@ -106,7 +97,7 @@ void RenderSoak(benchmark::State& state) {
             eta[0] = 2e-3 * std::sin(2 * SimTK::Pi * 1.3 * t);
             plate.setModalAmplitudes(s, eta);
             run.getSystem().realize(s, SimTK::Stage::Position);
-            reporter.handleEvent(s);
+            drawing.drawFrame(s);
         }
         flexfold::test::ChildPeakMemory probe("ffmpeg");
         if (!flexfold::assembleVideo(dir, spec.frames.fps, dir + "/soak.mp4", dir + "/soak.gif")) {

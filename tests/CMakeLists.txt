@@ -34,6 +34,10 @@ if(TARGET flexfold_render)
   foreach(src ${sources})
     flexfold_add_test(${src} flexfold_render flexfold_references)
   endforeach()
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scenes/*Test.cpp)
+  foreach(src ${sources})
+    flexfold_add_test(${src} flexfold_scenes flexfold_references)
+  endforeach()
 endif()
 
 set(FLEXFOLD_SLOW_TESTS

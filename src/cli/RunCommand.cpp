@@ -13,10 +13,7 @@
 #include "flexfold/wing/Scenario.h"
 
 #ifdef FLEXFOLD_HAVE_RENDER
-#include "flexfold/render/FrameReporter.h"
-#include "flexfold/render/OffscreenRenderer.h"
-#include "flexfold/render/PlateCameras.h"
-#include "flexfold/render/PlateSurface.h"
+#include "flexfold/scenes/ScenarioRenderer.h"
 #endif
 
 #include <cmath>
@@ -31,46 +28,6 @@ namespace flexfold {
 namespace cli {
 
 namespace {
-
-#ifdef FLEXFOLD_HAVE_RENDER
-/** Screen text: the hinge angles and the tip deflection of the frame. */
-class WingCaption : public SimTK::DecorationGenerator {
-public:
-    explicit WingCaption(const FoldingWing& wing) : wing_(wing) {}
-    void generateDecorations(const SimTK::State& s,
-                             SimTK::Array_<SimTK::DecorativeGeometry>& geometry) override {
-        char b[160];
-        const int n = wing_.getNumHinges();
-        std::snprintf(b, sizeof b, "root %.1f deg  fold %.1f deg  tip w %+.3f mm",
-                      wing_.getHingeAngle(s, 0) * 180 / SimTK::Pi,
-                      wing_.getHingeAngle(s, n - 1) * 180 / SimTK::Pi,
-                      1000 * wing_.calcTipDeflection(s));
-        geometry.push_back(SimTK::DecorativeText(b).setIsScreenText(true));
-    }
-
-private:
-    const FoldingWing& wing_;
-};
-
-// The scenario's camera: "fold" is the folding wing's own view; every other
-// name is the render library's (flexfold/render/PlateCameras.h).
-Camera makeCamera(const ScenarioSpec& sp, const FlexiblePlate& outerPlate) {
-    if (sp.frames.camera != "fold")
-        return cameraFromName(sp.frames.camera, &outerPlate, SimTK::ZAxis);
-    // From behind the wing, inboard and above, looking at the wing's middle
-    // (the right wing extends to the right of the image): the outer plate
-    // faces the camera flat and folded. Auto-fit keeps the direction and
-    // fits the distance.
-    const FoldingWingFileSpec& w = sp.wing;
-    const double span = w.innerPanels[0].planform.span_m + w.outerPlate.planform.span_m;
-    const SimTK::Vec3 target(0.5 * span, -0.4 * w.innerPanels[0].planform.rootChord_m, 0.05 * span);
-    const SimTK::Vec3 dir(-0.45, -1.25, 0.65);
-    Camera cam =
-        Camera::lookAt(target + dir * span, target, SimTK::Vec3(0, 0, 1), 28 * SimTK::Pi / 180);
-    cam.setAutoFit(true).setFitMargin(1.15);
-    return cam.setUpAxis(SimTK::ZAxis);
-}
-#endif
 
 std::string stemOf(const std::string& path) {
     return std::filesystem::path(path).stem().string();
@@ -101,48 +58,10 @@ void runScenarioCommand(const ScenarioCommandArgs& a) {
               << spec.numModes << " modes, " << spec.duration_s << " s) -> " << a.outDir << "\n";
 
 #ifdef FLEXFOLD_HAVE_RENDER
-    std::shared_ptr<OffscreenRenderer> renderer;
-    FrameReporter* reporter = nullptr;
-    const std::string framesDir = a.outDir + "/frames";
-    if (frames) {
-        renderer = std::make_shared<OffscreenRenderer>(spec.frames.width_px, spec.frames.height_px,
-                                                       spec.frames.antialiasing);
-        renderer->setBackgroundGradient(SimTK::Vec3(0.78, 0.83, 0.90),
-                                        SimTK::Vec3(0.97, 0.97, 0.98));
-        renderer->setCamera(makeCamera(spec, run.getWing().getOuterPlate()));
-        GroundGrid grid;
-        grid.normalAxis = SimTK::ZAxis;
-        grid.autoHeight = false;
-        grid.height_m = -0.12;
-        grid.spacing_m = 0.1;
-        renderer->setGroundGrid(grid);
-        ScalarColoring c;
-        c.map = colorMapFromName(spec.frames.colorMap);
-        if (spec.frames.colorRange_mm > 0) {
-            c.range = ScalarColoring::Range::Fixed;
-            c.fixedMin = -1e-3 * spec.frames.colorRange_mm;
-            c.fixedMax = 1e-3 * spec.frames.colorRange_mm;
-        }
-        c.label = "w [mm]";
-        c.labelScale = 1000;
-        renderer->setScalarColoring(c);
-        renderer->setAutomaticView(automaticViewFromName(spec.frames.automaticView));
-        auto plateSurface =
-            std::make_shared<PlateSurfaceSource>(run.getWing().getOuterPlate(), 41, 25);
-        plateSurface->setDeformationScale(spec.frames.deformationScale);
-        renderer->addSurfaceSource(plateSurface);
-        renderer->addDecorationGenerator(std::make_shared<WingCaption>(run.getWing()));
-        reporter = new FrameReporter(run.getSystem(), renderer, framesDir, 1.0 / spec.frames.fps);
-        const std::string scaleNote =
-            PlateSurfaceSource::formatDeformationScale(spec.frames.deformationScale);
-        if (spec.frames.timeCaption)
-            reporter->setTimeCaption(stemOf(a.scenarioFile) + "  " +
-                                     std::string(toString(spec.fidelity)) + "  t = %.2f s" +
-                                     (scaleNote.empty() ? "" : "  " + scaleNote));
-        else if (!scaleNote.empty())
-            renderer->setCaption(scaleNote);
-        run.updSystem().addEventReporter(reporter);  // the System adopts it
-    }
+    std::unique_ptr<ScenarioRenderer> renderer;
+    if (frames)
+        renderer =
+            std::make_unique<ScenarioRenderer>(run, a.outDir + "/frames", stemOf(a.scenarioFile));
 #endif
 
     // SIGINT/SIGTERM stop the run at its next report (cli/Interrupt.h).
@@ -164,21 +83,11 @@ void runScenarioCommand(const ScenarioCommandArgs& a) {
     }
 
 #ifdef FLEXFOLD_HAVE_RENDER
-    if (reporter) {
-        res.render.frames = reporter->getNumFrames();
-        res.render.framesFolder = framesDir;
-        if (res.complete && !guard.isInterrupted() && reporter->getNumFrames() > 0) {
-            const std::string name = stemOf(a.scenarioFile);
-            const std::string mp4 = a.outDir + "/" + name + ".mp4",
-                              gif = a.outDir + "/" + name + ".gif";
-            std::cerr << "flexfold run: assembling " << reporter->getNumFrames() << " frames\n";
-            if (assembleVideo(framesDir, spec.frames.fps, mp4, gif, std::cerr)) {
-                res.render.videoMp4 = mp4;
-                res.render.videoGif = gif;
-            }
-            const std::string sheet = a.outDir + "/contact-sheet.png";
-            makeRunContactSheet(reporter->getFramePaths(), spec.frames.width_px, sheet);
-            res.render.contactSheet = sheet;
+    if (renderer) {
+        res.render = renderer->getOutputs();
+        if (res.complete && !guard.isInterrupted() && renderer->getNumFrames() > 0) {
+            std::cerr << "flexfold run: assembling " << renderer->getNumFrames() << " frames\n";
+            renderer->assemble(a.outDir, res.render, std::cerr);
         }
         res.writeSummary(a.outDir, spec);  // now with the render outputs
     }

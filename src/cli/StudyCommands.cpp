@@ -3,17 +3,14 @@
 //       [--threads N] [--shard i/n] [--merge SHARD_DIR...] [--no-render]
 // A thin layer over flexfold::runStudy / mergeStudyShards; the frequencies
 // command also draws the mode shapes (OSMesa renderer) of the cases it ran
-// or merged.
+// or merged (the scenes layer's renderStudyModeShapes).
 #include "cli/Commands.h"
 #include "cli/Interrupt.h"
 
-#include "flexfold/studies/ModeShapePoses.h"
 #include "flexfold/studies/Studies.h"
 
 #ifdef FLEXFOLD_HAVE_RENDER
-#include "flexfold/render/FrameReporter.h"
-#include "flexfold/render/OffscreenRenderer.h"
-#include "flexfold/render/PlateSurface.h"
+#include "flexfold/scenes/StudyModeShapes.h"
 #endif
 
 #include <algorithm>
@@ -36,39 +33,6 @@ struct StudyArgs {
     int width = 480, height = 360;
 };
 
-#ifdef FLEXFOLD_HAVE_RENDER
-// Draws every mode of each frequencies case it ran (ModeShapePoses: the
-// scaled eigenvector on the wing at its fold angle) and a sheet of them.
-void renderModeShapes(const StudySpec& spec, const std::string& outDir,
-                      const std::vector<std::string>& ids, const StudyArgs& a) {
-    for (const StudyCase& c : makeStudyCases(spec)) {
-        if (std::find(ids.begin(), ids.end(), c.id) == ids.end()) continue;
-        const ModeShapePoses modes(spec, c, outDir);
-        if (modes.getNumModes() == 0) continue;
-        OffscreenRenderer renderer(a.width, a.height, 2);
-        if (c.fidelity != Fidelity::Rigid)
-            renderer.addSurfaceSource(
-                std::make_shared<PlateSurfaceSource>(modes.getWing().getOuterPlate(), 31, 21));
-        renderer.setCamera(Camera::isometric());
-        const std::string dir = outDir + "/cases/" + c.id;
-        std::vector<std::string> frames;
-        for (int k = 0; k < modes.getNumModes(); ++k) {
-            char caption[160];
-            std::snprintf(caption, sizeof caption,
-                          "%s, fold %.0f deg, mode %d: %.2f Hz, lambda %.2f", toString(c.fidelity),
-                          c.foldAngle_rad * 180 / SimTK::Pi, k + 1, modes.getFrequency_Hz(k),
-                          modes.getLambda(k));
-            renderer.setCaption(caption);
-            const std::string path = dir + "/mode_" + std::to_string(k + 1) + ".png";
-            renderer.renderToPng(modes.getSystem(), modes.calcPosedState(k), path);
-            frames.push_back(path);
-        }
-        makeContactSheet(frames, 2, a.width / 2, dir + "/modes.png");
-        std::cerr << "frequencies: mode shapes of " << c.id << " in " << dir << "/modes.png\n";
-    }
-}
-#endif
-
 // The study's progress lines as they are, one per report, whether to a
 // terminal or a file: several cases run at once, so no line is rewritten.
 void printStudyLine(const ProgressReport& report) {
@@ -83,6 +47,12 @@ void runStudyCommand(StudyKind kind, const StudyArgs& a) {
                                     "\" cannot be run by `flexfold " + toString(kind) +
                                     "`; run it with `flexfold " + toString(spec.getKind()) + " " +
                                     a.studyFile + "`");
+#ifdef FLEXFOLD_HAVE_RENDER
+    StudyModeShapeImagesOptions images;
+    images.width_px = a.width;
+    images.height_px = a.height;
+    if (kind == StudyKind::Frequencies && !a.noRender) images.validate();  // before the study runs
+#endif
     StudyRunResult r;
     if (!a.merge.empty()) {
         if (a.shard != "1/1") throw std::invalid_argument("--merge and --shard exclude each other");
@@ -104,7 +74,11 @@ void runStudyCommand(StudyKind kind, const StudyArgs& a) {
     for (const std::string& n : r.notes) std::cerr << toString(kind) << ": " << n << "\n";
     if (kind == StudyKind::Frequencies && !a.noRender && r.complete) {
 #ifdef FLEXFOLD_HAVE_RENDER
-        renderModeShapes(spec, a.outDir, r.caseIds, a);
+        renderStudyModeShapes(spec, a.outDir, r.caseIds, images,
+                              [](const StudyModeShapeImages& drawn) {
+                                  std::cerr << "frequencies: mode shapes of " << drawn.caseId
+                                            << " in " << drawn.contactSheet << "\n";
+                              });
 #else
         std::cerr << "frequencies: built without the renderer; no mode-shape images\n";
 #endif

@@ -16,8 +16,9 @@ set(allowed_wing util element io)
 set(allowed_render util element)
 set(allowed_studies util element io wing)
 set(allowed_references util element io wing studies)
-set(allowed_cli util element io wing render studies references cli)
-set(layers util element io wing render studies references cli)
+set(allowed_scenes util element io wing render studies)
+set(allowed_cli util element io wing render studies references scenes cli)
+set(layers util element io wing render studies references scenes cli)
 
 # The layer of a repository-relative path, or "" if it is in none.
 function(layer_of_file path out)

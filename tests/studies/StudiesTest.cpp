@@ -34,24 +34,7 @@ namespace {
 
 const std::string kModel = flexfold::test::smallWingModelToml(5, 4);
 
-const char* kScenario = R"(
-model = "wing.toml"
-fidelity = "nonlinear"
-modes = 4
-duration_s = 0.3
-report_interval_s = 0.005
-[hinges.root]
-mode = "locked"
-[hinges.fold]
-mode = "free"
-[hinges.fold.torque]               # the studies set amplitude, frequency and end; the phase is kept
-kind = "sine"
-amplitude_N_m = 0.04
-frequency_Hz = 1.0
-phase_deg = 90.0
-[frames]
-enabled = false
-)";
+const std::string kScenario = flexfold::test::smallWingBaseScenarioToml();
 
 std::string readText(const std::string& p) {
     std::ifstream in(p, std::ios::binary);
@@ -742,17 +725,7 @@ fold_hinge = "locked"
 // sum_i phi_i(x, y) eta_i on its grid; for a rigid wing, a hinge angle times
 // the whole span outboard of the root. The shape keeps its signs.
 TEST_F(StudiesTest, ModeShapesArePosedAtTheirDisplayedAmplitude) {
-    const flexfold::StudySpec spec = parse(R"(
-study = "frequencies"
-scenario = "base.toml"
-fidelities = ["rigid", "linear"]
-[frequencies]
-fold_angles_deg = [30.0]
-root_hinge = "servo"
-root_stiffness_N_m_rad = 40.0
-fold_hinge = "locked"
-reported_modes = 2
-)");
+    const flexfold::StudySpec spec = parse(flexfold::test::smallWingModeShapeStudyToml());
     flexfold::StudyOptions o;
     o.outDir = dir_ + "/out";
     ASSERT_TRUE(flexfold::runStudy(spec, o).complete);

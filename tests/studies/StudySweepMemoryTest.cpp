@@ -29,23 +29,8 @@ constexpr long long kMB = 1024 * 1024;
 
 const std::string kModel = flexfold::test::smallWingModelToml(4, 3);
 
-const char* kScenario = R"(
-model = "wing.toml"
-fidelity = "nonlinear"
-modes = 3
-duration_s = 0.1
-report_interval_s = 0.005
-[hinges.root]
-mode = "locked"
-[hinges.fold]
-mode = "free"
-[hinges.fold.torque]
-kind = "sine"
-amplitude_N_m = 0.04
-frequency_Hz = 1.0
-[frames]
-enabled = false
-)";
+// Three modes, 0.1 s: short cases.
+const std::string kScenario = flexfold::test::smallWingBaseScenarioToml(3, "0.1");
 
 void writeText(const std::string& path, const std::string& text) {
     std::ofstream(path) << text;

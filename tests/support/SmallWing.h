@@ -34,5 +34,47 @@ spanwise = )" +
            std::to_string(spanwise) + "\nchordwise = " + std::to_string(chordwise) + "\n";
 }
 
+/** The base scenario of the study tests, on the small wing (as "wing.toml"
+ * next to it): nonlinear, `modes` modes, `duration_s` long, the root locked
+ * and the fold hinge free under a sine torque whose amplitude, frequency and
+ * end the studies set (the phase is kept), no frames. */
+inline std::string smallWingBaseScenarioToml(int modes = 4, const std::string& duration_s = "0.3") {
+    return R"(
+model = "wing.toml"
+fidelity = "nonlinear"
+modes = )" +
+           std::to_string(modes) + "\nduration_s = " + duration_s + R"(
+report_interval_s = 0.005
+[hinges.root]
+mode = "locked"
+[hinges.fold]
+mode = "free"
+[hinges.fold.torque]
+kind = "sine"
+amplitude_N_m = 0.04
+frequency_Hz = 1.0
+phase_deg = 90.0
+[frames]
+enabled = false
+)";
+}
+
+/** A frequencies study of the base scenario: rigid and linear at 30 degrees
+ * fold, the root on a 40 N m/rad servo, the fold hinge locked, two modes
+ * reported. */
+inline const char* smallWingModeShapeStudyToml() {
+    return R"(
+study = "frequencies"
+scenario = "base.toml"
+fidelities = ["rigid", "linear"]
+[frequencies]
+fold_angles_deg = [30.0]
+root_hinge = "servo"
+root_stiffness_N_m_rad = 40.0
+fold_hinge = "locked"
+reported_modes = 2
+)";
+}
+
 }  // namespace test
 }  // namespace flexfold

@@ -1,0 +1,160 @@
+// The frames of a scenario run drawn by the scenes layer: one per 1/fps s,
+// the camera the [frames] table names, the video and contact sheet after the
+// run, and [frames] settings the renderer refuses reported with their value.
+#include "flexfold/render/FrameReporter.h"
+#include "flexfold/render/Image.h"
+#include "flexfold/scenes/ScenarioRenderer.h"
+#include "flexfold/wing/Scenario.h"
+#include "support/ScratchDir.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+#include <string>
+
+namespace {
+
+using ::testing::HasSubstr;
+namespace fs = std::filesystem;
+
+const std::string kSource = FLEXFOLD_SOURCE_DIR;
+
+flexfold::ScenarioSpec shortScenario(const std::string& frames) {
+    return flexfold::parseScenarioText(
+        "model = \"" + kSource +
+            "/examples/models/section3-wing.toml\"\nfidelity = \"linear\"\nmodes = 3\n"
+            "duration_s = 0.2\nreport_interval_s = 0.01\n[integrator]\naccuracy = 1e-6\n"
+            "[hinges.root]\nmode = \"locked\"\n[hinges.fold]\nmode = \"free\"\n"
+            "[hinges.fold.torque]\nkind = \"constant\"\namplitude_N_m = 0.5\n"
+            "[frames]\nwidth_px = 160\nheight_px = 120\nantialiasing = 1\nfps = 10\n" +
+            frames,
+        "scenes-test.toml", kSource);
+}
+
+const flexfold::test::ScratchDir scratch("flexfold-scenes-");
+
+TEST(ScenarioRenderer, DrawsAFramePerIntervalThenTheSheet) {
+    const std::string out = scratch.freshDir("frames");
+    flexfold::ScenarioRun run(shortScenario(""));
+    flexfold::ScenarioRenderer frames(run, out + "/frames", "short");
+    EXPECT_EQ(frames.getNumFrames(), 0);
+    flexfold::ScenarioRunOptions o;
+    o.outDir = out;
+    flexfold::ScenarioResult res = run.run(o);
+    ASSERT_TRUE(res.complete) << res.failure;
+    // TimeStepper reports at 0, 0.1 and 0.2 s.
+    ASSERT_EQ(frames.getNumFrames(), 3);
+    res.render = frames.getOutputs();
+    EXPECT_EQ(res.render.frames.value(), 3);
+    EXPECT_EQ(res.render.framesFolder.value(), out + "/frames");
+    for (const std::string& p : frames.getFramePaths()) {
+        const flexfold::Image img = flexfold::Image::readPng(p);
+        EXPECT_EQ(img.width, 160);
+        EXPECT_EQ(img.height, 120);
+    }
+    // The plate bends under the fold torque: the first and last frames differ.
+    const auto paths = frames.getFramePaths();
+    EXPECT_FALSE(flexfold::Image::readPng(paths.front()) == flexfold::Image::readPng(paths.back()));
+
+    std::ostringstream log;
+    frames.assemble(out, res.render, log);
+    ASSERT_TRUE(res.render.contactSheet.has_value());
+    EXPECT_EQ(*res.render.contactSheet, out + "/contact-sheet.png");
+    // Three 160-pixel thumbnails in a row with 4-pixel gaps (makeRunContactSheet).
+    const flexfold::Image sheet = flexfold::Image::readPng(*res.render.contactSheet);
+    const flexfold::Image expected =
+        flexfold::makeRunContactSheet(paths, 160, out + "/expected-sheet.png");
+    EXPECT_TRUE(sheet == expected);
+    const bool ffmpeg = !flexfold::findFfmpeg().empty();
+    EXPECT_EQ(res.render.videoMp4.has_value(), ffmpeg);
+    if (ffmpeg) {
+        EXPECT_EQ(*res.render.videoMp4, out + "/short.mp4");
+        EXPECT_EQ(*res.render.videoGif, out + "/short.gif");
+        EXPECT_GT(fs::file_size(out + "/short.mp4"), 0u);
+        EXPECT_GT(fs::file_size(out + "/short.gif"), 0u);
+    }
+}
+
+// A state drawn by hand is drawn as the run's report draws it: the initial
+// state gives the run's first frame, pixel for pixel.
+TEST(ScenarioRenderer, AFrameDrawnByHandIsTheFrameOfTheRun) {
+    const std::string out = scratch.freshDir("by-hand");
+    flexfold::ScenarioRun integrated(shortScenario(""));
+    const flexfold::ScenarioRenderer reported(integrated, out + "/reported", "short");
+    flexfold::ScenarioRunOptions o;
+    o.outDir = out;
+    ASSERT_TRUE(integrated.run(o).complete);
+
+    flexfold::ScenarioRun posed(shortScenario(""));
+    const flexfold::ScenarioRenderer byHand(posed, out + "/by-hand", "short");
+    byHand.drawFrame(posed.getInitialState());
+    ASSERT_EQ(byHand.getNumFrames(), 1);
+    EXPECT_TRUE(flexfold::Image::readPng(byHand.getFramePaths()[0]) ==
+                flexfold::Image::readPng(reported.getFramePaths()[0]));
+}
+
+TEST(ScenarioRenderer, AssemblingBeforeAnyFrameIsRefused) {
+    const std::string out = scratch.freshDir("no-frames");
+    flexfold::ScenarioRun run(shortScenario(""));
+    const flexfold::ScenarioRenderer frames(run, out + "/frames", "short");
+    flexfold::ScenarioRenderOutputs outputs;
+    std::ostringstream log;
+    try {
+        frames.assemble(out, outputs, log);
+        FAIL() << "assembled a video of no frames";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_THAT(e.what(), HasSubstr("no frame was drawn in " + out + "/frames"));
+    }
+    EXPECT_FALSE(outputs.contactSheet.has_value());
+    EXPECT_FALSE(fs::exists(out + "/contact-sheet.png"));
+}
+
+// The wing's own camera looks along (-0.45, -1.25, 0.65) at a point half way
+// out the span, a little behind the hinge line and above it, fitted to the
+// scene; any other name is the render layer's camera of that name.
+TEST(ScenarioRenderer, TheFoldCameraLooksAtTheWingFromBehindInboardAndAbove) {
+    flexfold::ScenarioSpec spec = shortScenario("camera = \"fold\"\n");
+    flexfold::ScenarioRun run(spec);
+    const flexfold::FlexiblePlate& plate = run.getWing().getOuterPlate();
+    const flexfold::Camera fold = flexfold::makeScenarioCamera(spec, plate);
+    EXPECT_TRUE(fold.getAutoFit());
+    EXPECT_DOUBLE_EQ(fold.getFitMargin(), 1.15);
+    EXPECT_NEAR(fold.getVerticalFieldOfView(), 28 * SimTK::Pi / 180, 1e-12);
+    EXPECT_EQ(fold.getUpAxis(), SimTK::ZAxis);
+    const SimTK::Vec3 dir = fold.getViewDirection();
+    const SimTK::Vec3 expected =
+        SimTK::Vec3(-0.45, -1.25, 0.65) / std::sqrt(0.45 * 0.45 + 1.25 * 1.25 + 0.65 * 0.65);
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(dir[k], expected[k], 1e-12) << k;
+
+    spec.frames.camera = "top";
+    const flexfold::Camera top = flexfold::makeScenarioCamera(spec, plate);
+    EXPECT_EQ(top.getKind(), flexfold::Camera::Kind::Top);
+    spec.frames.camera = "sideways";
+    try {
+        flexfold::makeScenarioCamera(spec, plate);
+        FAIL() << "an unknown camera name was accepted";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_THAT(e.what(), HasSubstr("sideways"));
+    }
+}
+
+// Settings the scenario reader cannot see are the renderer's to refuse: a
+// frame size outside its range is named, before anything is drawn.
+TEST(ScenarioRenderer, AFrameSizeTheRendererRefusesIsNamed) {
+    const std::string out = scratch.freshDir("bad-size");
+    flexfold::ScenarioSpec spec = shortScenario("");
+    spec.frames.width_px = 0;
+    flexfold::ScenarioRun run(spec);
+    try {
+        flexfold::ScenarioRenderer frames(run, out + "/frames", "short");
+        FAIL() << "a 0-pixel-wide frame was accepted";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_THAT(e.what(), HasSubstr("image size 0 x 120"));
+    }
+    EXPECT_FALSE(fs::exists(out + "/frames"));
+}
+
+}  // namespace

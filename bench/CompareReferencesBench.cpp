@@ -189,13 +189,7 @@ BENCHMARK(BM_SpinFrequenciesMembrane)
 
 void BM_CompareReferencesQuick(benchmark::State& state) {
     flexfold::CompareReferencesOptions o;
-    o.spinupDuration_s = 8;
-    o.swingDuration_s = 2;
-    o.foldDuration_s = 2;
-    o.segments = {4, 8, 16};
-    o.modes = {3};
-    o.gridStrips = {2, 4};
-    o.ritzFunctions = {6};
+    o.makeQuick();  // as `compare-references --quick --no-calculix`
     o.calculix = false;
     for (auto _ : state) benchmark::DoNotOptimize(flexfold::runCompareReferences(o).rows.size());
 }

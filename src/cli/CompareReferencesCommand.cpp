@@ -44,17 +44,7 @@ std::string pct(double v) {
 
 void runCompareCommand(CompareArgs a) {
     CompareReferencesOptions& o = a.o;
-    if (a.quick) {
-        // A small configuration: seconds, not minutes (tests, smoke runs).
-        o.spinupDuration_s = std::min(o.spinupDuration_s, 8.0);
-        o.swingDuration_s = std::min(o.swingDuration_s, 2.0);
-        o.segments = {4, 8, 16};
-        o.modes = {3};
-        o.gridStrips = {2, 4};
-        o.ritzFunctions = {6};
-        o.calculixMeshes = {6};
-        o.foldDuration_s = std::min(o.foldDuration_s, 2.0);
-    }
+    if (a.quick) o.makeQuick();
     // Degrees only at the interface: refuse a bad value in the unit it was given.
     if (!(std::isfinite(a.foldRootAngle_deg) && std::abs(a.foldRootAngle_deg) <= 90)) {
         char b[160];

@@ -83,6 +83,18 @@ std::shared_ptr<const PlateModel> makeCompareReferencesPlate(int spanwise,
     return std::make_shared<PlateModel>(Planform::rectangle(1.0, 0.5), m, o);
 }
 
+CompareReferencesOptions& CompareReferencesOptions::makeQuick() {
+    spinupDuration_s = std::min(spinupDuration_s, 8.0);
+    swingDuration_s = std::min(swingDuration_s, 2.0);
+    foldDuration_s = std::min(foldDuration_s, 2.0);
+    segments = {4, 8, 16};
+    modes = {3};
+    gridStrips = {2, 4};
+    ritzFunctions = {6};
+    calculixMeshes = {6};
+    return *this;
+}
+
 void CompareReferencesOptions::validate() const {
     requireRange(spinupFinalRate_rad_s, 0, 1000, true, "the spin-up's final rate Omega_s [rad/s]");
     requireRange(spinupTime_s, 0, 1e4, true, "the spin-up time T_s [s]");

@@ -147,6 +147,12 @@ struct CompareReferencesOptions {
     RunControl control;
     /** Throws std::invalid_argument naming the bad value and its range. */
     void validate() const;
+    /** The small configuration of `compare-references --quick` (seconds, not
+     * minutes: smoke runs, tests): runs of at most 8 s (spin-up) and 2 s
+     * (swing, fold), chains of 4, 8 and 16 segments, 3 modes, grids of 2 and
+     * 4 strips, a 6-function Ritz basis, one CalculiX mesh of 6 elements.
+     * Everything else is kept. */
+    CompareReferencesOptions& makeQuick();
 };
 
 /** One model on one scenario. NaN where a value does not apply. */

@@ -37,6 +37,7 @@
 
 // The tests' memory probes (/proc readers), shared rather than copied.
 #include "../tests/support/MemoryProbe.h"
+#include "../tests/support/SmallWing.h"
 
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
@@ -113,30 +114,12 @@ void RenderSoak(benchmark::State& state) {
     fs::remove_all(dir);
 }
 
-const char* kSweepScenario = R"(
-model = "%s/examples/models/section3-wing.toml"
-fidelity = "nonlinear"
-modes = 3
-duration_s = 0.2
-report_interval_s = 0.005
-[hinges.root]
-mode = "locked"
-[hinges.fold]
-mode = "free"
-[hinges.fold.torque]
-kind = "sine"
-amplitude_N_m = 0.04
-frequency_Hz = 1.0
-[frames]
-enabled = false
-)";
-
 void SweepSoak(benchmark::State& state) {
     const int cases = static_cast<int>(state.range(0));
     const std::string dir = scratch("sweep-" + std::to_string(cases));
-    char scenario[2048];
-    std::snprintf(scenario, sizeof scenario, kSweepScenario, kSource.c_str());
-    std::ofstream(dir + "/base.toml") << scenario;
+    fs::copy_file(kSource + "/examples/models/section3-wing.toml", dir + "/wing.toml",
+                  fs::copy_options::overwrite_existing);
+    std::ofstream(dir + "/base.toml") << flexfold::test::studyBaseScenarioToml(3, "0.2");
     std::string freqs;
     for (int k = 0; k < cases; ++k) freqs += (k ? ", " : "") + std::to_string(0.5 + 0.1 * k);
     const std::string study =

@@ -29,7 +29,7 @@ void writeText(const std::string& p, const std::string& t) {
 
 flexfold::StudySpec studyIn(const std::string& dir, const std::string& text) {
     writeText(dir + "/wing.toml", flexfold::test::smallWingModelToml(5, 4));
-    writeText(dir + "/base.toml", flexfold::test::smallWingBaseScenarioToml());
+    writeText(dir + "/base.toml", flexfold::test::studyBaseScenarioToml());
     return flexfold::parseStudyText(text, dir + "/study.toml", dir);
 }
 

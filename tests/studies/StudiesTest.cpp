@@ -34,7 +34,7 @@ namespace {
 
 const std::string kModel = flexfold::test::smallWingModelToml(5, 4);
 
-const std::string kScenario = flexfold::test::smallWingBaseScenarioToml();
+const std::string kScenario = flexfold::test::studyBaseScenarioToml();
 
 std::string readText(const std::string& p) {
     std::ifstream in(p, std::ios::binary);

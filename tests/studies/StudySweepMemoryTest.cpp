@@ -30,7 +30,7 @@ constexpr long long kMB = 1024 * 1024;
 const std::string kModel = flexfold::test::smallWingModelToml(4, 3);
 
 // Three modes, 0.1 s: short cases.
-const std::string kScenario = flexfold::test::smallWingBaseScenarioToml(3, "0.1");
+const std::string kScenario = flexfold::test::studyBaseScenarioToml(3, "0.1");
 
 void writeText(const std::string& path, const std::string& text) {
     std::ofstream(path) << text;

@@ -34,11 +34,11 @@ spanwise = )" +
            std::to_string(spanwise) + "\nchordwise = " + std::to_string(chordwise) + "\n";
 }
 
-/** The base scenario of the study tests, on the small wing (as "wing.toml"
- * next to it): nonlinear, `modes` modes, `duration_s` long, the root locked
- * and the fold hinge free under a sine torque whose amplitude, frequency and
- * end the studies set (the phase is kept), no frames. */
-inline std::string smallWingBaseScenarioToml(int modes = 4, const std::string& duration_s = "0.3") {
+/** The base scenario of the study tests and benchmarks, on the wing model in
+ * "wing.toml" next to it (the small wing above in the tests): nonlinear, `modes` modes,
+ * `duration_s` long, the root locked and the fold hinge free under a sine torque whose amplitude,
+ * frequency and end the studies set (the phase is kept), no frames. */
+inline std::string studyBaseScenarioToml(int modes = 4, const std::string& duration_s = "0.3") {
     return R"(
 model = "wing.toml"
 fidelity = "nonlinear"

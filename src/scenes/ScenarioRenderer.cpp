@@ -75,6 +75,12 @@ Camera makeScenarioCamera(const ScenarioSpec& sp, const FlexiblePlate& outerPlat
 ScenarioRenderer::ScenarioRenderer(ScenarioRun& run, const std::string& framesDir,
                                    const std::string& name)
     : name_(name) {
+    // The frame reporter is part of the System's topology: added after the
+    // run has taken its initial state, it would invalidate that state.
+    if (run.getSystem().systemTopologyHasBeenRealized())
+        throw std::logic_error(
+            "ScenarioRenderer: make it before the run takes its initial state "
+            "(ScenarioRun::getInitialState or run), which fixes the System's reporters");
     const ScenarioSpec& spec = run.getSpec();
     const ScenarioFrames& f = spec.frames;
     fps_ = f.fps;

@@ -96,6 +96,24 @@ TEST(ScenarioRenderer, AFrameDrawnByHandIsTheFrameOfTheRun) {
                 flexfold::Image::readPng(reported.getFramePaths()[0]));
 }
 
+// The frame reporter joins the System's topology, so it must come before
+// the run fixes it by taking its initial state.
+TEST(ScenarioRenderer, MadeAfterTheInitialStateIsRefused) {
+    const std::string out = scratch.freshDir("late");
+    flexfold::ScenarioRun run(shortScenario(""));
+    run.getInitialState();
+    try {
+        flexfold::ScenarioRenderer frames(run, out + "/frames", "short");
+        FAIL() << "a renderer was added to a System whose topology was fixed";
+    } catch (const std::logic_error& e) {
+        EXPECT_THAT(e.what(), HasSubstr("before the run takes its initial state"));
+    }
+    // The run itself is untouched.
+    flexfold::ScenarioRunOptions o;
+    o.outDir = out;
+    EXPECT_TRUE(run.run(o).complete);
+}
+
 TEST(ScenarioRenderer, AssemblingBeforeAnyFrameIsRefused) {
     const std::string out = scratch.freshDir("no-frames");
     flexfold::ScenarioRun run(shortScenario(""));

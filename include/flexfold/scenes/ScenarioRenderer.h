@@ -43,7 +43,8 @@ class ScenarioRenderer {
 public:
     /** Sets up the drawing of `run` as run.getSpec().frames says and adds a
      * FrameReporter (one frame per 1/fps s, into `framesDir`) to the run's
-     * System, which adopts it: call before the run. `name` (the scenario
+     * System, which adopts it: make it before the run takes its initial
+     * state (std::logic_error otherwise). `name` (the scenario
      * file's stem in `flexfold run`) begins the time caption and names the
      * videos. Throws std::invalid_argument for [frames] settings the renderer
      * refuses (with their value), std::runtime_error if framesDir cannot be

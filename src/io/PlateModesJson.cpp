@@ -1,5 +1,6 @@
 #include "flexfold/io/PlateModesJson.h"
 
+#include <SimTKcommon.h>
 #include <nlohmann/json.hpp>
 
 #include <stdexcept>
@@ -13,7 +14,7 @@ std::string plateModesJson(const PlateModelSpec& spec, const PlateModel& model,
         throw std::invalid_argument("plateModesJson: numModes " + std::to_string(numModes) +
                                     " is out of range; allowed: 1.." +
                                     std::to_string(model.getNumModes()) + " (the basis size)");
-    constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+    const double kRadToDeg = 180.0 / SimTK::Pi;
     const Planform& pf = model.getPlanform();
     const Material& mat = model.getMaterial();
     const Eigen::Vector2d com = model.getCenterOfMass();

@@ -15,11 +15,15 @@
 
 namespace flexfold {
 
-void PlateModeShapeImagesOptions::validate(const PlateModel& model) const {
+void checkModeImageSize(int width_px, int height_px, const std::string& what) {
     if (width_px < 16 || width_px > 8192 || height_px < 16 || height_px > 8192)
-        throw std::invalid_argument("image size " + std::to_string(width_px) + "x" +
+        throw std::invalid_argument(what + " " + std::to_string(width_px) + "x" +
                                     std::to_string(height_px) +
                                     " is outside the allowed range 16..8192 per side");
+}
+
+void PlateModeShapeImagesOptions::validate(const PlateModel& model) const {
+    checkModeImageSize(width_px, height_px, "image size");
     const int most = std::min(12, model.getNumModes());
     if (numModes < 1 || numModes > most)
         throw std::invalid_argument("mode count " + std::to_string(numModes) +

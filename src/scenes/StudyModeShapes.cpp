@@ -2,6 +2,7 @@
 
 #include "flexfold/render/FrameReporter.h"
 #include "flexfold/render/OffscreenRenderer.h"
+#include "flexfold/render/PlateModeShapes.h"
 #include "flexfold/render/PlateSurface.h"
 #include "flexfold/studies/ModeShapePoses.h"
 
@@ -13,10 +14,7 @@
 namespace flexfold {
 
 void StudyModeShapeImagesOptions::validate() const {
-    if (width_px < 16 || width_px > 8192 || height_px < 16 || height_px > 8192)
-        throw std::invalid_argument("mode image size " + std::to_string(width_px) + "x" +
-                                    std::to_string(height_px) +
-                                    " is outside the allowed range 16..8192 per side");
+    checkModeImageSize(width_px, height_px, "mode image size");
 }
 
 std::vector<StudyModeShapeImages> renderStudyModeShapes(

@@ -107,6 +107,15 @@ CampbellResult runCampbell(std::shared_ptr<const PlateModel> model,
     return r;
 }
 
+namespace {
+
+// Whether spin rate O is among those a slope over Ω ≤ maxRatio·ω0 fits.
+bool inSlopeRange(const CampbellResult& r, double O, double maxRatio) {
+    return O <= maxRatio * r.omega0_rad_s * (1 + 1e-9);
+}
+
+}  // namespace
+
 double calcStiffeningSlope(const CampbellResult& r, int curve, double maxRatio) {
     require(curve >= 0 && curve < int(r.curves.size()),
             "calcStiffeningSlope: curve " + std::to_string(curve) +
@@ -119,7 +128,7 @@ double calcStiffeningSlope(const CampbellResult& r, int curve, double maxRatio) 
     std::vector<double> x, y;
     for (size_t i = 0; i < r.spinRate_rad_s.size(); ++i) {
         const double O = r.spinRate_rad_s[i];
-        if (O > maxRatio * r.omega0_rad_s * (1 + 1e-9) || c.frequencies_Hz[i].empty()) continue;
+        if (!inSlopeRange(r, O, maxRatio) || c.frequencies_Hz[i].empty()) continue;
         const double f = c.frequencies_Hz[i][0], g = c.growthRate_1_s[i][0];
         const double w = 2 * Pi * f;
         x.push_back(O * O);
@@ -225,7 +234,7 @@ std::string campbellResultJson(const CampbellResult& result, const CampbellOptio
     j["omega_rad_s"] = result.spinRate_rad_s;
     // The slope needs two points in the range calcStiffeningSlope fits by default.
     const bool hasSlope = result.spinRate_rad_s.size() >= 2 &&
-                          result.spinRate_rad_s[1] <= 0.3 * result.omega0_rad_s * (1 + 1e-9);
+                          inSlopeRange(result, result.spinRate_rad_s[1], kStiffeningSlopeMaxRatio);
     nlohmann::json curves = nlohmann::json::array();
     for (size_t c = 0; c < result.curves.size(); ++c) {
         nlohmann::json cj;

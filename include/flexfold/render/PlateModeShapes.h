@@ -14,6 +14,11 @@
 
 namespace flexfold {
 
+/** The sizes a mode-shape picture may have: 16 .. 8192 pixels a side.
+ * Throws std::invalid_argument "<what> WxH is outside the allowed range
+ * 16..8192 per side" otherwise. */
+void checkModeImageSize(int width_px, int height_px, const std::string& what);
+
 struct PlateModeShapeImagesOptions {
     int numModes = 4;                 ///< 1 .. min(12, the model's modes)
     int width_px = 480;               ///< 16 .. 8192

@@ -61,7 +61,6 @@ public:
     int getNumFrames() const;
     std::vector<std::string> getFramePaths() const;
     const std::string& getFolder() const;
-    OffscreenRenderer& updRenderer() { return *renderer_; }
 
     /** The frames drawn so far and their folder, for ScenarioResult::render. */
     ScenarioRenderOutputs getOutputs() const;

@@ -18,7 +18,8 @@ namespace flexfold {
 struct StudyModeShapeImagesOptions {
     int width_px = 480;   ///< 16 .. 8192
     int height_px = 360;  ///< 16 .. 8192
-    /** Throws std::invalid_argument naming the bad size and the allowed range. */
+    /** Throws std::invalid_argument naming the bad size and the allowed range
+     * (checkModeImageSize, PlateModeShapes.h). */
     void validate() const;
 };
 

@@ -75,10 +75,14 @@ struct CampbellResult {
 /** Linearises the spinning plate at each Ω (see the file comment). */
 CampbellResult runCampbell(std::shared_ptr<const PlateModel> model, const CampbellOptions& options);
 
+/** The spin rates calcStiffeningSlope fits by default: Ω ≤ 0.3 ω0. */
+constexpr double kStiffeningSlopeMaxRatio = 0.3;
+
 /** Least-squares slope d(ω1²)/d(Ω²) of curve `curve` over the points with
  * Ω ≤ maxRatio·ω0 (at least two). ω1 = 2π × the lowest frequency; a point
  * whose lowest root is real uses −growthRate² (ω1² < 0). */
-double calcStiffeningSlope(const CampbellResult& result, int curve, double maxRatio = 0.3);
+double calcStiffeningSlope(const CampbellResult& result, int curve,
+                           double maxRatio = kStiffeningSlopeMaxRatio);
 
 /** CSV: spin_rad_s, spin_ratio, then per fidelity and root k
  * <fidelity>_f<k>_Hz and <fidelity>_growth<k>_1_s (empty field where a root
@@ -95,7 +99,7 @@ PlotOutcome plotCampbell(const CampbellResult& result, const std::string& csvPat
  * the caller names it), axis, fidelity ("all" when options asks for more
  * than one), omega0_rad_s, omega_rad_s (the spin rates), curves (per
  * fidelity: fidelity, frequencies_Hz, growth_rate_1_s and, when the second
- * spin rate is within 0.3 omega0, the calcStiffeningSlope), with one curve
+ * spin rate is within kStiffeningSlopeMaxRatio omega0, the calcStiffeningSlope), with one curve
  * also its frequencies_Hz and growth_rate_1_s at the top, and the files:
  * csv, plot (the PNG, or null when none was drawn), plot_message. Keys in
  * alphabetical order, non-finite numbers as null. */

@@ -10,7 +10,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <sstream>
 #include <string>
@@ -63,11 +65,30 @@ TEST(ScenarioRenderer, DrawsAFramePerIntervalThenTheSheet) {
     frames.assemble(out, res.render, log);
     ASSERT_TRUE(res.render.contactSheet.has_value());
     EXPECT_EQ(*res.render.contactSheet, out + "/contact-sheet.png");
-    // Three 160-pixel thumbnails in a row with 4-pixel gaps (makeRunContactSheet).
+    // Four columns of thumbnails min(320, 160) = 160 px wide with 4-pixel
+    // gaps: 4 x 160 + 5 x 4 = 660 by 120 + 2 x 4 = 128. At the frames' own
+    // size each thumbnail is its frame, pixel for pixel, in order; the fourth
+    // column and the gaps are the sheet's light grey.
     const flexfold::Image sheet = flexfold::Image::readPng(*res.render.contactSheet);
-    const flexfold::Image expected =
-        flexfold::makeRunContactSheet(paths, 160, out + "/expected-sheet.png");
-    EXPECT_TRUE(sheet == expected);
+    ASSERT_EQ(sheet.width, 660);
+    ASSERT_EQ(sheet.height, 128);
+    const std::array<std::uint8_t, 3> grey = {236, 237, 240};
+    long wrong = 0, notGrey = 0;
+    for (int i = 0; i < 4; ++i) {
+        const int x0 = 4 + i * 164;
+        if (i < 3) {
+            const flexfold::Image frame = flexfold::Image::readPng(paths[size_t(i)]);
+            for (int y = 0; y < 120; ++y)
+                for (int x = 0; x < 160; ++x)
+                    wrong += sheet.getPixel(x0 + x, 4 + y) != frame.getPixel(x, y);
+        } else {
+            for (int y = 0; y < 128; ++y)
+                for (int x = x0 - 4; x < 660; ++x) notGrey += sheet.getPixel(x, y) != grey;
+        }
+        for (int y = 0; y < 128; ++y) notGrey += sheet.getPixel(x0 - 4, y) != grey;  // the gap
+    }
+    EXPECT_EQ(wrong, 0);
+    EXPECT_EQ(notGrey, 0);
     const bool ffmpeg = !flexfold::findFfmpeg().empty();
     EXPECT_EQ(res.render.videoMp4.has_value(), ffmpeg);
     if (ffmpeg) {

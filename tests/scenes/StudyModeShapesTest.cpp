@@ -10,6 +10,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <array>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -21,6 +22,18 @@ using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
 const flexfold::test::ScratchDir scratch("flexfold-study-modes-");
+
+// Mean colour of the w x h block of `img` at (x0, y0).
+std::array<double, 3> meanColour(const flexfold::Image& img, int x0, int y0, int w, int h) {
+    std::array<double, 3> m = {0, 0, 0};
+    for (int y = y0; y < y0 + h; ++y)
+        for (int x = x0; x < x0 + w; ++x) {
+            const auto p = img.getPixel(x, y);
+            for (int c = 0; c < 3; ++c) m[size_t(c)] += p[size_t(c)];
+        }
+    for (double& v : m) v /= double(w) * h;
+    return m;
+}
 
 void writeText(const std::string& p, const std::string& t) {
     std::ofstream out(p, std::ios::binary);
@@ -67,10 +80,23 @@ TEST(StudyModeShapes, EachModeOfTheCasesAskedForIsDrawnAndSheeted) {
                          flexfold::Image::readPng(images.modePaths[1]))
                 << "two modes drawn alike in " << images.caseId;
         EXPECT_EQ(images.contactSheet, caseDir + "/modes.png");
-        // Two columns of half-size thumbnails (makeContactSheet).
+        // Two columns of half-size thumbnails (100 x 75) with 4-pixel gaps:
+        // 2 x 100 + 3 x 4 = 212 by 75 + 2 x 4 = 83. A thumbnail averages its
+        // image's pixels, so its mean colour is the image's; an empty cell is
+        // the sheet's light grey.
         const flexfold::Image sheet = flexfold::Image::readPng(images.contactSheet);
-        EXPECT_TRUE(sheet ==
-                    flexfold::makeContactSheet(images.modePaths, 2, 100, dir + "/expected.png"));
+        ASSERT_EQ(sheet.width, 212);
+        ASSERT_EQ(sheet.height, 83);
+        for (size_t k = 0; k < 2; ++k) {
+            const std::array<double, 3> cell = meanColour(sheet, 4 + int(k) * 104, 4, 100, 75);
+            if (k < n) {
+                const flexfold::Image img = flexfold::Image::readPng(images.modePaths[k]);
+                const std::array<double, 3> whole = meanColour(img, 0, 0, 200, 150);
+                for (int c = 0; c < 3; ++c) EXPECT_NEAR(cell[c], whole[c], 1.0) << k << " " << c;
+            } else {
+                EXPECT_EQ(cell, (std::array<double, 3>{236, 237, 240})) << images.caseId;
+            }
+        }
     }
 
     // Only the cases asked for are drawn.

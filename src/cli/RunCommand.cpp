@@ -72,6 +72,19 @@ void runScenarioCommand(const ScenarioCommandArgs& a) {
         o.outDir = a.outDir;
         o.control.onProgress = makeProgressPrinter(std::cerr, ::isatty(STDERR_FILENO) != 0);
         o.control.stopFlag = guard.getFlag();
+#ifdef FLEXFOLD_HAVE_RENDER
+        // The frames, and after a complete run their video and contact
+        // sheet, go into the summary the run writes.
+        if (renderer)
+            o.onFinished = [&](ScenarioResult& r) {
+                r.render = renderer->getOutputs();
+                if (r.complete && !guard.isInterrupted() && renderer->getNumFrames() > 0) {
+                    std::cerr << "flexfold run: assembling " << renderer->getNumFrames()
+                              << " frames\n";
+                    renderer->assemble(a.outDir, r.render, std::cerr);
+                }
+            };
+#endif
         res = run.run(o);
         if (res.plateValidity.verdict != PlateValidityVerdict::Valid) {
             char b[64];
@@ -81,17 +94,6 @@ void runScenarioCommand(const ScenarioCommandArgs& a) {
                       << b << "\n";
         }
     }
-
-#ifdef FLEXFOLD_HAVE_RENDER
-    if (renderer) {
-        res.render = renderer->getOutputs();
-        if (res.complete && !guard.isInterrupted() && renderer->getNumFrames() > 0) {
-            std::cerr << "flexfold run: assembling " << renderer->getNumFrames() << " frames\n";
-            renderer->assemble(a.outDir, res.render, std::cerr);
-        }
-        res.writeSummary(a.outDir, spec);  // now with the render outputs
-    }
-#endif
 
     std::printf("flexfold run: %s  %s  %d steps  wall %.1f s\n",
                 res.complete ? "complete" : "PARTIAL", toString(spec.fidelity), res.steps,

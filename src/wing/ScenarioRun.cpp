@@ -222,8 +222,19 @@ ScenarioResult ScenarioRun::run(const ScenarioRunOptions& options) {
             writeFileAtomically(options.outDir + "/timeseries.csv",
                                 r.getRecorder().csvText(partial, header));
         }
-        res.writeSummary(options.outDir, sp);
     }
+    auto writeSummary = [&] {
+        if (!options.outDir.empty()) res.writeSummary(options.outDir, sp);
+    };
+    if (options.onFinished) {
+        try {
+            options.onFinished(res);
+        } catch (...) {
+            writeSummary();
+            throw;
+        }
+    }
+    writeSummary();
     return res;
 }
 

@@ -331,6 +331,48 @@ TEST(Scenario, IntegratorTableChoosesTheMethodAndItsDefaults) {
                 {"test.toml", "interpolate_reports"});
 }
 
+// onFinished runs after the CSV is written and before summary.json: what it
+// adds to the result is in the summary; if it throws, the summary is still
+// written (without its additions) and the exception reaches the caller.
+TEST(Scenario, WhatOnFinishedAddsIsInTheSummary) {
+    namespace fs = std::filesystem;
+    const ScenarioSpec sp = parse(scenarioText());
+    {
+        ScenarioRun run(sp);
+        ScenarioRunOptions o;
+        o.outDir = scratch() + "/on-finished";
+        bool csvWritten = false;
+        o.onFinished = [&](ScenarioResult& r) {
+            csvWritten = fs::exists(o.outDir + "/timeseries.csv");
+            EXPECT_FALSE(fs::exists(o.outDir + "/summary.json"));
+            r.render.frames = 7;
+            r.render.contactSheet = "sheet.png";
+        };
+        fs::remove_all(o.outDir);
+        const ScenarioResult res = run.run(o);
+        ASSERT_TRUE(res.complete) << res.failure;
+        EXPECT_TRUE(csvWritten);
+        const nlohmann::json j = nlohmann::json::parse(readFile(o.outDir + "/summary.json"));
+        EXPECT_EQ(j["frames"].get<int>(), 7);
+        EXPECT_EQ(j["contact_sheet"].get<std::string>(), "sheet.png");
+        EXPECT_EQ(res.render.frames.value(), 7);
+    }
+    {
+        ScenarioRun run(sp);
+        ScenarioRunOptions o;
+        o.outDir = scratch() + "/on-finished-throws";
+        fs::remove_all(o.outDir);
+        o.onFinished = [](ScenarioResult& r) {
+            r.render.frames = 3;
+            throw std::runtime_error("ffmpeg failed");
+        };
+        EXPECT_THROW(run.run(o), std::runtime_error);
+        const nlohmann::json j = nlohmann::json::parse(readFile(o.outDir + "/summary.json"));
+        EXPECT_TRUE(j["complete"].get<bool>());
+        EXPECT_EQ(j["frames"].get<int>(), 3);  // as it stood when the caller gave up
+    }
+}
+
 // interpolate_reports = false ends a step at every report time (at least one
 // step per report interval, every row a computed state); true lets the steps
 // run past the reports (reports every millisecond: far fewer steps than rows). The two

@@ -13,10 +13,13 @@
  * @code
  *   flexfold::ScenarioRun run(spec);
  *   flexfold::ScenarioRenderer frames(run, "renders/fold/frames", "fold");
+ *   flexfold::ScenarioRunOptions options;
+ *   options.outDir = "renders/fold";
+ *   options.onFinished = [&](flexfold::ScenarioResult& r) {  // before summary.json
+ *       r.render = frames.getOutputs();
+ *       if (r.complete) frames.assemble("renders/fold", r.render, std::cerr);
+ *   };
  *   flexfold::ScenarioResult res = run.run(options);
- *   res.render = frames.getOutputs();
- *   if (res.complete) frames.assemble("renders/fold", res.render, std::cerr);
- *   res.writeSummary("renders/fold", spec);
  * @endcode
  */
 #include "flexfold/render/Camera.h"

@@ -24,6 +24,7 @@
 
 #include "SimTKsimbody.h"
 
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -35,6 +36,12 @@ struct ScenarioRunOptions {
      * simulated time, task "run"). The worst plate validity is in the result
      * (ScenarioResult::plateValidity) for the caller to report. */
     RunControl control;
+    /** Called once the run has ended (complete or not) and its CSV is
+     * written, before summary.json: what a caller made of the run (the
+     * video and contact sheet of its frames) goes into result.render and so
+     * into the summary, written once. If it throws, the summary is written
+     * as it stands and the exception goes on to the caller. */
+    std::function<void(ScenarioResult&)> onFinished;
 };
 
 /** A scenario's System, built at construction (not yet realised), so that a

@@ -1,5 +1,7 @@
 #include "flexfold/element/GeneralizedAlphaStepper.h"
 
+#include "element/internal/DiscreteState.h"
+
 #include <Eigen/Dense>
 
 #include <algorithm>
@@ -57,6 +59,9 @@ struct GeneralizedAlphaStepper::Impl {
     // step being tried; after acceptance the two are swapped, so trial holds
     // the previous step's state until the next attempt (used to interpolate).
     State cur, trial, rep;
+    // trial's (rep's) discrete part equals cur's (the step start's).
+    bool trialInSync = true, repInSync = true;
+    int numAutoUpdate = 0;
     bool initialized = false, over = false;
     int nq = 0, nu = 0, nz = 0, m = 0;
     std::vector<int> freeU;
@@ -140,6 +145,25 @@ struct GeneralizedAlphaStepper::Impl {
                 z[i] = z0[i] + hs * ((1 - gamma) * a[nu + i] + gamma * aNew[nu + i]);
         }
     }
+
+    // The step starts from the whole accepted State: discrete variables,
+    // auto-update variables and their update values, every cache entry. A
+    // step changes only trial's t, q, u and z, and the swap at acceptance
+    // keeps the two States' discrete parts equal, so the whole State is copied
+    // only after something changed cur's: an event handler, or the
+    // auto-update swap at the start of each step (Simbody's integrators do
+    // that swap there too).
+    void startStepFromCur() {
+        if (numAutoUpdate > 0) {
+            cur.autoUpdateDiscreteVariables();
+            discreteChanged();
+        }
+        if (!trialInSync) {
+            trial = cur;
+            trialInSync = true;
+        }
+    }
+    void discreteChanged() { trialInSync = repInSync = false; }
 
     void copyCurToTrial() {
         trial.setTime(cur.getTime());
@@ -292,6 +316,16 @@ struct GeneralizedAlphaStepper::Impl {
         return true;
     }
 
+    // Free u and the weights of the error norm, from the State's Instance stage.
+    void readInstanceInfo(const State& s) {
+        Array_<SimTK::SystemUIndex> fu;
+        sys.getFreeUIndex(s, fu);
+        freeU.clear();
+        for (SimTK::SystemUIndex i : fu) freeU.push_back(int(i));
+        wU = s.getUWeights();
+        wZ = s.getZWeights();
+    }
+
     void restartHistory() {
         readDerivatives(cur, fN);
         a = fN;
@@ -342,6 +376,10 @@ struct GeneralizedAlphaStepper::Impl {
     void makeInterpolatedState(double t0, double t1, double t) {
         const double hs = t1 - t0;
         const double th = (t - t0) / hs;
+        if (!repInSync) {  // the discrete state in force during the step: its start's
+            rep = trial;
+            repInSync = true;
+        }
         const double h00 = (2 * th - 3) * th * th + 1, h10 = ((th - 2) * th + 1) * th,
                      h01 = (3 - 2 * th) * th * th, h11 = (th - 1) * th * th;
         rep.setTime(t);
@@ -379,13 +417,16 @@ struct GeneralizedAlphaStepper::Impl {
         SimTK::HandleEventsOptions ho(constraintTolerance());
         SimTK::HandleEventsResults hr;
         sys.handleEvents(cur, SimTK::Event::Cause::Scheduled, evIds, ho, hr);
+        discreteChanged();  // whatever the handlers reported
         if (hr.getExitStatus() == SimTK::HandleEventsResults::Failed)
             throw std::runtime_error("GeneralizedAlphaStepper: an event handler failed at t = " +
                                      num(cur.getTime()) + ": " + hr.getMessage());
         if (hr.getAnyChangeMade()) {
             sys.realize(cur, Stage::Acceleration);
             ++realizations;
+            readInstanceInfo(cur);  // a lock or a disabled constraint changes them
             restartHistory();
+            refreshJacobian = true;  // the handler may have changed the dynamics
         }
         return hr.getExitStatus() != SimTK::HandleEventsResults::ShouldTerminate;
     }
@@ -496,6 +537,12 @@ void GeneralizedAlphaStepper::initialize(const State& initial) {
             throw std::runtime_error("an initialization event handler failed: " + hr.getMessage());
         if (hr.getExitStatus() == SimTK::HandleEventsResults::ShouldTerminate) d.over = true;
         d.sys.realize(d.cur, Stage::Acceleration);
+        // As Simbody's integrators do: the auto-update discrete variables
+        // (Measure::Delay, Minimum, ...) take their first update values, which
+        // are then computed again from them.
+        d.cur.autoUpdateDiscreteVariables();
+        d.cur.invalidateAllCacheAtOrAbove(Stage::Instance);
+        d.sys.realize(d.cur, Stage::Acceleration);
     } catch (const std::invalid_argument&) {
         throw;
     } catch (const std::exception& e) {
@@ -505,12 +552,9 @@ void GeneralizedAlphaStepper::initialize(const State& initial) {
     }
     d.trial = d.cur;
     d.rep = d.cur;
-    Array_<SimTK::SystemUIndex> fu;
-    d.sys.getFreeUIndex(d.cur, fu);
-    d.freeU.clear();
-    for (SimTK::SystemUIndex i : fu) d.freeU.push_back(int(i));
-    d.wU = d.cur.getUWeights();
-    d.wZ = d.cur.getZWeights();
+    d.trialInSync = d.repInSync = true;
+    d.numAutoUpdate = internal::countAutoUpdateDiscreteVariables(d.cur);
+    d.readInstanceInfo(d.cur);
     const int m = d.m;
     for (Eigen::VectorXd* v : {&d.a, &d.aNew, &d.fN, &d.fPrev, &d.x, &d.r, &d.dx, &d.F})
         v->setZero(m);
@@ -554,6 +598,7 @@ GeneralizedAlphaStepper::Status GeneralizedAlphaStepper::stepTo(double tFinal) {
         const double t0 = d.cur.getTime();
         double tStop = std::min(tFinal, d.tEv);
         if (!d.interpolate) tStop = std::min(tStop, d.tRep);
+        d.startStepFromCur();
         if (d.refreshJacobian || !d.haveJacobian) d.computeJacobian();
         d.computeNdotU();
         double hWant = d.hFixed > 0 ? d.hFixed : d.h;

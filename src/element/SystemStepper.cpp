@@ -2,6 +2,8 @@
 
 #include "flexfold/element/GeneralizedAlphaStepper.h"
 
+#include "element/internal/DiscreteState.h"
+
 #include "SimTKsimbody.h"
 
 #include <cmath>
@@ -64,6 +66,8 @@ IntegrationOptions IntegrationOptions::forMethod(const std::string& method) {
 }
 
 struct SystemStepper::Impl {
+    explicit Impl(const SimTK::System& s) : system(s) {}
+    const SimTK::System& system;
     IntegrationOptions options;
     std::unique_ptr<SimTK::Integrator> integ;
     std::unique_ptr<SimTK::TimeStepper> ts;
@@ -79,7 +83,7 @@ struct SystemStepper::Impl {
 };
 
 SystemStepper::SystemStepper(const SimTK::System& system, const IntegrationOptions& options)
-    : impl_(std::make_unique<Impl>()) {
+    : impl_(std::make_unique<Impl>(system)) {
     options.validate();
     Impl& d = *impl_;
     d.options = options;
@@ -129,6 +133,22 @@ void SystemStepper::setInternalStepLimit(int steps) {
 void SystemStepper::initialize(const SimTK::State& initial) {
     Impl& d = *impl_;
     d.initialized = false;
+    if (d.options.method == "cpodes") {
+        // Simbody's CPodesIntegrator takes several internal steps per call
+        // and swaps the auto-update variables only between calls, so their
+        // values (a Measure::Delay's history, a Measure::Maximum) come out
+        // wrong without a word (tests/element/StepperDiscreteStateTest.cpp).
+        SimTK::State s = initial;
+        d.system.realizeModel(s);
+        const int n = internal::countAutoUpdateDiscreteVariables(s);
+        if (n > 0)
+            throw std::invalid_argument(
+                "integration method 'cpodes' cannot integrate this System: it has " +
+                std::to_string(n) +
+                " auto-update discrete variable(s) (Measure::Delay, Minimum, Maximum, "
+                "...), which Simbody's CPodes integrator does not update at its internal "
+                "steps; use rk-merson, rk-feldberg, rk3, verlet or generalized-alpha");
+    }
     if (d.ga)
         d.ga->initialize(initial);
     else

@@ -47,6 +47,14 @@
  * events (witness functions) are not localized: a System that has event
  * triggers is refused by initialize().
  *
+ * State: every step starts from the whole accepted State, not only its t, q,
+ * u and z: discrete variables that event handlers change (a sample-and-hold
+ * controller, a parameter switched mid-run, a force disabled, a lock), the
+ * auto-update discrete variables of Simbody's Measures (Delay, Minimum,
+ * Maximum: swapped with their update values at the start of each step, as
+ * Simbody's integrators do) and the cache entries that go with them. An
+ * interpolated report sees the discrete state in force during its step.
+ *
  * Units: time in the System's units (s); the accuracy and tolerances are
  * dimensionless in the State's weights (as Simbody's Integrator). Every
  * setter throws std::invalid_argument naming the value when it is out of

@@ -9,6 +9,13 @@
  * projection; the choice is a run setting (the scenario's [integrator]
  * table, docs/file-formats.md).
  *
+ * Every method carries the whole State from step to step (discrete
+ * variables set by event handlers, auto-update variables of Measures), except
+ * that Simbody's CPodes integrator swaps auto-update discrete variables only
+ * between its calls, not at its internal steps, so a Measure::Delay or
+ * Maximum comes out wrong: initialize() refuses "cpodes" for a System that has
+ * any (std::invalid_argument naming how many and the methods that can).
+ *
  * The accuracy means what each method means by it: Simbody's integrators
  * control a local error estimate of every state variable per step;
  * generalized-alpha controls the local position error

@@ -1,7 +1,8 @@
 // runChildProcess: exit codes, signals, a missing program, the log file and
 // captured output, standard input, the environment, the working directory,
 // the timeout and the stop request (both kill the program and its process
-// group), no zombie left, and bad options refused with a message.
+// group, even when it ignores SIGTERM), no zombie left, and bad options
+// refused with a message.
 #include "flexfold/util/ChildProcess.h"
 #include "support/ScratchDir.h"
 #include "support/TestSupport.h"
@@ -204,6 +205,42 @@ TEST(ChildProcess, TimeoutKillsASleepAndItsProcessGroup) {
     EXPECT_TRUE(noChildLeft());
     const pid_t inner = std::stoi(flexfold::test::readAll(dir + "/inner.pid"));
     EXPECT_TRUE(processEnds(inner)) << "the background sleep " << inner << " survived";
+}
+
+// A program that ignores SIGTERM (sh's `trap "" TERM`, inherited by its
+// sleeps) ends only by SIGKILL: the timeout and the stop request must reach
+// it and its background child, and well before the sleeps would end.
+TEST(ChildProcess, TimeoutAndStopKillAProgramThatIgnoresSigterm) {
+    const std::string dir = scratch.freshDir("ignores-term");
+    const std::string script = "trap '' TERM; sleep 20 & echo $! > inner.pid; sleep 20";
+    ChildProcessOptions o = shell(script);
+    o.workingDirectory = dir;
+    o.timeout_s = 0.3;
+    const ChildProcessResult timedOut = runChildProcess(o);
+    EXPECT_EQ(timedOut.ending, Ending::TimedOut) << timedOut.message;
+    EXPECT_THAT(timedOut.message, HasSubstr("exceeded the timeout of 0.3 s and was killed"));
+    EXPECT_LT(timedOut.wallTime_s, 5);
+    EXPECT_TRUE(noChildLeft());
+    const pid_t inner = std::stoi(flexfold::test::readAll(dir + "/inner.pid"));
+    EXPECT_TRUE(processEnds(inner)) << "the background sleep " << inner << " survived";
+
+    volatile std::sig_atomic_t flag = 0;
+    ChildProcessOptions s = shell(script);
+    s.workingDirectory = dir;
+    s.control.stopFlag = &flag;
+    std::thread stopper([&flag] {
+        std::this_thread::sleep_for(std::chrono::milliseconds(300));
+        flag = SIGINT;
+    });
+    const ChildProcessResult stopped = runChildProcess(s);
+    stopper.join();
+    EXPECT_EQ(stopped.ending, Ending::Stopped) << stopped.message;
+    EXPECT_THAT(stopped.message, HasSubstr("stopped (interrupted by SIGINT) and killed"));
+    EXPECT_LT(stopped.wallTime_s, 5);
+    EXPECT_TRUE(noChildLeft());
+    const pid_t inner2 = std::stoi(flexfold::test::readAll(dir + "/inner.pid"));
+    EXPECT_NE(inner2, inner);
+    EXPECT_TRUE(processEnds(inner2)) << "the background sleep " << inner2 << " survived";
 }
 
 TEST(ChildProcess, StopRequestKillsASleep) {

@@ -1,12 +1,17 @@
 // FrameReporter during a TimeStepper run, the contact sheet, and video
-// assembly with ffmpeg (skipped when ffmpeg is not installed).
+// assembly with ffmpeg, its frames counted by ffprobe (skipped when ffmpeg is
+// not installed, a failure in CI: FLEXFOLD_REQUIRE_TOOL).
 #include "flexfold/render/FrameReporter.h"
+#include "support/ImageRegions.h"
 #include "support/ScratchDir.h"
+#include "support/TestSupport.h"
+#include "support/VideoProbe.h"
 
 #include <Simbody.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -27,12 +32,14 @@ std::string freshDir(const std::string& name) {
     return kScratch.freshDir(name);
 }
 
-// A pendulum released from 1 rad, rendered every 0.05 s over 0.5 s.
+// A pendulum released from 1 rad, rendered every 0.05 s over 0.5 s
+// (160 x 120, antialiasing 2, a one-line time caption).
 struct PendulumRun {
     SimTK::MultibodySystem system;
     SimTK::SimbodyMatterSubsystem matter{system};
     SimTK::GeneralForceSubsystem forces{system};
     FrameReporter* frames = nullptr;
+    SimTK::State last;  ///< the state at 0.5 s
 
     explicit PendulumRun(const std::string& folder) {
         SimTK::Force::UniformGravity gravity(forces, matter, SimTK::Vec3(0, -9.81, 0));
@@ -54,8 +61,12 @@ struct PendulumRun {
         SimTK::TimeStepper ts(system, integ);
         ts.initialize(s);
         ts.stepTo(0.5);
+        last = ts.getState();
     }
 };
+
+// The rows of the pendulum frames' time caption.
+const flexfold::test::PixelBox kCaption = flexfold::test::captionBand(160, 120, 2, 1);
 
 TEST(FrameReporter, WritesOneNumberedFramePerReportingInterval) {
     const std::string dir = freshDir("pendulum");
@@ -72,12 +83,23 @@ TEST(FrameReporter, WritesOneNumberedFramePerReportingInterval) {
     for (const auto& e : fs::directory_iterator(dir)) {
         EXPECT_NE(e.path().extension().string(), ".tmp") << e.path();
     }
-    // The pendulum moved: first and last frames differ, and are full images.
+    // The pendulum moved: first and last frames are full images and differ
+    // below the time caption (which differs whatever is drawn).
     const Image first = Image::readPng(run.frames->getFramePath(0));
     const Image last = Image::readPng(run.frames->getFramePath(10));
     EXPECT_EQ(first.width, 160);
     EXPECT_EQ(first.height, 120);
-    EXPECT_NE(first, last);
+    const long moved = flexfold::test::countDifferingPixelsOutside(first, last, kCaption);
+    std::printf("first and last frames differ in %ld pixels below the caption\n", moved);
+    EXPECT_GT(moved, 100);
+    // The last pose drawn at another time differs in the caption only: the
+    // band left out above holds the whole caption.
+    SimTK::State later = run.last;
+    later.setTime(0.75);
+    run.frames->handleEvent(later);
+    const Image again = Image::readPng(run.frames->getFramePath(11));
+    EXPECT_GT(flexfold::test::countDifferingPixelsInside(last, again, kCaption), 0);
+    EXPECT_EQ(flexfold::test::countDifferingPixelsOutside(last, again, kCaption), 0);
 }
 
 TEST(FrameReporter, RemovesStaleFramesButNothingElse) {
@@ -160,8 +182,11 @@ TEST(FrameReporter, RunContactSheetShowsTwelveFramesInFourColumns) {
     EXPECT_THROW(flexfold::makeRunContactSheet(paths, 0, dir + "/x.png"), std::invalid_argument);
 }
 
+// The videos hold every frame at the rate asked for: 11 frames at 20 fps,
+// 0.55 s, at the frames' size.
 TEST(FrameReporter, AssembleVideoMakesAnMp4AndAGifWithFfmpeg) {
-    if (flexfold::findFfmpeg().empty()) GTEST_SKIP() << "ffmpeg is not on PATH";
+    FLEXFOLD_REQUIRE_TOOL(!flexfold::findFfmpeg().empty() && flexfold::test::ffprobeIsAvailable(),
+                          "ffmpeg and ffprobe (Debian package ffmpeg) not installed");
     const std::string dir = freshDir("video");
     PendulumRun run(dir);
     const std::string mp4 = dir + "/run.mp4", gif = dir + "/run.gif";
@@ -179,6 +204,15 @@ TEST(FrameReporter, AssembleVideoMakesAnMp4AndAGifWithFfmpeg) {
     char ghead[6] = {0};
     g.read(ghead, 6);
     EXPECT_EQ(std::string(ghead, 3), "GIF");
+    for (const auto& file : {std::make_pair(mp4, "h264"), std::make_pair(gif, "gif")}) {
+        const flexfold::test::VideoProbe v = flexfold::test::probeVideo(file.first);
+        ASSERT_TRUE(v.ok) << v.message;
+        EXPECT_EQ(v.codec, file.second);
+        EXPECT_EQ(v.width, 160) << file.first;
+        EXPECT_EQ(v.height, 120) << file.first;
+        EXPECT_EQ(v.frames, 11) << file.first;
+        EXPECT_NEAR(v.duration_s, 11 / 20.0, 0.005) << file.first;
+    }
 }
 
 TEST(FrameReporter, AssembleVideoSaysSoWhenFfmpegIsMissing) {

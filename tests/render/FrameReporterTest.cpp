@@ -91,7 +91,7 @@ TEST(FrameReporter, WritesOneNumberedFramePerReportingInterval) {
     EXPECT_EQ(first.height, 120);
     const long moved = flexfold::test::countDifferingPixelsOutside(first, last, kCaption);
     std::printf("first and last frames differ in %ld pixels below the caption\n", moved);
-    EXPECT_GT(moved, 100);
+    EXPECT_GT(moved, 160 * 120 / 100);  // 1 % of the frame
     // The last pose drawn at another time differs in the caption only: the
     // band left out above holds the whole caption.
     SimTK::State later = run.last;

@@ -1,11 +1,16 @@
 // The frames of a scenario run drawn by the scenes layer: one per 1/fps s,
-// the camera the [frames] table names, the video and contact sheet after the
-// run, and [frames] settings the renderer refuses reported with their value.
+// the camera the [frames] table names, the video (its frames counted by
+// ffprobe; skipped without ffmpeg, a failure in CI) and contact sheet after
+// the run, and [frames] settings the renderer refuses reported with their
+// value.
 #include "flexfold/render/FrameReporter.h"
 #include "flexfold/render/Image.h"
 #include "flexfold/scenes/ScenarioRenderer.h"
 #include "flexfold/wing/Scenario.h"
+#include "support/ImageRegions.h"
 #include "support/ScratchDir.h"
+#include "support/TestSupport.h"
+#include "support/VideoProbe.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -13,6 +18,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <sstream>
 #include <string>
@@ -38,6 +44,9 @@ flexfold::ScenarioSpec shortScenario(const std::string& frames) {
 
 const flexfold::test::ScratchDir scratch("flexfold-scenes-");
 
+// The rows of the frames' (160 x 120, no antialiasing) two caption lines.
+const flexfold::test::PixelBox kCaption = flexfold::test::captionBand(160, 120, 1, 2);
+
 TEST(ScenarioRenderer, DrawsAFramePerIntervalThenTheSheet) {
     const std::string out = scratch.freshDir("frames");
     flexfold::ScenarioRun run(shortScenario(""));
@@ -57,9 +66,15 @@ TEST(ScenarioRenderer, DrawsAFramePerIntervalThenTheSheet) {
         EXPECT_EQ(img.width, 160);
         EXPECT_EQ(img.height, 120);
     }
-    // The plate bends under the fold torque: the first and last frames differ.
+    // The plate swings and bends under the fold torque: the first and last
+    // frames differ below their two caption lines (time, hinge angles and
+    // tip deflection), which change with every frame whatever is drawn.
     const auto paths = frames.getFramePaths();
-    EXPECT_FALSE(flexfold::Image::readPng(paths.front()) == flexfold::Image::readPng(paths.back()));
+    const long moved = flexfold::test::countDifferingPixelsOutside(
+        flexfold::Image::readPng(paths.front()), flexfold::Image::readPng(paths.back()),
+        kCaption);
+    std::printf("first and last frames differ in %ld pixels below the caption\n", moved);
+    EXPECT_GT(moved, 160 * 120 / 100);  // 1 % of the frame
 
     std::ostringstream log;
     frames.assemble(out, res.render, log);
@@ -89,13 +104,26 @@ TEST(ScenarioRenderer, DrawsAFramePerIntervalThenTheSheet) {
     }
     EXPECT_EQ(wrong, 0);
     EXPECT_EQ(notGrey, 0);
+    // The videos: without ffmpeg none is made (and the test is skipped, a
+    // failure in CI); with it each holds the three frames at 10 fps, 0.3 s.
     const bool ffmpeg = !flexfold::findFfmpeg().empty();
     EXPECT_EQ(res.render.videoMp4.has_value(), ffmpeg);
-    if (ffmpeg) {
-        EXPECT_EQ(*res.render.videoMp4, out + "/short.mp4");
-        EXPECT_EQ(*res.render.videoGif, out + "/short.gif");
-        EXPECT_GT(fs::file_size(out + "/short.mp4"), 0u);
-        EXPECT_GT(fs::file_size(out + "/short.gif"), 0u);
+    EXPECT_EQ(res.render.videoGif.has_value(), ffmpeg);
+    FLEXFOLD_REQUIRE_TOOL(ffmpeg && flexfold::test::ffprobeIsAvailable(),
+                          "ffmpeg and ffprobe (Debian package ffmpeg) not installed");
+    ASSERT_TRUE(res.render.videoMp4.has_value());
+    ASSERT_TRUE(res.render.videoGif.has_value());
+    EXPECT_EQ(*res.render.videoMp4, out + "/short.mp4");
+    EXPECT_EQ(*res.render.videoGif, out + "/short.gif");
+    for (const auto& file : {std::make_pair(*res.render.videoMp4, "h264"),
+                             std::make_pair(*res.render.videoGif, "gif")}) {
+        const flexfold::test::VideoProbe v = flexfold::test::probeVideo(file.first);
+        ASSERT_TRUE(v.ok) << v.message;
+        EXPECT_EQ(v.codec, file.second);
+        EXPECT_EQ(v.width, 160) << file.first;
+        EXPECT_EQ(v.height, 120) << file.first;
+        EXPECT_EQ(v.frames, 3) << file.first;
+        EXPECT_NEAR(v.duration_s, 3 / 10.0, 0.005) << file.first;
     }
 }
 
@@ -113,8 +141,17 @@ TEST(ScenarioRenderer, AFrameDrawnByHandIsTheFrameOfTheRun) {
     const flexfold::ScenarioRenderer byHand(posed, out + "/by-hand", "short");
     byHand.drawFrame(posed.getInitialState());
     ASSERT_EQ(byHand.getNumFrames(), 1);
-    EXPECT_TRUE(flexfold::Image::readPng(byHand.getFramePaths()[0]) ==
-                flexfold::Image::readPng(reported.getFramePaths()[0]));
+    const flexfold::Image first = flexfold::Image::readPng(byHand.getFramePaths()[0]);
+    EXPECT_TRUE(first == flexfold::Image::readPng(reported.getFramePaths()[0]));
+    // The same pose at another time differs in its caption only: the band
+    // the other tests leave out holds the whole caption.
+    SimTK::State later = posed.getInitialState();
+    later.setTime(0.15);
+    byHand.drawFrame(later);
+    ASSERT_EQ(byHand.getNumFrames(), 2);
+    const flexfold::Image second = flexfold::Image::readPng(byHand.getFramePaths()[1]);
+    EXPECT_GT(flexfold::test::countDifferingPixelsInside(first, second, kCaption), 0);
+    EXPECT_EQ(flexfold::test::countDifferingPixelsOutside(first, second, kCaption), 0);
 }
 
 // The frame reporter joins the System's topology, so it must come before

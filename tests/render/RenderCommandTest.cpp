@@ -1,9 +1,11 @@
 // `flexfold render --scenario`: the frames of a short folding-wing run in
 // every fidelity (rigid included: a flat outer plate), with the plate cameras
-// and a deformation scale chosen on the command line.
+// and a deformation scale chosen on the command line; the videos' frames
+// counted by ffprobe (skipped without ffmpeg, a failure in CI).
 #include "flexfold/render/FrameReporter.h"
 #include "flexfold/render/Image.h"
 #include "support/TestSupport.h"
+#include "support/VideoProbe.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -30,6 +32,8 @@ std::string scenarioFile() {
 
 TEST(RenderCommand, EveryFidelityRendersWithThePlateCamerasAndADeformationScale) {
     const std::string file = scenarioFile();
+    const bool ffmpeg = !flexfold::findFfmpeg().empty();
+    const bool ffprobe = flexfold::test::ffprobeIsAvailable();
     for (const char* fidelity : {"rigid", "linear", "nonlinear"}) {
         for (const char* camera : {"follow-plate", "on-plate"}) {
             const std::string out =
@@ -44,13 +48,20 @@ TEST(RenderCommand, EveryFidelityRendersWithThePlateCamerasAndADeformationScale)
             EXPECT_EQ(j["frames_folder"].get<std::string>(), out + "/frames");
             EXPECT_EQ(j["contact_sheet"].get<std::string>(), out + "/contact-sheet.png");
             EXPECT_TRUE(std::filesystem::exists(out + "/contact-sheet.png"));
-            // The videos are named after the scenario file, when ffmpeg made them.
+            // The videos are named after the scenario file, when ffmpeg made
+            // them, and hold the three frames at 10 fps.
             const std::string stem = std::filesystem::path(file).stem().string();
-            EXPECT_EQ(j.contains("video_mp4"), !flexfold::findFfmpeg().empty());
+            EXPECT_EQ(j.contains("video_mp4"), ffmpeg);
             if (j.contains("video_mp4")) {
                 EXPECT_EQ(j["video_mp4"].get<std::string>(), out + "/" + stem + ".mp4");
                 EXPECT_EQ(j["video_gif"].get<std::string>(), out + "/" + stem + ".gif");
-                EXPECT_TRUE(std::filesystem::exists(out + "/" + stem + ".mp4"));
+                if (ffprobe) {
+                    const flexfold::test::VideoProbe v =
+                        flexfold::test::probeVideo(out + "/" + stem + ".mp4");
+                    EXPECT_TRUE(v.ok) << v.message;
+                    EXPECT_EQ(v.frames, 3) << fidelity << " " << camera;
+                    EXPECT_NEAR(v.duration_s, 0.3, 0.005) << fidelity << " " << camera;
+                }
             }
             const flexfold::Image last = flexfold::Image::readPng(out + "/frames/frame_00002.png");
             EXPECT_EQ(last.width, 160);
@@ -90,6 +101,11 @@ TEST(RenderCommand, EveryFidelityRendersWithThePlateCamerasAndADeformationScale)
     EXPECT_NE(zero.exitCode, 0);
     EXPECT_NE(zero.err.find("deformation-scale"), std::string::npos) << zero.err;
     std::filesystem::remove(file);
+    // Everything but the videos is checked without ffmpeg; their check
+    // needs it (a skip, a failure in CI).
+    FLEXFOLD_REQUIRE_TOOL(ffmpeg && ffprobe,
+                          "ffmpeg and ffprobe (Debian package ffmpeg) not installed: the videos "
+                          "were not checked");
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include "flexfold/render/FrameReporter.h"
 #include "flexfold/render/Image.h"
 #include "flexfold/scenes/StudyModeShapes.h"
+#include "support/ImageRegions.h"
 #include "support/ScratchDir.h"
 #include "support/SmallWing.h"
 
@@ -11,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -22,6 +24,9 @@ using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
 const flexfold::test::ScratchDir scratch("flexfold-study-modes-");
+
+// The rows of the mode images' (200 x 150, antialiasing 2) one caption line.
+const flexfold::test::PixelBox kCaption = flexfold::test::captionBand(200, 150, 2, 1);
 
 // Mean colour of the w x h block of `img` at (x0, y0).
 std::array<double, 3> meanColour(const flexfold::Image& img, int x0, int y0, int w, int h) {
@@ -75,10 +80,16 @@ TEST(StudyModeShapes, EachModeOfTheCasesAskedForIsDrawnAndSheeted) {
             EXPECT_EQ(img.width, 200);
             EXPECT_EQ(img.height, 150);
         }
-        if (n == 2)
-            EXPECT_FALSE(flexfold::Image::readPng(images.modePaths[0]) ==
-                         flexfold::Image::readPng(images.modePaths[1]))
-                << "two modes drawn alike in " << images.caseId;
+        // The two modes are different pictures below their captions (which
+        // differ whatever is drawn: mode number, frequency).
+        if (n == 2) {
+            const long differ = flexfold::test::countDifferingPixelsOutside(
+                flexfold::Image::readPng(images.modePaths[0]),
+                flexfold::Image::readPng(images.modePaths[1]), kCaption);
+            std::printf("%s: modes 1 and 2 differ in %ld pixels below the caption\n",
+                        images.caseId.c_str(), differ);
+            EXPECT_GT(differ, 200 * 150 / 100) << "two modes drawn alike in " << images.caseId;
+        }
         EXPECT_EQ(images.contactSheet, caseDir + "/modes.png");
         // Two columns of half-size thumbnails (100 x 75) with 4-pixel gaps:
         // 2 x 100 + 3 x 4 = 212 by 75 + 2 x 4 = 83. A thumbnail averages its
@@ -105,6 +116,40 @@ TEST(StudyModeShapes, EachModeOfTheCasesAskedForIsDrawnAndSheeted) {
     ASSERT_EQ(one.size(), 1u);
     EXPECT_EQ(one[0].caseId, r.caseIds[1]);
     EXPECT_FALSE(fs::exists(so.outDir + "/cases/" + r.caseIds[0] + "/modes.png"));
+}
+
+// With both hinges locked the modes are the plate's own and nothing else
+// moves: two modes drawn alike would be one picture below the caption.
+// (With the root on its servo, above, the inner panel turns from mode to
+// mode, so those pictures differ even without the plate.)
+TEST(StudyModeShapes, ThePlateIsDrawnInEachModesOwnShape) {
+    const std::string dir = scratch.freshDir("locked");
+    const flexfold::StudySpec spec = studyIn(dir, R"(
+study = "frequencies"
+scenario = "base.toml"
+fidelities = ["linear"]
+[frequencies]
+fold_angles_deg = [30.0]
+root_hinge = "locked"
+fold_hinge = "locked"
+reported_modes = 2
+)");
+    flexfold::StudyOptions so;
+    so.outDir = dir + "/out";
+    const flexfold::StudyRunResult r = flexfold::runStudy(spec, so);
+    ASSERT_TRUE(r.complete);
+    flexfold::StudyModeShapeImagesOptions o;
+    o.width_px = 200;
+    o.height_px = 150;
+    const auto all = flexfold::renderStudyModeShapes(spec, so.outDir, r.caseIds, o);
+    ASSERT_EQ(all.size(), 1u);
+    ASSERT_EQ(all[0].modePaths.size(), 2u);
+    const long differ = flexfold::test::countDifferingPixelsOutside(
+        flexfold::Image::readPng(all[0].modePaths[0]),
+        flexfold::Image::readPng(all[0].modePaths[1]), kCaption);
+    std::printf("%s: modes 1 and 2 differ in %ld pixels below the caption\n",
+                all[0].caseId.c_str(), differ);
+    EXPECT_GT(differ, 200 * 150 / 100) << "two modes drawn alike in " << all[0].caseId;
 }
 
 TEST(StudyModeShapes, BadSizesAndOtherStudiesAreRefusedBeforeDrawing) {

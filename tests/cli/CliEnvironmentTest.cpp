@@ -1,6 +1,7 @@
 // The flexfold program under environment faults: an output folder on a
 // full filesystem (a 300 kB tmpfs) or a read-only one, and progress lines
 // written to a file (not a terminal).
+#include "support/ScratchDir.h"
 #include "support/ScratchMount.h"
 #include "support/TestSupport.h"
 
@@ -15,6 +16,9 @@
 using testing::HasSubstr;
 
 namespace {
+// The tests' folders, removed at exit.
+const flexfold::test::ScratchDir scratch("flexfold-cli-environment-");
+
 // A short rigid-fidelity run of the Section 4 wing on servos (no frames).
 std::string writeScenario(const std::string& dir) {
     std::filesystem::create_directories(dir);
@@ -34,7 +38,7 @@ std::string writeScenario(const std::string& dir) {
 }  // namespace
 
 TEST(CliEnvironment, RunOnAFullFilesystemSaysSoAndLeavesNoTemporaryFile) {
-    const std::string work = flexfold::test::tempPath("fullrun");
+    const std::string work = scratch.freshDir("fullrun");
     const std::string scenario = writeScenario(work);
     flexfold::test::ScratchMount m(work + "/out", 300);
     if (!m.mounted) GTEST_SKIP() << "cannot mount a tmpfs here (needs root and CAP_SYS_ADMIN)";
@@ -49,11 +53,10 @@ TEST(CliEnvironment, RunOnAFullFilesystemSaysSoAndLeavesNoTemporaryFile) {
     for (const std::string d : {m.dir, m.dir + "/a", m.dir + "/b"})
         if (std::filesystem::exists(d))
             EXPECT_THAT(flexfold::test::temporaryFilesIn(d), testing::IsEmpty()) << d;
-    std::filesystem::remove_all(work + "/short.toml");
 }
 
 TEST(CliEnvironment, RunIntoAReadOnlyFolderSaysSo) {
-    const std::string work = flexfold::test::tempPath("rorun");
+    const std::string work = scratch.freshDir("rorun");
     const std::string scenario = writeScenario(work);
     flexfold::test::ScratchMount m(work + "/out", 300);
     std::filesystem::create_directories(m.dir + "/run");
@@ -72,7 +75,7 @@ TEST(CliEnvironment, RunIntoAReadOnlyFolderSaysSo) {
 }
 
 TEST(CliEnvironment, ProgressToAFileIsOneLineEach) {
-    const std::string out = flexfold::test::tempPath("spinup-progress");
+    const std::string out = scratch.freshDir("spinup-progress");
     // runCli sends stderr to a file: not a terminal.
     const auto r = flexfold::test::runCli("spinup --duration 3 --out '" + out + "'");
     ASSERT_EQ(r.exitCode, 0) << r.err;
@@ -81,5 +84,4 @@ TEST(CliEnvironment, ProgressToAFileIsOneLineEach) {
     EXPECT_GE(lines, 3) << r.err;
     EXPECT_THAT(r.err, HasSubstr("flexfold spinup:   5%  t = 0.15 s of 3 s"));
     EXPECT_THAT(r.err, HasSubstr("flexfold spinup: 100%  t = 3.00 s of 3 s"));
-    std::filesystem::remove_all(out);
 }

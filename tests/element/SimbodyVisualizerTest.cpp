@@ -3,6 +3,7 @@
 // the display with xwd, and a count of the plate's colour on screen, before
 // and after PlateDecorationGenerator is added.
 #include "flexfold/element/PlateDecorations.h"
+#include "support/ScratchDir.h"
 #include "support/TestSupport.h"
 
 #include <gtest/gtest.h>
@@ -15,6 +16,7 @@
 #include <chrono>
 #include <cstdint>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <thread>
@@ -175,7 +177,9 @@ TEST(SimbodyVisualizer, ShowsThePlateDrawnByTheDecorationGenerator) {
     plate.setModalAmplitudes(s, eta);
     system.realize(s, Stage::Position);
 
-    const std::string file = flexfold::test::tempPath("visualizer.xwd");
+    // The screenshots go to a folder of this process, removed at the end.
+    const flexfold::test::ScratchDir scratch("flexfold-visualizer-test-");
+    const std::string file = scratch.getPath() + "/visualizer.xwd";
     Screenshot shot;
     // Without the generator Simbody draws only its default frames and points.
     viz.report(s);
@@ -196,11 +200,13 @@ TEST(SimbodyVisualizer, ShowsThePlateDrawnByTheDecorationGenerator) {
         ASSERT_TRUE(shot.take(x.display, file)) << "xwd failed";
         after = shot.countOrange();
     }
-    const std::string ppm = flexfold::test::tempPath("visualizer.ppm");
+    // The last screenshot is kept for a person to look at, in test-renders/
+    // of the test's working folder (as the renderer's tests keep theirs).
+    std::filesystem::create_directories("test-renders");
+    const std::string ppm = "test-renders/simbody-visualizer.ppm";
     shot.writePpm(ppm);
     std::printf("simbody-visualizer on %s: %d plate-coloured pixels of %d x %d (before: %d); %s\n",
                 x.display.c_str(), after, shot.width, shot.height, before, ppm.c_str());
     // Zoomed to fit (with the base body's frame) the plate covers a few thousand pixels.
     EXPECT_GT(after, 1000);
-    std::remove(file.c_str());
 }

@@ -5,6 +5,7 @@
 // (fail in CI: FLEXFOLD_REQUIRE_TOOL).
 #include "flexfold/references/CalculixDriver.h"
 
+#include "support/ScratchDir.h"
 #include "support/TestSupport.h"
 
 #include <gtest/gtest.h>
@@ -23,6 +24,9 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+
+// The work folders of the tests that choose where ccx runs, removed at exit.
+const flexfold::test::ScratchDir scratch("flexfold-calculix-test-");
 
 #define REQUIRE_CCX()                                    \
     FLEXFOLD_REQUIRE_TOOL(CalculixDriver::isAvailable(), \
@@ -270,9 +274,7 @@ TEST(CalculixDriver, MissingExecutableIsReported) {
 }
 
 TEST(CalculixDriver, FailedRunKeepsDeckAndReportsExitCode) {
-    const fs::path parent = fs::temp_directory_path() / "flexfold-calculix-test-fail";
-    fs::remove_all(parent);
-    fs::create_directories(parent);
+    const fs::path parent = scratch.freshDir("fail");
     CalculixOptions opt;
     opt.executable = "/bin/false";  // exits 1 without output
     opt.workDirectoryParent = parent.string();
@@ -283,14 +285,11 @@ TEST(CalculixDriver, FailedRunKeepsDeckAndReportsExitCode) {
     ASSERT_NE(at, std::string::npos) << msg;
     const std::string dir = msg.substr(at + 8, msg.find('\n', at) - at - 8);
     EXPECT_TRUE(fs::exists(fs::path(dir) / "job.inp")) << dir;
-    fs::remove_all(parent);
 }
 
 TEST(CalculixDriver, TimeoutKillsCcxWithClearError) {
     REQUIRE_CCX();
-    const fs::path parent = fs::temp_directory_path() / "flexfold-calculix-test-timeout";
-    fs::remove_all(parent);
-    fs::create_directories(parent);
+    const fs::path parent = scratch.freshDir("timeout");
     CalculixOptions opt;
     opt.timeout_s = 0.02;
     opt.workDirectoryParent = parent.string();
@@ -300,21 +299,17 @@ TEST(CalculixDriver, TimeoutKillsCcxWithClearError) {
         CalculixDriver(opt).calcFrequencies(Planform::rectangle(0.3, 0.3), Material(), 5, big);
     });
     EXPECT_NE(msg.find("exceeded the timeout of 0.02 s"), std::string::npos) << msg;
-    fs::remove_all(parent);
 }
 
 TEST(CalculixDriver, SuccessfulRunLeavesNoDirectory) {
     REQUIRE_CCX();
-    const fs::path parent = fs::temp_directory_path() / "flexfold-calculix-test-clean";
-    fs::remove_all(parent);
-    fs::create_directories(parent);
+    const fs::path parent = scratch.freshDir("clean");
     CalculixOptions opt;
     opt.workDirectoryParent = parent.string();
     FeMeshOptions o;
     o.spanwiseElements = o.chordwiseElements = 2;
     CalculixDriver(opt).calcFrequencies(Planform::rectangle(0.3, 0.3), Material(), 1, o);
     EXPECT_TRUE(fs::is_empty(parent));
-    fs::remove_all(parent);
 }
 
 // ------------------------------------------------------ frequencies --------

@@ -1,14 +1,40 @@
 #include "flexfold/render/PlateCameras.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace flexfold {
 
 namespace {
 
-SimTK::Vec3 plateCentre(const Planform& pf) {
-    return SimTK::Vec3(0.5 * pf.span_m, -0.5 * pf.rootChord_m, 0);
+const double kFieldOfView_rad = 30 * SimTK::Pi / 180;
+constexpr double kFitMargin = 1.15;
+// Deflection kept in view, either side of the plane, as a fraction of the
+// planform's larger in-plane size.
+constexpr double kDeflectionAllowance = 0.25;
+
+/** The planform's centre of area c_F, in F (z = 0). */
+SimTK::Vec3 plateCentre(const PlateModel& model) {
+    const Eigen::Vector2d c = model.getCenterOfMass();  // uniform plate: centre of area
+    return SimTK::Vec3(c[0], c[1], 0);
+}
+
+/** The eye's distance from c_F at which the planform's bounding box in F,
+ * deflected by kDeflectionAllowance either side, fits the vertical field of
+ * view with kFitMargin from any direction (its bounding sphere about c_F
+ * fits). */
+double framingDistance(const Planform& pf, const SimTK::Vec3& c_F) {
+    const double a = pf.span_m;
+    const double yMin = std::min(0.0, pf.leadingEdgeY(a));
+    const double yMax = std::max(pf.rootChord_m, pf.trailingEdgeY(a));
+    const double dz = kDeflectionAllowance * std::max(a, yMax - yMin);
+    double radius = 0;
+    for (int k = 0; k < 8; ++k) {
+        const SimTK::Vec3 corner((k & 1) ? a : 0.0, (k & 2) ? yMax : yMin, (k & 4) ? dz : -dz);
+        radius = std::max(radius, (corner - c_F).norm());
+    }
+    return kFitMargin * radius / std::sin(0.5 * kFieldOfView_rad);
 }
 
 std::string joined(const std::vector<std::string>& names) {
@@ -20,18 +46,24 @@ std::string joined(const std::vector<std::string>& names) {
 }  // namespace
 
 Camera makeCameraOnPlate(const FlexiblePlate& plate) {
-    const Planform& pf = plate.getPlateModel().getPlanform();
-    const SimTK::Vec3 target_F = plateCentre(pf);
-    const SimTK::Vec3 dir = SimTK::Vec3(-0.45, -1.0, 0.8) / SimTK::Vec3(-0.45, -1.0, 0.8).norm();
-    const double distance = 3.2 * std::max(pf.span_m, pf.rootChord_m);
+    const PlateModel& model = plate.getPlateModel();
+    const SimTK::Vec3 target_F = plateCentre(model);
+    const SimTK::Vec3 dir = SimTK::Vec3(-0.45, 1.0, 0.8) / SimTK::Vec3(-0.45, 1.0, 0.8).norm();
+    const double distance = framingDistance(model.getPlanform(), target_F);
     return Camera::fixedInBody(plate.getFrame().getMobilizedBodyIndex(), target_F + distance * dir,
-                               target_F, SimTK::Vec3(0, 0, 1), 30 * SimTK::Pi / 180);
+                               target_F, SimTK::Vec3(0, 0, 1), kFieldOfView_rad);
 }
 
 Camera makeCameraFollowingPlate(const FlexiblePlate& plate) {
-    const Planform& pf = plate.getPlateModel().getPlanform();
-    return Camera::followFace(plate.getFrame().getMobilizedBodyIndex(),
-                              SimTK::Vec3(-0.35, -0.55, 1.0), plateCentre(pf));
+    const PlateModel& model = plate.getPlateModel();
+    const SimTK::Vec3 target_F = plateCentre(model);
+    Camera cam = Camera::followFace(plate.getFrame().getMobilizedBodyIndex(),
+                                    SimTK::Vec3(-0.35, 0.55, 1.0), target_F);
+    // Not fitted to the scene, which holds the host model too: framed on
+    // the plate.
+    return cam.setVerticalFieldOfView(kFieldOfView_rad)
+        .setAutoFit(false)
+        .setDistance(framingDistance(model.getPlanform(), target_F));
 }
 
 const std::vector<std::string>& cameraNames() {

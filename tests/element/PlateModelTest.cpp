@@ -203,8 +203,8 @@ TEST(PlateModel, SquareCantileverWithModestBeamBasisMatchesLeissa) {
     const PlateModel pm(Planform::rectangle(0.3, 0.3), material(0.3),
                         options(BasisKind::BeamFunctions, 6, 6));
     for (int i = 0; i < 5; ++i) {
-        std::printf("square CFFF beam 6x6: lambda_%d = %.4f (Leissa %.3f, error %+.1e)\n",
-                    i + 1, pm.getLambda(i), leissa[i], pm.getLambda(i) / leissa[i] - 1);
+        std::printf("square CFFF beam 6x6: lambda_%d = %.4f (Leissa %.3f, error %+.1e)\n", i + 1,
+                    pm.getLambda(i), leissa[i], pm.getLambda(i) / leissa[i] - 1);
         // Measured: within 9.5e-5 of Leissa's four digits (mode 1; the
         // others 2.4e-5 ... 5.1e-5); held to about twice that.
         EXPECT_NEAR(pm.getLambda(i) / leissa[i], 1.0, 2e-4) << "mode " << i + 1;
@@ -649,8 +649,8 @@ TEST(PlateModel, SouthwellCoefficientOfNarrowPlate) {
         const PlateModel pm(Planform::rectangle(1.0, 0.1), material(0.3), options(kind, 8, 3));
         const ModalData md = pm.calcModalData(3);
         const double K = -2.0 * md.F[2](0, 0) / md.Mff(0, 0);
-        std::printf("Southwell coefficient (%s): %.5f (beam 1.1933, error %+.2e)\n",
-                    toString(kind), K, K / 1.1933 - 1);
+        std::printf("Southwell coefficient (%s): %.5f (beam 1.1933, error %+.2e)\n", toString(kind),
+                    K, K / 1.1933 - 1);
         // The plate (nu = 0.3) is not quite the beam: measured +0.50 %
         // (polynomial) and +0.40 % (beam basis); held to about twice that.
         EXPECT_NEAR(K / 1.1933, 1.0, kind == BasisKind::Polynomial ? 0.010 : 0.008)

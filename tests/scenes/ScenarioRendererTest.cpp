@@ -71,8 +71,7 @@ TEST(ScenarioRenderer, DrawsAFramePerIntervalThenTheSheet) {
     // tip deflection), which change with every frame whatever is drawn.
     const auto paths = frames.getFramePaths();
     const long moved = flexfold::test::countDifferingPixelsOutside(
-        flexfold::Image::readPng(paths.front()), flexfold::Image::readPng(paths.back()),
-        kCaption);
+        flexfold::Image::readPng(paths.front()), flexfold::Image::readPng(paths.back()), kCaption);
     std::printf("first and last frames differ in %ld pixels below the caption\n", moved);
     EXPECT_GT(moved, 160 * 120 / 100);  // 1 % of the frame
 

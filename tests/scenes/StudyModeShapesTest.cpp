@@ -147,8 +147,8 @@ reported_modes = 2
     const long differ = flexfold::test::countDifferingPixelsOutside(
         flexfold::Image::readPng(all[0].modePaths[0]),
         flexfold::Image::readPng(all[0].modePaths[1]), kCaption);
-    std::printf("%s: modes 1 and 2 differ in %ld pixels below the caption\n",
-                all[0].caseId.c_str(), differ);
+    std::printf("%s: modes 1 and 2 differ in %ld pixels below the caption\n", all[0].caseId.c_str(),
+                differ);
     EXPECT_GT(differ, 200 * 150 / 100) << "two modes drawn alike in " << all[0].caseId;
 }
 

@@ -587,4 +587,39 @@ double FlexiblePlate::calcConstraintError(const State& s) const {
     return err;
 }
 
+// ------------------------------------ energies and mass properties ----
+
+double FlexiblePlate::calcKineticEnergy(const State& s) const {
+    requireModel(s, "calcKineticEnergy");
+    if (s.getSystemStage() < Stage::Velocity)
+        throw std::logic_error(
+            "FlexiblePlate::calcKineticEnergy: the state is not realized to Velocity stage");
+    const PlateData& d = *data_;
+    // ½ m v·v + m v·(ω × c) + ½ ω·I ω per body, in its own frame (v: origin velocity).
+    auto bodyEnergy = [&](MobilizedBodyIndex b) {
+        const MobilizedBody& mb = d.matter->getMobilizedBody(b);
+        const Rotation& R_GB = mb.getBodyRotation(s);
+        const SpatialVec& V_GB = mb.getBodyVelocity(s);
+        const Vec3 w = ~R_GB * V_GB[0], v = ~R_GB * V_GB[1];
+        const MassProperties& mp = mb.getBodyMassProperties(s);
+        const double m = mp.getMass();
+        return 0.5 * m * dot(v, v) + m * dot(v, w % mp.getMassCenter()) +
+               0.5 * m * dot(w, mp.getUnitInertia() * w);
+    };
+    double T = bodyEnergy(d.lamina);
+    for (MobilizedBodyIndex c : d.carriers) T += bodyEnergy(c);
+    return T;
+}
+
+MassProperties FlexiblePlate::getMassPropertiesInFrame() const {
+    const PlateModel& m = *data_->model;
+    return laminaMassProperties(m.getMass_kg(), m.getCenterOfMass() * m.getMass_kg(),
+                                m.getSecondMoment());
+}
+
+MassProperties FlexiblePlate::getMassPropertiesOnBody() const {
+    // calcTransformedMassProps(X_FB) re-expresses F's mass properties in B.
+    return getMassPropertiesInFrame().calcTransformedMassProps(~data_->X_BF);
+}
+
 }  // namespace flexfold

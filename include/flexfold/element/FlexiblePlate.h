@@ -202,6 +202,25 @@ public:
     /** Largest absolute foreshortening constraint error [m] (0 unless nonlinear). */
     double calcConstraintError(const SimTK::State& state) const;
 
+    // ------------------------------- energies and mass properties ----
+    /** The plate's own kinetic energy in Ground [J]: the Simbody kinetic
+     * energy of its lamina and carriers, that is the plate's part of
+     * System::calcKineticEnergy (the continuum's ½ ∫ m |v_GP|² dA, exactly
+     * in linear fidelity, to third order in η in nonlinear). The host body
+     * B is not included. Throws std::logic_error for a State not realized
+     * to Velocity stage. Together with calcStrainEnergy (the plate's elastic
+     * potential) it is the plate's share of an energy balance. */
+    double calcKineticEnergy(const SimTK::State& state) const;
+    /** Rigid mass properties of the undeformed plate (the whole plate, as in
+     * every fidelity at η = 0): mass ∫ m dA [kg], mass centre in F [m] and
+     * inertia about F's origin, in F [kg m²] (thin lamina in z_F = 0:
+     * I_xx = ∫ m y², I_yy = ∫ m x², I_zz = I_xx + I_yy, I_xy = −∫ m x y). */
+    SimTK::MassProperties getMassPropertiesInFrame() const;
+    /** The same mass properties on the host body B: about B's origin and in
+     * B's frame, the plate placed at X_BF (for controllers and payload
+     * models that lump the plate onto B). */
+    SimTK::MassProperties getMassPropertiesOnBody() const;
+
 private:
     void requireModel(const SimTK::State& state, const char* what) const;
     void checkOwnPoint(const Point& point, const char* what) const;

@@ -241,9 +241,16 @@ StaticSolveResult solveStaticEquilibrium(const MultibodySystem& system, State& s
             const Residual rp = ev.eval(sp), rm = ev.eval(sm);
             J.col(j) = (rp.udot - rm.udot) / (2 * h);
         }
-        Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(J);
-        cod.setThreshold(1e-10);
-        Eigen::VectorXd du = Z * cod.solve(-r.udot);
+        // Truncated-SVD least squares: it never makes the linearised residual
+        // longer (a column-pivoted QR truncation can), and leaves a neutral
+        // direction (σ ≈ 0) alone.
+        const Eigen::JacobiSVD<Eigen::MatrixXd> svdJ(J, Eigen::ComputeThinU | Eigen::ComputeThinV);
+        const Eigen::VectorXd& sj = svdJ.singularValues();
+        const Eigen::VectorXd c = svdJ.matrixU().transpose() * (-r.udot);
+        Eigen::VectorXd y = Eigen::VectorXd::Zero(k);
+        for (int i = 0; i < sj.size(); ++i)
+            if (sj[i] > 1e-10 * sj[0]) y += svdJ.matrixV().col(i) * (c[i] / sj[i]);
+        Eigen::VectorXd du = Z * y;
         if (!du.allFinite())
             throw std::runtime_error("solveStaticEquilibrium: the Newton step is not finite at "
                                      "iteration " +
@@ -286,12 +293,15 @@ StaticSolveResult solveStaticEquilibrium(const MultibodySystem& system, State& s
     out.forceResidualNorm = maxAbs(r.force);
     out.constraintError = r.constraintError;
     out.residualEvaluations = ev.count;
-    out.potentialEnergy_J = system.calcPotentialEnergy(s);  // s is at Dynamics, at rest
+    s.updU() = 0;
+    system.realize(s, Stage::Dynamics);
+    out.potentialEnergy_J = system.calcPotentialEnergy(s);  // at rest
     // Leave the state consistent: free u = 0, prescribed u from the Motions.
     system.realize(s, Stage::Position);
     system.prescribeU(s);
     system.realize(s, Stage::Velocity);
-    state = s;
+    state = s;  // a State copy keeps its realization only through Instance
+    system.realize(state, Stage::Velocity);
     out.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return out;
 }

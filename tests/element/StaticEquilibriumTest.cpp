@@ -102,6 +102,14 @@ double tipDeflection(const PlateModel& pm, const Eigen::VectorXd& eta, double x,
     return w;
 }
 
+// An exception's message on one line, shortened.
+std::string oneLine(const std::exception& e) {
+    std::string m = e.what();
+    for (char& ch : m)
+        if (ch == '\n') ch = ' ';
+    return m.substr(0, 160);
+}
+
 double maxAbsDiff(const Vector& a, const Eigen::VectorXd& b) {
     double e = 0;
     for (int i = 0; i < a.size(); ++i) e = std::max(e, std::abs(a[i] - b[i]));
@@ -147,11 +155,11 @@ TEST(StaticEquilibrium, SliderSpringUnderGravityIsMgOverKWhereLocalEnergyMinimiz
         LocalEnergyMinimizer::minimizeEnergy(system, sl, 1e-10);
     } catch (const std::exception& e) {
         threw = true;
-        what = e.what();
+        what = oneLine(e);
     }
     const double xl = slider.getQ(sl);
     std::printf("slider + spring: LocalEnergyMinimizer %s x = %.15g (error %.3g m)\n",
-                threw ? ("threw (" + what.substr(0, 120) + "),").c_str() : "returned", xl,
+                threw ? ("threw (" + what + "),").c_str() : "returned", xl,
                 xl - exact);
     EXPECT_TRUE(threw || std::abs(xl - exact) > 1e-3 * std::abs(exact))
         << "LocalEnergyMinimizer found x = " << xl << ": has Simbody fixed its gradient sign?";
@@ -183,6 +191,21 @@ TEST(StaticEquilibrium, StripSaggingUnderGravityIsTheBeamAndTheRitzSolution) {
         EXPECT_LT(maxAbsDiff(eta, ritz), 1e-9 * ritz.norm()) << flexfold::toString(fid);
         EXPECT_LE(r.constraintError, 1e-10);
         EXPECT_LE(wp.plate->calcConstraintError(s), 1e-10);
+        if (fid == Fidelity::Linear) {
+            // Simbody's LocalEnergyMinimizer on the same plate (no constraints:
+            // its LBFGS path): the plate's elastic force is a mobility force.
+            State sl = wp.system.getDefaultState();
+            std::string what = "returned";
+            try {
+                LocalEnergyMinimizer::minimizeEnergy(wp.system, sl, 1e-10);
+            } catch (const std::exception& e) {
+                what = "threw (" + oneLine(e) + ")";
+            }
+            const double tipL = wp.plate->calcDeflection(sl, L, 0.5 * c);
+            std::printf("linear strip: LocalEnergyMinimizer %s, tip %.6f mm\n", what.c_str(),
+                        tipL * 1e3);
+            EXPECT_GT(std::abs(tipL / beam - 1), 1e-3) << "LocalEnergyMinimizer found the sag";
+        }
     }
 }
 

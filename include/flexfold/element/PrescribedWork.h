@@ -21,8 +21,8 @@
  *
  * The works are continuous states (Measure::Integrate, z variables of the
  * force subsystem): each integrator step integrates them with the motion
- * to the integrator's accuracy, and they cost one power evaluation per
- * realize(Acceleration), allocating nothing. Units: J, W.
+ * to the integrator's accuracy, at the cost of one evaluation of each
+ * power per realize(Acceleration). Units: J, W.
  */
 #include "SimTKsimbody.h"
 

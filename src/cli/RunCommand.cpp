@@ -56,6 +56,8 @@ void runScenarioCommand(const ScenarioCommandArgs& a) {
     ScenarioRun run(spec);
     std::cerr << "flexfold run: " << a.scenarioFile << " (" << toString(spec.fidelity) << ", "
               << spec.numModes << " modes, " << spec.duration_s << " s) -> " << a.outDir << "\n";
+    for (const std::string& w : run.getWing().getOuterPlate().getWarnings())
+        std::cerr << "flexfold run: warning: outer plate: " << w << "\n";
 
 #ifdef FLEXFOLD_HAVE_RENDER
     std::unique_ptr<ScenarioRenderer> renderer;

@@ -48,6 +48,30 @@ std::vector<double> rowMajor(const Eigen::MatrixXd& M) {
 }  // namespace
 
 namespace {
+// Explicit methods (Runge-Kutta) are stable for h omega up to about 2.8:
+// the highest retained mode sets their step whatever the accuracy.
+constexpr double kExplicitStabilityLimit = 2.8;
+// A top mode this many times the first one is far above the rest.
+constexpr double kStiffModeRatio = 100;
+
+std::vector<std::string> stiffModeWarnings(const PlateModel& model, int n) {
+    std::vector<std::string> w;
+    if (n < 2) return w;
+    const double w1 = model.getNaturalFrequency_rad_s(0), wn = model.getNaturalFrequency_rad_s(n - 1);
+    if (!(wn > kStiffModeRatio * w1)) return w;
+    const double h = kExplicitStabilityLimit / wn;
+    char b[512];
+    std::snprintf(b, sizeof b,
+                  "the highest of the %d retained modes is at %.4g Hz, %.0f times the first "
+                  "(%.4g Hz): an explicit method (rk-merson, rk3, rk-feldberg, verlet) is held "
+                  "at steps of about %.3g s (%.3g steps per simulated second) whatever the "
+                  "accuracy; retain fewer modes or integrate with generalized-alpha",
+                  n, model.getNaturalFrequency_Hz(n - 1), wn / w1, model.getNaturalFrequency_Hz(0),
+                  h, 1 / h);
+    w.push_back(b);
+    return w;
+}
+
 std::string transformText(const Transform& X) {
     std::string t;
     char b[40];
@@ -105,11 +129,26 @@ FlexiblePlate::FlexiblePlate(GeneralForceSubsystem& forces, MobilizedBody& body,
         throw std::invalid_argument(
             "FlexiblePlate: fidelity = " + std::to_string(int(options.fidelity)) +
             " is not one of Fidelity::Rigid, Linear, Nonlinear");
+    if (forces.getSystem().systemTopologyHasBeenRealized())
+        throw std::logic_error(
+            "FlexiblePlate: the System's topology has already been realized; make every plate "
+            "(and add its loads) before the System's realizeTopology(), then call "
+            "realizeTopology() and use the State it returns");
     const int maxModes = std::min(model->getNumModes(), internal::kMaxModes);
-    if (options.numModes < 1 || options.numModes > maxModes)
+    const bool rigid = options.fidelity == Fidelity::Rigid;
+    // The rigid plate uses no mode: any count up to the model's is accepted (so
+    // one scenario runs in every fidelity), 0 included.
+    const int minModes = rigid ? 0 : 1;
+    if (options.numModes < minModes || options.numModes > maxModes)
         throw std::invalid_argument(
             "FlexiblePlate: numModes = " + std::to_string(options.numModes) +
-            " is outside the allowed range [1, " + std::to_string(maxModes) + "]");
+            " is outside the allowed range [" + std::to_string(minModes) + ", " +
+            std::to_string(maxModes) + "] for the " + toString(options.fidelity) + " fidelity");
+    if (rigid && !options.dampingRatio.empty())
+        throw std::invalid_argument(
+            "FlexiblePlate: dampingRatio has " + std::to_string(options.dampingRatio.size()) +
+            " value(s) but the rigid fidelity has no modes to damp; leave it empty for a rigid "
+            "plate");
 
     auto d = std::make_shared<PlateData>();
     d->model = model;
@@ -119,7 +158,7 @@ FlexiblePlate::FlexiblePlate(GeneralForceSubsystem& forces, MobilizedBody& body,
     d->host = body.getMobilizedBodyIndex();
     d->X_BF = X_BF;
 
-    const ModalData md = model->calcModalData(options.numModes);
+    const ModalData md = model->calcModalData(std::max(options.numModes, 1));
     if (options.membraneEnergy) {
         if (options.fidelity != Fidelity::Nonlinear)
             throw std::invalid_argument(
@@ -133,8 +172,6 @@ FlexiblePlate::FlexiblePlate(GeneralForceSubsystem& forces, MobilizedBody& body,
                     md.membraneQuartic.data() + md.membraneQuartic.size());
     }
     if (options.fidelity == Fidelity::Rigid) {
-        // Damping ratios are still checked so that a scenario is valid in every fidelity.
-        EquivalentMechanism::build(md, options.dampingRatio, false);
         d->n = 0;
         MobilizedBody::Weld lamina(
             body, X_BF,
@@ -200,7 +237,12 @@ FlexiblePlate::FlexiblePlate(GeneralForceSubsystem& forces, MobilizedBody& body,
     }
     Force::Custom(forces, new internal::PlateElasticForce(d));
     if (nonlinear) Constraint::Custom(new internal::PlateForeshorteningConstraint(matter, d));
+    d->warnings = stiffModeWarnings(*model, n);
     data_ = d;
+}
+
+const std::vector<std::string>& FlexiblePlate::getWarnings() const {
+    return data_->warnings;
 }
 
 Fidelity FlexiblePlate::getFidelity() const {
@@ -246,6 +288,7 @@ UIndex FlexiblePlate::getFirstUIndex(const State& s) const {
     return data_->numQ ? UIndex(data_->firstCarrierU(s)) : UIndex();
 }
 std::vector<QIndex> FlexiblePlate::getQIndices(const State& s) const {
+    requireModel(s, "getQIndices");
     std::vector<QIndex> q;
     if (data_->numQ == 0) return q;
     const int q0 = getFirstQIndex(s);
@@ -253,6 +296,7 @@ std::vector<QIndex> FlexiblePlate::getQIndices(const State& s) const {
     return q;
 }
 std::vector<UIndex> FlexiblePlate::getUIndices(const State& s) const {
+    requireModel(s, "getUIndices");
     std::vector<UIndex> u;
     if (data_->numQ == 0) return u;
     const int u0 = getFirstUIndex(s);
@@ -260,11 +304,13 @@ std::vector<UIndex> FlexiblePlate::getUIndices(const State& s) const {
     return u;
 }
 bool FlexiblePlate::ownsQ(const State& s, QIndex q) const {
+    requireModel(s, "ownsQ");
     if (data_->numQ == 0 || !q.isValid()) return false;
     const int q0 = getFirstQIndex(s);
     return q >= q0 && q < q0 + data_->numQ;
 }
 bool FlexiblePlate::ownsU(const State& s, UIndex u) const {
+    requireModel(s, "ownsU");
     if (data_->numQ == 0 || !u.isValid()) return false;
     const int u0 = getFirstUIndex(s);
     return u >= u0 && u < u0 + data_->numQ;

@@ -54,7 +54,9 @@ ScenarioRun::ScenarioRun(const ScenarioSpec& spec) : impl_(std::make_unique<Impl
         FoldingWingOptions o;
         o.plate.fidelity = spec.fidelity;
         o.plate.numModes = spec.numModes;
-        if (spec.dampingRatio > 0) o.plate.dampingRatio = {spec.dampingRatio};
+        // A rigid plate has no modes to damp (FlexiblePlate refuses the ratio).
+        if (spec.dampingRatio > 0 && spec.fidelity != Fidelity::Rigid)
+            o.plate.dampingRatio = {spec.dampingRatio};
         for (const ScenarioHinge& h : spec.hinges) {
             HingeActuation a = h.actuation;
             a.torque = h.torque.toFunction();

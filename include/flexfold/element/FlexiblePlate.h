@@ -35,6 +35,7 @@
 
 #include <functional>
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace flexfold {
@@ -52,7 +53,9 @@ const char* toString(Fidelity f);
 struct FlexiblePlateOptions {
     Fidelity fidelity = Fidelity::Nonlinear;
     /** Ritz modes retained: 1..min(PlateModel::getNumModes(), kMaxPlateModes)
-     * in rigid and linear fidelity. The nonlinear fidelity needs at least 3
+     * in linear and nonlinear fidelity. The rigid fidelity retains none (its
+     * getNumModes() is 0) and accepts any count from 0 to that maximum, so that
+     * one set of options serves every fidelity. The nonlinear fidelity needs at least 3
      * for a plate: its foreshortening constraint holds three carriers that
      * must span a triangle (the constructor refuses fewer with a message
      * saying so; a beam-like basis, whose collinear carriers reproduce the
@@ -60,10 +63,14 @@ struct FlexiblePlateOptions {
      * to 0.1 % with 3 modes (docs/spin-studies.md); retain the modes whose
      * frequencies the motion reaches. Explicit integrators run at the
      * stability limit of the highest retained mode: use accuracy 1e-6 or
-     * tighter (looser is not cheaper; docs/composing.md, section 5). */
+     * tighter (looser is not cheaper; docs/composing.md, section 5). When the
+     * highest retained mode is more than 100 times the first, the plate
+     * records a warning naming it and the explicit step it forces
+     * (FlexiblePlate::getWarnings()). */
     int numModes = 6;
     /** Modal damping ratio per Ritz mode (one value for all, or one per
-     * mode, or empty for none); each in [0, 10). */
+     * mode, or empty for none); each in [0, 10). Must be empty in rigid
+     * fidelity (no modes: refused rather than ignored). */
     std::vector<double> dampingRatio;
     /** Nonlinear fidelity with a membrane-model plate only: add the quartic
      * membrane energy V4(η) (stretching the foreshortened surface cannot
@@ -85,7 +92,9 @@ public:
      * (the transform of F in B's body frame). Throws std::invalid_argument
      * for a non-finite or non-orthonormal X_BF, bad options (numModes out of
      * range, the body belonging to another System than forces) and when the
-     * nonlinear mechanism cannot be built (see EquivalentMechanism::build). */
+     * nonlinear mechanism cannot be built (see EquivalentMechanism::build);
+     * std::logic_error once the System's topology has been realized (make
+     * every plate before realizeTopology()). */
     FlexiblePlate(SimTK::GeneralForceSubsystem& forces, SimTK::MobilizedBody& body,
                   const SimTK::Transform& X_BF, std::shared_ptr<const PlateModel> model,
                   const FlexiblePlateOptions& options = FlexiblePlateOptions());
@@ -95,7 +104,13 @@ public:
                   const FlexiblePlateOptions& options = FlexiblePlateOptions());
 
     Fidelity getFidelity() const;
+    /** The modes the plate retains: options.numModes in linear and
+     * nonlinear fidelity, 0 in rigid fidelity. */
     int getNumModes() const;
+    /** What construction found questionable but allowed, one sentence each
+     * (today: a top retained mode far above the first, with the explicit step
+     * it forces). Empty when nothing was found. */
+    const std::vector<std::string>& getWarnings() const;
     const PlateModel& getPlateModel() const;
     const EquivalentMechanism& getMechanism() const;
     /** The host MobilizedBody B the plate was attached to. */
@@ -119,7 +134,9 @@ public:
      * consistently only through setModalAmplitudes / setModalRates /
      * setUndeformed: a loop that sets every q of a System (for example to
      * random values) must skip those for which ownsQ() is true, or reset the
-     * plate afterwards. Index queries need the State realised to Model. */
+     * plate afterwards. The index queries (getFirstQIndex ... ownsU) need the
+     * State realized to Model and throw std::logic_error otherwise, in every
+     * fidelity. */
     int getNumQ() const;
     int getNumU() const;
     /** First q (u) index of the plate's coordinates; invalid if it has none. */

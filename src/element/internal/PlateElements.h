@@ -45,6 +45,8 @@ struct PlateData {
     /** Quartic membrane tensor W (P×P, P = n(n+1)/2, symmetric); empty unless
      * options.membraneEnergy. */
     std::vector<double> W;
+    /** What the plate's construction found questionable but allowed. */
+    std::vector<std::string> warnings;
 
     /** First q (= u) index of carrier 0 in this state. */
     int firstCarrierQ(const SimTK::State& s) const;

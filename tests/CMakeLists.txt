@@ -123,3 +123,11 @@ add_test(NAME Layering.NoLayerIncludesOneAboveIt
 add_test(NAME Layering.CheckerCatchesAnUpwardInclude
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DSELF_TEST=ON
     -P ${CMAKE_CURRENT_SOURCE_DIR}/build/CheckLayering.cmake)
+
+# docs/composing.md's closed-loop example: a deck on a driven parallelogram
+# lift; its printed assembly, projection and energy figures are checked.
+add_test(NAME ExampleClosedLoopDeck.Runs
+  COMMAND ${CMAKE_COMMAND} -DEXAMPLE=$<TARGET_FILE:ExampleClosedLoopDeck>
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/build/ClosedLoopExample.cmake)
+set_tests_properties(ExampleClosedLoopDeck.Runs PROPERTIES TIMEOUT 600)
+add_dependencies(flexfold_tests ExampleClosedLoopDeck)

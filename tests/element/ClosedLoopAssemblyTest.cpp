@@ -173,6 +173,21 @@ TEST(ClosedLoopAssembly, AFreeDriverKeepsItsAngleOnlyWhenLocked) {
     EXPECT_LE(relativeChange(lift.deck->getModalAmplitudes(held), eta0), 1e-12);
 }
 
+TEST(ClosedLoopAssembly, AGuessFarFromTheClosureMayLandOnTheOtherBranch) {
+    // Crank locked at 0.25 rad, coupler and rocker guessed at 0: the
+    // Assembler closes the loop on the crossed (anti-parallelogram) branch.
+    Lift lift(false);
+    State s = lift.guess(0.25, deflection());
+    Assembler assembler(lift.system);
+    assembler.lockMobilizer(lift.crank);
+    assembler.setErrorTolerance(1e-10);
+    assembler.assemble(s);
+    std::printf("far guess: loop error %.2e m, rocker q - crank q = %.4f rad\n", lift.loopError(s),
+                lift.rocker.getQ(s) - lift.crank.getQ(s));
+    EXPECT_LE(lift.loopError(s), 1e-10);
+    EXPECT_GT(lift.closureError(s), 0.1);
+}
+
 TEST(ClosedLoopAssembly, ProjectUKeepsAHandSetSpeedOnlyWhenLockedAndRatesSetThroughThePlate) {
     Lift lift(false);
     State s = lift.guess(0.25, deflection());

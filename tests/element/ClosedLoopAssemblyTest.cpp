@@ -136,6 +136,19 @@ TEST(ClosedLoopAssembly, AssemblerKeepsASetDeflectionAndClosesTheLoopToItsTolera
     EXPECT_LE(lift.loopError(right), 1e-10);
     EXPECT_LE(lift.closureError(right), 1e-9);
     EXPECT_NEAR(lift.crank.getQ(right), 0, 1e-15);  // held at the Motion's q(0)
+    // System::projectQ from the same guess (the Motion's q prescribed first)
+    // leaves the deck alone too.
+    State projected = guess;
+    lift.system.realize(projected, Stage::Time);
+    lift.system.prescribeQ(projected);
+    lift.system.realize(projected, Stage::Position);
+    lift.system.projectQ(projected, 1e-12);
+    std::printf("projectQ: loop error %.2e m, deflection changed by %.2e\n",
+                lift.loopError(projected),
+                relativeChange(lift.deck->getModalAmplitudes(projected), eta0));
+    EXPECT_LE(lift.loopError(projected), 1e-12);
+    EXPECT_LE(lift.closureError(projected), 1e-9);
+    EXPECT_LE(relativeChange(lift.deck->getModalAmplitudes(projected), eta0), 1e-12);
     // The default tolerance leaves the loop open (2.5e-5 m measured).
     EXPECT_GT(lift.loopError(naive), 1e-6);
     EXPECT_LE(lift.loopError(naive), 1e-4);

@@ -82,13 +82,13 @@ int main(int argc, char** argv) {
         // Plate frame F on the coupler: span (x_F) out of the plane (z), chord
         // (y_F) along the coupler (x), normal (z_F) up (y); root leading edge
         // 0.05 m along the coupler.
-        flexfold::Material steelish;  // 10 GPa, 1600 kg/m^3, nu 0.3
-        steelish.thickness_m = 0.004;
+        flexfold::Material panel;  // 10 GPa, 1600 kg/m^3, nu 0.3 (the defaults), 4 mm
+        panel.thickness_m = 0.004;
         flexfold::PlateModelOptions basis;
         basis.spanwiseFunctions = 4;
         basis.chordwiseFunctions = 3;
         auto model = std::make_shared<flexfold::PlateModel>(flexfold::Planform::rectangle(0.3, 0.3),
-                                                            steelish, basis);
+                                                            panel, basis);
         flexfold::FlexiblePlateOptions po;
         po.fidelity = flexfold::Fidelity::Nonlinear;
         po.numModes = 4;

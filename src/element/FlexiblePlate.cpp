@@ -178,6 +178,7 @@ FlexiblePlate::FlexiblePlate(GeneralForceSubsystem& forces, MobilizedBody& body,
             Body::Rigid(laminaMassProperties(md.mass_kg, md.firstMoment, md.secondMoment)),
             Transform());
         d->lamina = d->frame = lamina.getMobilizedBodyIndex();
+        d->warnings = model->getWarnings();
         data_ = d;
         return;
     }
@@ -237,7 +238,8 @@ FlexiblePlate::FlexiblePlate(GeneralForceSubsystem& forces, MobilizedBody& body,
     }
     Force::Custom(forces, new internal::PlateElasticForce(d));
     if (nonlinear) Constraint::Custom(new internal::PlateForeshorteningConstraint(matter, d));
-    d->warnings = stiffModeWarnings(*model, n);
+    d->warnings = model->getWarnings();
+    for (std::string& w : stiffModeWarnings(*model, n)) d->warnings.push_back(std::move(w));
     data_ = d;
 }
 

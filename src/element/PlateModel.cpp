@@ -761,12 +761,55 @@ void PlateModel::Impl::fixSigns() {
     }
 }
 
+namespace {
+// The Kirchhoff limits of PlateModel.h, with the ratios in the messages.
+void checkThinPlate(const Planform& pf, const Material& mat, std::vector<std::string>& warnings) {
+    const double h = mat.thickness_m, a = pf.span_m;
+    const double c = std::min(pf.rootChord_m, pf.tipChord());
+    const double size = std::max({a, pf.rootChord_m, pf.tipChord()});
+    const std::string dims = "thickness h = " + formatNumber(h) + " m, span a = " +
+                             formatNumber(a) + " m, smallest chord c = " + formatNumber(c) + " m";
+    if (h / a > PlateModel::kMaxThicknessToSpan)
+        fail("PlateModel: h/a = " + formatNumber(h / a) + " (" + dims +
+             ") is above the thin-plate limit " + formatNumber(PlateModel::kMaxThicknessToSpan) +
+             " of the Kirchhoff model (shear deformation and rotary inertia neglected)");
+    if (h >= c)
+        fail("PlateModel: h/c = " + formatNumber(h / c) + " (" + dims +
+             "): the plate is thicker than its chord, which is no plate; allowed: h < c");
+    if (h / size < PlateModel::kMinThicknessToSize)
+        fail("PlateModel: h / max(a, c) = " + formatNumber(h / size) + " (" + dims +
+             ") is below " + formatNumber(PlateModel::kMinThicknessToSize) +
+             ": a film, whose deflections are many thicknesses, where membrane stretching "
+             "(not in the model) governs");
+    if (h / a > PlateModel::kWarnThicknessToSpan)
+        warnings.push_back("h/a = " + formatNumber(h / a) + " (" + dims + ") is above " +
+                           formatNumber(PlateModel::kWarnThicknessToSpan) +
+                           ": the Kirchhoff model neglects shear and rotary inertia, so its "
+                           "bending frequencies come out high by a per cent or more");
+    if (h / c > PlateModel::kWarnThicknessToChord)
+        warnings.push_back("h/c = " + formatNumber(h / c) + " (" + dims + ") is above " +
+                           formatNumber(PlateModel::kWarnThicknessToChord) +
+                           ": chordwise bending and twist modes lose accuracy (shear "
+                           "neglected)");
+    if (h / size < PlateModel::kWarnThicknessToSize)
+        warnings.push_back("h / max(a, c) = " + formatNumber(h / size) + " (" + dims +
+                           ") is below " + formatNumber(PlateModel::kWarnThicknessToSize) +
+                           ": deflections beyond about the thickness bring membrane stretching "
+                           "that the bending model leaves out");
+}
+}  // namespace
+
+const std::vector<std::string>& PlateModel::getWarnings() const {
+    return warnings_;
+}
+
 PlateModel::PlateModel(const Planform& planform, const Material& material,
                        const PlateModelOptions& options)
     : planform_(planform), material_(material), options_(options) {
     planform_.validate();
     material_.validate();
     options_.validate();
+    checkThinPlate(planform_, material_, warnings_);
     auto impl = std::make_shared<Impl>(planform_, options_);
     Impl& I = *impl;
     I.ns = options_.spanwiseFunctions;

@@ -606,16 +606,22 @@ TEST(FlexiblePlate, MembraneEnergyEntersTheElasticForceWithItsGradient) {
             (system.calcPotentialEnergy(sp) - system.calcPotentialEnergy(sm)) / (2 * h);
         EXPECT_NEAR(f[j], -dV, 1e-6 * (1 + std::abs(dV))) << "coordinate " << j;
     }
-    // Refused where it has no meaning.
+    // Refused where it has no meaning (on a System not yet realized: a plate
+    // made after realizeTopology is refused for that alone).
+    MultibodySystem system2;
+    SimbodyMatterSubsystem matter2(system2);
+    GeneralForceSubsystem forces2(system2);
+    MobilizedBody::Weld frame2(matter2.Ground(),
+                               Body::Rigid(MassProperties(1, Vec3(0), Inertia(1))));
     auto fibre = makePlate(0.3, 0.3, 0.3, 4, 3);
     try {
-        FlexiblePlate p(forces, frame, fibre, o);
+        FlexiblePlate p(forces2, frame2, fibre, o);
         FAIL();
     } catch (const std::invalid_argument& ex) {
         EXPECT_THAT(ex.what(), HasSubstr("membrane foreshortening model"));
     }
     o.fidelity = Fidelity::Linear;
-    EXPECT_THROW(FlexiblePlate(forces, frame, model, o), std::invalid_argument);
+    EXPECT_THROW(FlexiblePlate(forces2, frame2, model, o), std::invalid_argument);
 }
 
 TEST(FlexiblePlate, BadUseIsRefusedClearly) {

@@ -153,4 +153,45 @@ TEST(FlexiblePlateTraps, ATopModeFarAboveTheFirstIsReportedWithTheStepItForces) 
     EXPECT_TRUE(p6.getWarnings().empty());
 }
 
+TEST(FlexiblePlateTraps, ThinPlateLimitsAreRefusedOutsideAndWarnedNear) {
+    // The cases users made: 1e-9 m and 0.5 m (thicker than the chord) on a
+    // 0.4 m x 0.3 m plate, and a 0.2 m plate on a 0.3 m span.
+    auto make = [](double span, double chord, double h) {
+        Material mat;
+        mat.thickness_m = h;
+        PlateModelOptions opt;
+        opt.spanwiseFunctions = 3;
+        opt.chordwiseFunctions = 2;
+        return std::make_shared<PlateModel>(Planform::rectangle(span, chord), mat, opt);
+    };
+    EXPECT_THAT(messageOf<std::invalid_argument>([&] { make(0.4, 0.3, 1e-9); }),
+                HasSubstr("h / max(a, c) = 2.5e-09"));
+    EXPECT_THAT(messageOf<std::invalid_argument>([&] { make(10, 0.3, 0.5); }),
+                HasSubstr("thicker than its chord"));
+    EXPECT_THAT(messageOf<std::invalid_argument>([&] { make(0.3, 0.8, 0.2); }),
+                HasSubstr("h/a = 0.6666666667"));
+    EXPECT_THAT(messageOf<std::invalid_argument>([&] { make(0.3, 0.8, 0.2); }),
+                HasSubstr("above the thin-plate limit 0.1"));
+    // Near the limits: accepted with a warning that FlexiblePlate passes on.
+    const auto thick = make(0.3, 0.3, 0.02);  // h/a = h/c = 0.067
+    ASSERT_EQ(thick->getWarnings().size(), 1u);
+    EXPECT_THAT(thick->getWarnings()[0], HasSubstr("h/a = 0.06666666667"));
+    const auto strip = make(0.5, 0.015, 0.002);  // a beam-like strip: h/c = 0.13
+    ASSERT_EQ(strip->getWarnings().size(), 1u);
+    EXPECT_THAT(strip->getWarnings()[0], HasSubstr("h/c = 0.1333333333"));
+    const auto foil = make(0.4, 0.3, 2e-5);
+    ASSERT_EQ(foil->getWarnings().size(), 1u);
+    EXPECT_THAT(foil->getWarnings()[0], HasSubstr("membrane stretching"));
+    EXPECT_TRUE(make(0.4, 0.3, 0.002)->getWarnings().empty());
+    for (Fidelity f : {Fidelity::Rigid, Fidelity::Linear}) {
+        Host h;
+        FlexiblePlateOptions o;
+        o.fidelity = f;
+        o.numModes = 4;
+        FlexiblePlate p(h.forces, h.body, thick, o);
+        ASSERT_FALSE(p.getWarnings().empty()) << toString(f);
+        EXPECT_EQ(p.getWarnings()[0], thick->getWarnings()[0]) << toString(f);
+    }
+}
+
 }  // namespace flexfold_test

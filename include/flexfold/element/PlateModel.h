@@ -279,10 +279,26 @@ public:
      * (Q_i = ∫ p φ_i dA), first n modes: η = K⁻¹ Q. */
     Eigen::VectorXd solveStatic(const Eigen::VectorXd& Q) const;
 
+    /** Thin-plate (Kirchhoff) limits, checked at construction with h the
+     * thickness, a the span and c the smaller of the root and tip chords:
+     * refused (std::invalid_argument naming the ratio) when h/a > 0.1, h ≥ c
+     * (not a plate) or h / max(a, c) < 1e-6 (a film: any deflection is many
+     * thicknesses, where membrane stretching the model leaves out governs);
+     * warned of (getWarnings()) when h/a > 0.05 (shear and rotary inertia
+     * neglected: the bending frequencies come out high by about a per cent
+     * and more), h/c > 0.1 (the same for chordwise bending and twist) or
+     * h / max(a, c) < 1e-4. */
+    static constexpr double kMaxThicknessToSpan = 0.1, kWarnThicknessToSpan = 0.05,
+                            kWarnThicknessToChord = 0.1, kMinThicknessToSize = 1e-6,
+                            kWarnThicknessToSize = 1e-4;
+    /** What construction found questionable but allowed, one sentence each. */
+    const std::vector<std::string>& getWarnings() const;
+
 private:
     Planform planform_;
     Material material_;
     PlateModelOptions options_;
+    std::vector<std::string> warnings_;
     struct Impl;
     std::shared_ptr<const Impl> impl_;
 };

@@ -132,7 +132,7 @@ RunSampler::RunSampler(const ScenarioSpec& spec, const MultibodySystem& system,
       wing_(wing),
       work_(work),
       health_(maxConstraintError_m, spec.maxConstraintErrorFactor, spec.maxEnergyGrowth),
-      validity_(wing.getOuterPlate()) {
+      validity_(wing.getOuterPlate(), PlateValidityLimits()) {
     // Energies need Dynamics; a prescribed hinge's torque is the motion's
     // generalized force, known at Acceleration only (FoldingWing::calcHingeTorque).
     for (const ScenarioHinge& h : spec.hinges)
@@ -160,8 +160,7 @@ void RunSampler::begin(const RunControl& control) {
     maxW_ = tMaxW_ = lastW_ = 0;
     lastAngles_.clear();
     nextProgress_ = 1;
-    worstValidity_ = PlateValidity();
-    tWorstValidity_ = 0;
+    validity_.reset();
 }
 
 void RunSampler::checkStop(double t) const {
@@ -186,11 +185,7 @@ void RunSampler::sample(const State& s) {
     const double constraintError = plate.calcConstraintError(s);
     health_.checkConstraintError(constraintError, t);
     health_.checkEnergyBalance(ledger_, samples_, t);
-    const PlateValidity v = validity_.check(s);
-    if (samples_ == 0 || &PlateValidityMonitor::worse(worstValidity_, v) == &v) {
-        worstValidity_ = v;
-        tWorstValidity_ = t;
-    }
+    validity_.update(s);
     lastW_ = w;
     if (std::abs(w) > maxW_) {
         maxW_ = std::abs(w);

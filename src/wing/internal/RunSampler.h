@@ -5,6 +5,7 @@
 // (the CSV rows), driven by RunSampler, which a PeriodicEventReporter calls
 // at every report time. Progress goes through the run's RunControl.
 #include "flexfold/element/PlateValidity.h"
+#include "flexfold/element/PlateWatch.h"
 #include "flexfold/util/RunControl.h"
 #include "flexfold/wing/FoldingWing.h"
 #include "flexfold/wing/ScenarioSpec.h"
@@ -114,9 +115,10 @@ public:
     double getTimeOfMaxTipDeflection() const { return tMaxW_; }
     double getLastTipDeflection() const { return lastW_; }
     const std::vector<double>& getLastAngles_deg() const { return lastAngles_; }
-    /** The worst validity of the outer plate over the samples, and when. */
-    const PlateValidity& getWorstValidity() const { return worstValidity_; }
-    double getTimeOfWorstValidity() const { return tWorstValidity_; }
+    /** The worst validity of the outer plate over the samples, and when
+     * (PlateWatch's tracker: the same checks as a PlateWatch). */
+    const PlateValidity& getWorstValidity() const { return validity_.getWorst(); }
+    double getTimeOfWorstValidity() const { return validity_.getTimeOfWorst(); }
 
 private:
     const ScenarioSpec& spec_;
@@ -133,9 +135,7 @@ private:
     double maxW_ = 0, tMaxW_ = 0, lastW_ = 0;
     std::vector<double> lastAngles_;
     int nextProgress_ = 1;
-    PlateValidityMonitor validity_;
-    PlateValidity worstValidity_;
-    double tWorstValidity_ = 0;
+    PlateValidityTracker validity_;
 };
 
 }  // namespace internal

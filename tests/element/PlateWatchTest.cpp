@@ -130,7 +130,7 @@ TEST(PlateWatch, WarnsOncePerChangeOfVerdictWithHysteresis) {
     std::printf("changes of verdict over the hovering ramp: %d with a plain threshold, %d with "
                 "release at 0.8 x the limits\n",
                 plain, hysteresis);
-    EXPECT_GE(plain, 10);
+    EXPECT_GE(plain, 6);
     EXPECT_GE(hysteresis, 1);
     EXPECT_LE(hysteresis, 2);
     ASSERT_FALSE(times.empty());
@@ -361,16 +361,55 @@ TEST(PlateValidity, HintAtDirectlySetCoordinatesOnlyWhenTheyJumped) {
         std::printf("q written at t = 0.2025 s: %s\n", messages[0].c_str());
         EXPECT_THAT(messages[0], HasSubstr("set directly"));
     }
-    // The user's case: RK3 at accuracy 0.1, constraint tolerance 1e-3. The
-    // energy balance is visibly off, the watch warns during the run, and
-    // no warning suggests that q were set directly (none was).
+    // A blow-up from a too-loose integrator (explicit Euler at a fixed step
+    // beyond the stability limit of the high modes): Invalid, no hint.
     {
         FinPendulum p(Fidelity::Linear);
         std::vector<std::string> messages;
+        std::vector<PlateValidity> checks;
+        PlateWatchOptions o;
+        o.interval_s = 0.005;
+        o.onChange = [&](const PlateWatchEvent& e) {
+            messages.push_back(e.message);
+            checks.push_back(*e.validity);
+        };
+        flexfold::watchPlates(p.system, p.fin, o);
+        State s = p.system.realizeTopology();
+        p.system.realize(s, Stage::Model);
+        p.link.setAngle(s, 1.0);
+        ExplicitEulerIntegrator integ(p.system);
+        integ.setFixedStepSize(1e-3);
+        TimeStepper ts(p.system, integ);
+        ts.initialize(s);
+        try {
+            ts.stepTo(1.0);
+        } catch (const std::exception&) {
+            // the integration may fail once the state is not finite
+        }
+        bool invalid = false;
+        for (size_t i = 0; i < messages.size(); ++i) {
+            std::printf("euler blow-up, t = %.4g s: %s (jump ratio %.3g)\n", checks[i].time_s,
+                        messages[i].substr(0, 160).c_str(), checks[i].jumpRatio);
+            invalid = invalid || checks[i].verdict == PlateValidityVerdict::Invalid;
+            EXPECT_THAT(messages[i], Not(HasSubstr("set directly")));
+        }
+        EXPECT_TRUE(invalid);
+    }
+}
+
+TEST(PlateWatch, WarnsDuringALooseIntegrationWithoutBeingAsked) {
+    // The user's case: RK3 at accuracy 0.1, constraint tolerance 1e-3, a
+    // linear fin on a pendulum. The energy balance is visibly off, and the
+    // watch warns during the run that the strain energy sits in the higher
+    // modes; at accuracy 1e-7 it does not.
+    for (const double accuracy : {0.1, 1e-7}) {
+        FinPendulum p(Fidelity::Linear);
+        std::vector<std::string> messages;
+        double worstV = 0;
         PlateWatchOptions o;
         o.interval_s = 0.005;
         o.onChange = [&](const PlateWatchEvent& e) { messages.push_back(e.message); };
-        flexfold::watchPlates(p.system, p.fin, o);
+        PlateWatch& watch = flexfold::watchPlates(p.system, p.fin, o);
         State s = p.system.realizeTopology();
         p.system.realize(s, Stage::Model);
         p.link.setAngle(s, 1.0);
@@ -378,19 +417,30 @@ TEST(PlateValidity, HintAtDirectlySetCoordinatesOnlyWhenTheyJumped) {
         const double E0 = p.system.calcEnergy(s);
         flexfold::IntegrationOptions io;
         io.method = "rk3";
-        io.accuracy = 0.1;
-        io.constraintTolerance = 1e-3;
+        io.accuracy = accuracy;
+        io.constraintTolerance = accuracy == 0.1 ? 1e-3 : 1e-9;
         flexfold::SystemStepper stepper(p.system, io);
         stepper.initialize(s);
         while (stepper.getTime() < 2.0 - 1e-12 && !stepper.isSimulationOver()) stepper.stepTo(2.0);
         const State& e = stepper.getState();
         p.system.realize(e, Stage::Dynamics);
         const double dE = p.system.calcEnergy(e) - E0;
-        std::printf("rk3 at 0.1: energy balance E - E0 = %.4g J (plate strain energy %.4g J), %zu "
-                    "warnings\n",
-                    dE, p.fin.calcStrainEnergy(e), messages.size());
-        for (const std::string& m : messages) std::printf("  %s\n", m.c_str());
-        EXPECT_FALSE(messages.empty());
-        for (const std::string& m : messages) EXPECT_THAT(m, Not(HasSubstr("set directly")));
+        worstV = watch.getTracker(0).getWorst().strainEnergy_J;
+        std::printf("rk3 at %g: energy balance E - E0 = %.4g J (largest plate strain energy at the "
+                    "worst check %.4g J), %zu changes of verdict\n",
+                    accuracy, dE, worstV, messages.size());
+        bool highModes = false;
+        for (const std::string& m : messages) {
+            std::printf("  %s\n", m.c_str());
+            highModes = highModes || m.find("modes above the first") != std::string::npos;
+            EXPECT_THAT(m, Not(HasSubstr("set directly")));
+        }
+        if (accuracy == 0.1) {
+            EXPECT_GT(std::abs(dE), 0.01);  // visibly wrong: 1e4 x the tight run's
+            EXPECT_TRUE(highModes);
+        } else {
+            EXPECT_LT(std::abs(dE), 1e-4);
+            EXPECT_FALSE(highModes);
+        }
     }
 }

@@ -362,6 +362,12 @@ TEST(PlateValidity, VerdictFollowsTheDeflectionLimits) {
             1e-9 * v.strainEnergy_J);
         EXPECT_NEAR(v.estimatedPeakError, 1.03 * c.r * c.r, 1e-3 * c.r * c.r);
         EXPECT_FALSE(v.message.empty());
+        // The limits are the theory's accuracy, not the plate's deflection
+        // limit, and a check without a previous one cannot tell that q were
+        // written: no such hint.
+        EXPECT_THAT(v.message, HasSubstr("not a deflection limit of the plate")) << v.message;
+        EXPECT_THAT(v.message, HasSubstr("geometrically exact deflection"));
+        EXPECT_THAT(v.message, ::testing::Not(HasSubstr("set directly")));
     }
     // A higher mode at the same |w| carries more energy: flagged earlier.
     w.setMode(3, 0.05);
@@ -417,6 +423,20 @@ TEST(PlateValidity, RigidIsValidAndBadLimitsAreRefused) {
         ADD_FAILURE() << "accepted limits out of order";
     } catch (const std::invalid_argument& e) {
         EXPECT_THAT(e.what(), HasSubstr("invalidDeflectionRatio"));
+    }
+    bad = flexfold::PlateValidityLimits();
+    bad.invalidLinearFrequencyError = 0.005;  // below the degraded limit 0.01
+    try {
+        PlateValidityMonitor m(w.plate, bad);
+        ADD_FAILURE() << "accepted frequency-error limits out of order";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_THAT(e.what(), HasSubstr("invalidLinearFrequencyError = 0.005"));
+    }
+    try {
+        monitor.classify(monitor.check(w.s), -1);
+        ADD_FAILURE() << "accepted limitScale -1";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_THAT(e.what(), HasSubstr("limitScale = -1"));
     }
     bad = flexfold::PlateValidityLimits();
     bad.degradedConstraintRatio = -1;

@@ -444,3 +444,42 @@ TEST(PlateWatch, WarnsDuringALooseIntegrationWithoutBeingAsked) {
         }
     }
 }
+
+TEST(PlateWatch, WarnsAboutTheConstraintErrorOfALooseNonlinearRun) {
+    // The nonlinear fin at the user's settings (RK3, accuracy 0.1,
+    // constraint tolerance 1e-3): the foreshortening constraint error is
+    // reported during the run; at 1e-7 / 1e-9 it is not.
+    for (const double accuracy : {0.1, 1e-7}) {
+        FinPendulum p(Fidelity::Nonlinear);
+        std::vector<std::string> messages;
+        PlateWatchOptions o;
+        o.interval_s = 0.005;
+        o.onChange = [&](const PlateWatchEvent& e) { messages.push_back(e.message); };
+        PlateWatch& watch = flexfold::watchPlates(p.system, p.fin, o);
+        State s = p.system.realizeTopology();
+        p.system.realize(s, Stage::Model);
+        p.link.setAngle(s, 1.0);
+        flexfold::IntegrationOptions io;
+        io.method = "rk3";
+        io.accuracy = accuracy;
+        io.constraintTolerance = accuracy == 0.1 ? 1e-3 : 1e-9;
+        flexfold::SystemStepper stepper(p.system, io);
+        stepper.initialize(s);
+        while (stepper.getTime() < 2.0 - 1e-12 && !stepper.isSimulationOver()) stepper.stepTo(2.0);
+        const PlateValidity& worst = watch.getTracker(0).getWorst();
+        bool constraint = false;
+        for (const std::string& m : messages)
+            constraint = constraint || m.find("constraint error") != std::string::npos;
+        std::printf("nonlinear, rk3 at %g: worst %s, constraint error %.3g m (%.3g of U_ref), %zu "
+                    "changes of verdict%s\n",
+                    accuracy, toString(worst.verdict), worst.constraintError_m,
+                    worst.constraintErrorRatio, messages.size(),
+                    constraint ? ", the constraint error among them" : "");
+        for (const std::string& m : messages) std::printf("  %s\n", m.substr(0, 200).c_str());
+        if (accuracy == 0.1) {
+            EXPECT_NE(worst.verdict, PlateValidityVerdict::Valid);
+            EXPECT_TRUE(constraint);
+        } else
+            EXPECT_FALSE(constraint);
+    }
+}

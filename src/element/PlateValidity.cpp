@@ -60,10 +60,10 @@ void PlateValidityLimits::validate() const {
     positive("degradedLinearFrequencyError", degradedLinearFrequencyError);
     positive("invalidLinearFrequencyError", invalidLinearFrequencyError);
     if (!(degradedLinearFrequencyError < invalidLinearFrequencyError))
-        throw std::invalid_argument("PlateValidityLimits: degradedLinearFrequencyError = " +
-                                    num(degradedLinearFrequencyError) +
-                                    " must be below invalidLinearFrequencyError = " +
-                                    num(invalidLinearFrequencyError));
+        throw std::invalid_argument(
+            "PlateValidityLimits: degradedLinearFrequencyError = " +
+            num(degradedLinearFrequencyError) +
+            " must be below invalidLinearFrequencyError = " + num(invalidLinearFrequencyError));
     if (!(degradedConstraintRatio < invalidConstraintRatio))
         throw std::invalid_argument(
             "PlateValidityLimits: degradedConstraintRatio = " + num(degradedConstraintRatio) +
@@ -253,16 +253,16 @@ PlateValidity PlateValidityMonitor::classify(const PlateValidity& measured,
                                    " % of the foreshortening at the valid limit (" + num(uRef_) +
                                    " m)";
     const std::string spin =
-        "linear fidelity in a frame turning at Ω = " + num(v.spinRate_rad_s) +
-        " rad/s (w_FF = (" + num(v.w_FF[0]) + ", " + num(v.w_FF[1]) + ", " + num(v.w_FF[2]) +
+        "linear fidelity in a frame turning at Ω = " + num(v.spinRate_rad_s) + " rad/s (w_FF = (" +
+        num(v.w_FF[0]) + ", " + num(v.w_FF[1]) + ", " + num(v.w_FF[2]) +
         ") rad/s) = " + num(v.spinRate_rad_s / v.firstFrequency_rad_s) +
         " ω₁ (ω₁ = " + num(v.firstFrequency_rad_s) +
         " rad/s at rest): its first frequency, from the rotating-frame stiffness ω₁² + k Ω² "
         "(docs/theory.md 1.5), has only the centrifugal softening k_lin = " +
-        num(v.spinSlopeLinear) + " and misses the stiffening of the nonlinear theory, k_nl = " +
-        num(v.spinSlopeNonlinear) + ": " + num(100 * v.linearFrequencyError) +
-        " % off (limit " + num(100 * degradedF) + " %" + scaleNote +
-        "); use the nonlinear fidelity";
+        num(v.spinSlopeLinear) +
+        " and misses the stiffening of the nonlinear theory, k_nl = " + num(v.spinSlopeNonlinear) +
+        ": " + num(100 * v.linearFrequencyError) + " % off (limit " + num(100 * degradedF) + " %" +
+        scaleNote + "); use the nonlinear fidelity";
     // Why a deflection is large: what the measures tell apart.
     std::string cause;
     if (v.coordinatesJumped)

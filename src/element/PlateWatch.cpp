@@ -127,8 +127,9 @@ void PlateWatch::handleEvent(SimTK::State& state, SimTK::Real, bool& shouldTermi
             options_.onChange(e);
         } else if (!options_.silent) {
             std::ostream& os = options_.warnings ? *options_.warnings : std::cerr;
-            os << "flexfold::PlateWatch: plate " << i << " at t = " << num(t) << " s: "
-               << toString(before) << " -> " << toString(v.verdict) << ": " << v.message << '\n';
+            os << "flexfold::PlateWatch: plate " << i << " at t = " << num(t)
+               << " s: " << toString(before) << " -> " << toString(v.verdict) << ": " << v.message
+               << '\n';
         }
         if (options_.policy == PlateWatchPolicy::Stop && !stopped_ &&
             int(v.verdict) >= int(options_.stopAt)) {

@@ -15,6 +15,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -127,9 +128,10 @@ TEST(PlateWatch, WarnsOncePerChangeOfVerdictWithHysteresis) {
     std::vector<double> times;
     const int plain = countChanges(1.0);
     const int hysteresis = countChanges(0.8, &times);
-    std::printf("changes of verdict over the hovering ramp: %d with a plain threshold, %d with "
-                "release at 0.8 x the limits\n",
-                plain, hysteresis);
+    std::printf(
+        "changes of verdict over the hovering ramp: %d with a plain threshold, %d with "
+        "release at 0.8 x the limits\n",
+        plain, hysteresis);
     EXPECT_GE(plain, 6);
     EXPECT_GE(hysteresis, 1);
     EXPECT_LE(hysteresis, 2);
@@ -158,14 +160,6 @@ TEST(PlateWatch, WarningsGoToTheStreamOncePerChange) {
     EXPECT_THAT(text, HasSubstr("valid -> degraded"));
     EXPECT_THAT(text, HasSubstr("not a deflection limit of the plate"));
 }
-
-namespace {
-struct StopRun {
-    bool over = false;
-    double t = 0;
-    std::string reason;
-};
-}  // namespace
 
 TEST(PlateWatch, StopPolicyStopsTheRunWithItsMessage) {
     for (const bool viaTimeStepper : {false, true}) {
@@ -197,8 +191,9 @@ TEST(PlateWatch, StopPolicyStopsTheRunWithItsMessage) {
             tEnd = stepper.getTime();
             over = stepper.isSimulationOver();
         }
-        std::printf("%s: stopped at t = %.4f s: %s\n", viaTimeStepper ? "TimeStepper" : "SystemStepper",
-                    tEnd, watch.getStopMessage().c_str());
+        std::printf("%s: stopped at t = %.4f s: %s\n",
+                    viaTimeStepper ? "TimeStepper" : "SystemStepper", tEnd,
+                    watch.getStopMessage().c_str());
         EXPECT_TRUE(over);
         EXPECT_TRUE(watch.hasStopped());
         EXPECT_NEAR(watch.getStopTime(), tEnd, 1e-9);
@@ -250,8 +245,9 @@ struct SpunPlate {
     std::unique_ptr<FlexiblePlate> plate;
     SpunPlate(std::shared_ptr<const PlateModel> model, Fidelity f, const Vec3& axis) {
         const Rotation R(UnitVec3(axis), ZAxis);
-        hinge = MobilizedBody::Pin(matter.Ground(), Transform(R),
-                                   Body::Rigid(MassProperties(1, Vec3(0), Inertia(1))), Transform(R));
+        hinge =
+            MobilizedBody::Pin(matter.Ground(), Transform(R),
+                               Body::Rigid(MassProperties(1, Vec3(0), Inertia(1))), Transform(R));
         plate = std::make_unique<FlexiblePlate>(forces, hinge, model, options(f, 4));
     }
     PlateValidity checkAt(double rate) {
@@ -281,13 +277,13 @@ TEST(PlateValidity, LinearFidelityIsFlaggedWhenSpinStiffeningMatters) {
         const double expected =
             std::abs(std::sqrt(1 + c.kLin * 0.49) - std::sqrt(1 + c.kNl * 0.49)) /
             std::sqrt(1 + c.kNl * 0.49);
-        std::printf("spin about (%g, %g, %g) at 0.7 w1 = %.4g rad/s: k_lin %.4f, k_nl %.4f, linear "
-                    "frequency error %.4f (beam %.4f), verdict %s; at 0.05 w1: error %.5f, %s; "
-                    "nonlinear at 0.7 w1: %s\n",
-                    c.axis[0], c.axis[1], c.axis[2], 0.7 * w0, fast.spinSlopeLinear,
-                    fast.spinSlopeNonlinear, fast.linearFrequencyError, expected,
-                    toString(fast.verdict), slow.linearFrequencyError, toString(slow.verdict),
-                    toString(nonlinear.verdict));
+        std::printf(
+            "spin about (%g, %g, %g) at 0.7 w1 = %.4g rad/s: k_lin %.4f, k_nl %.4f, linear "
+            "frequency error %.4f (beam %.4f), verdict %s; at 0.05 w1: error %.5f, %s; "
+            "nonlinear at 0.7 w1: %s\n",
+            c.axis[0], c.axis[1], c.axis[2], 0.7 * w0, fast.spinSlopeLinear,
+            fast.spinSlopeNonlinear, fast.linearFrequencyError, expected, toString(fast.verdict),
+            slow.linearFrequencyError, toString(slow.verdict), toString(nonlinear.verdict));
         EXPECT_TRUE(fast.spinChecked);
         EXPECT_NEAR(fast.spinRate_rad_s, 0.7 * w0, 1e-9 * w0);
         EXPECT_NEAR(fast.spinSlopeLinear, c.kLin, 1e-9);
@@ -328,9 +324,10 @@ struct FinPendulum {
     SimbodyMatterSubsystem matter{system};
     GeneralForceSubsystem forces{system};
     Force::UniformGravity gravity{forces, matter, Vec3(0, -9.81, 0)};
-    MobilizedBody::Pin link{matter.Ground(), Transform(),
-                            Body::Rigid(MassProperties(2, Vec3(0, -0.5, 0), UnitInertia(0.3, 0.001, 0.3))),
-                            Transform(Vec3(0, 0.5, 0))};
+    MobilizedBody::Pin link{
+        matter.Ground(), Transform(),
+        Body::Rigid(MassProperties(2, Vec3(0, -0.5, 0), UnitInertia(0.3, 0.001, 0.3))),
+        Transform(Vec3(0, 0.5, 0))};
     std::shared_ptr<const PlateModel> model = makePlate(0.6, 0.3, 5, 3);
     FlexiblePlate fin;
     explicit FinPendulum(Fidelity f)
@@ -426,9 +423,10 @@ TEST(PlateWatch, WarnsDuringALooseIntegrationWithoutBeingAsked) {
         p.system.realize(e, Stage::Dynamics);
         const double dE = p.system.calcEnergy(e) - E0;
         worstV = watch.getTracker(0).getWorst().strainEnergy_J;
-        std::printf("rk3 at %g: energy balance E - E0 = %.4g J (largest plate strain energy at the "
-                    "worst check %.4g J), %zu changes of verdict\n",
-                    accuracy, dE, worstV, messages.size());
+        std::printf(
+            "rk3 at %g: energy balance E - E0 = %.4g J (largest plate strain energy at the "
+            "worst check %.4g J), %zu changes of verdict\n",
+            accuracy, dE, worstV, messages.size());
         bool highModes = false;
         for (const std::string& m : messages) {
             std::printf("  %s\n", m.c_str());
@@ -470,11 +468,11 @@ TEST(PlateWatch, WarnsAboutTheConstraintErrorOfALooseNonlinearRun) {
         bool constraint = false;
         for (const std::string& m : messages)
             constraint = constraint || m.find("constraint error") != std::string::npos;
-        std::printf("nonlinear, rk3 at %g: worst %s, constraint error %.3g m (%.3g of U_ref), %zu "
-                    "changes of verdict%s\n",
-                    accuracy, toString(worst.verdict), worst.constraintError_m,
-                    worst.constraintErrorRatio, messages.size(),
-                    constraint ? ", the constraint error among them" : "");
+        std::printf(
+            "nonlinear, rk3 at %g: worst %s, constraint error %.3g m (%.3g of U_ref), %zu "
+            "changes of verdict%s\n",
+            accuracy, toString(worst.verdict), worst.constraintError_m, worst.constraintErrorRatio,
+            messages.size(), constraint ? ", the constraint error among them" : "");
         for (const std::string& m : messages) std::printf("  %s\n", m.substr(0, 200).c_str());
         if (accuracy == 0.1) {
             EXPECT_NE(worst.verdict, PlateValidityVerdict::Valid);

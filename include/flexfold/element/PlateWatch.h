@@ -118,8 +118,8 @@ struct PlateWatchOptions {
 class PlateWatch : public SimTK::PeriodicEventHandler {
 public:
     /** Use watchPlates(); validates as documented there. */
-    PlateWatch(const SimTK::MultibodySystem& system, const std::vector<const FlexiblePlate*>& plates,
-               const PlateWatchOptions& options);
+    PlateWatch(const SimTK::MultibodySystem& system,
+               const std::vector<const FlexiblePlate*>& plates, const PlateWatchOptions& options);
     void handleEvent(SimTK::State& state, SimTK::Real accuracy,
                      bool& shouldTerminate) const override;
 

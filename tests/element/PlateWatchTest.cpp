@@ -162,7 +162,8 @@ TEST(PlateWatch, WarningsGoToTheStreamOncePerChange) {
 }
 
 TEST(PlateWatch, StopPolicyStopsTheRunWithItsMessage) {
-    for (const bool viaTimeStepper : {false, true}) {
+    for (const char* how : {"rk-merson", "generalized-alpha", "TimeStepper"}) {
+        const bool viaTimeStepper = std::string(how) == "TimeStepper";
         DrivenPlate d([](double t) { return 0.2 * t; });  // invalid above 0.31: t > 1.55 s
         PlateWatchOptions o;
         o.interval_s = 0.01;
@@ -182,18 +183,18 @@ TEST(PlateWatch, StopPolicyStopsTheRunWithItsMessage) {
             over = integ.isSimulationOver();
             EXPECT_EQ(integ.getTerminationReason(), Integrator::EventHandlerRequestedTermination);
         } else {
-            flexfold::IntegrationOptions io;
+            flexfold::IntegrationOptions io = flexfold::IntegrationOptions::forMethod(how);
             io.accuracy = 1e-7;
             flexfold::SystemStepper stepper(d.system, io);
             stepper.initialize(s);
             while (stepper.getTime() < 3.0 - 1e-12 && !stepper.isSimulationOver())
                 stepper.stepTo(3.0);
+            EXPECT_THAT(stepper.getTerminationReason(), HasSubstr("vent"))
+                << how;  // "event handler"
             tEnd = stepper.getTime();
             over = stepper.isSimulationOver();
         }
-        std::printf("%s: stopped at t = %.4f s: %s\n",
-                    viaTimeStepper ? "TimeStepper" : "SystemStepper", tEnd,
-                    watch.getStopMessage().c_str());
+        std::printf("%s: stopped at t = %.4f s: %s\n", how, tEnd, watch.getStopMessage().c_str());
         EXPECT_TRUE(over);
         EXPECT_TRUE(watch.hasStopped());
         EXPECT_NEAR(watch.getStopTime(), tEnd, 1e-9);

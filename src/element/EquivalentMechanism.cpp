@@ -15,6 +15,16 @@ std::string str(double v) {
 }
 }  // namespace
 
+void EquivalentMechanism::checkDampingRatios(const std::vector<double>& dampingRatio, int n) {
+    if (!(dampingRatio.empty() || int(dampingRatio.size()) == 1 || int(dampingRatio.size()) == n))
+        throw std::invalid_argument("EquivalentMechanism: " + std::to_string(dampingRatio.size()) +
+                                    " damping ratios given; expected 0, 1 or " + std::to_string(n));
+    for (double z : dampingRatio)
+        if (!(z >= 0 && z < 10))
+            throw std::invalid_argument("EquivalentMechanism: damping ratio " + str(z) +
+                                        " is outside the allowed range [0, 10)");
+}
+
 EquivalentMechanism EquivalentMechanism::build(const ModalData& data,
                                                const std::vector<double>& dampingRatio,
                                                bool withForeshortening) {
@@ -24,13 +34,30 @@ EquivalentMechanism EquivalentMechanism::build(const ModalData& data,
                                     "; at least 1 is required");
     if (data.Mff.rows() != n || data.K.rows() != n || data.a.size() != n)
         throw std::invalid_argument("EquivalentMechanism: modal data sizes are inconsistent");
-    if (!(dampingRatio.empty() || int(dampingRatio.size()) == 1 || int(dampingRatio.size()) == n))
-        throw std::invalid_argument("EquivalentMechanism: " + std::to_string(dampingRatio.size()) +
-                                    " damping ratios given; expected 0, 1 or " + std::to_string(n));
-    for (double z : dampingRatio)
-        if (!(z >= 0 && z < 10))
-            throw std::invalid_argument("EquivalentMechanism: damping ratio " + str(z) +
-                                        " is outside the allowed range [0, 10)");
+    checkDampingRatios(dampingRatio, n);
+
+    // The carriers move along F's z: they carry momentum along z and angular
+    // momentum about F's x and y axes (a, b, c). Modes that also move mass
+    // in the plane at first order (a carried body off the plane, or with
+    // inertia products Ixz, Iyz) cannot be reproduced.
+    if (data.ax.size() == n && data.ay.size() == n && data.hz.size() == n) {
+        const double L = std::sqrt(std::max(data.secondMoment.trace(), 1e-300) / data.mass_kg);
+        const double scale = std::max(data.a.cwiseAbs().maxCoeff(),
+                                      std::max(data.b.cwiseAbs().maxCoeff(),
+                                               data.c.cwiseAbs().maxCoeff()) / L);
+        const double ax = data.ax.cwiseAbs().maxCoeff(), ay = data.ay.cwiseAbs().maxCoeff();
+        const double hz = data.hz.cwiseAbs().maxCoeff();
+        if (std::max(ax, ay) > 1e-12 * scale || hz > 1e-12 * scale * L)
+            throw std::invalid_argument(
+                "EquivalentMechanism: the modes move mass in the plate's plane at first order "
+                "(largest momentum per unit modal rate along x " + str(ax) + ", along y " +
+                str(ay) + " kg^1/2, angular momentum about z " + str(hz) +
+                " kg^1/2 m, against " + str(scale) +
+                " kg^1/2 along z): a carried body's centre is off the plate's plane or it has "
+                "inertia products Ixz, Iyz, and the carriers move along the plate normal only; "
+                "allowed here: carried masses with centreOffset_m[2] = 0 and Ixz = Iyz = 0 (the "
+                "Ritz model and Fidelity::Rigid take any)");
+    }
 
     EquivalentMechanism m;
     m.numCarriers = n;
@@ -63,19 +90,49 @@ EquivalentMechanism EquivalentMechanism::build(const ModalData& data,
     m.S = Q * R / sm;
     m.Sinv = m.S.inverse();
 
-    // Remainder lamina.
-    m.remainderMass_kg = data.mass_kg - n * m.carrierMass_kg;
-    m.remainderFirstMoment = data.firstMoment;
-    m.remainderSecondMoment = data.secondMoment;
+    // Remainder: the plate lamina and the carried bodies less the carriers.
+    const double totalMass = data.mass_kg + data.carriedMass_kg;
+    m.remainderMass_kg = totalMass - n * m.carrierMass_kg;
+    m.remainderFirstMoment3D = data.carriedFirstMoment;
+    m.remainderFirstMoment3D.head<2>() += data.firstMoment;
+    m.remainderSecondMoment3D = data.carriedSecondMoment;
+    m.remainderSecondMoment3D.topLeftCorner<2, 2>() += data.secondMoment;
     for (int k = 0; k < n; ++k) {
         const Eigen::Vector2d& p = m.carrierPosition_m[k];
-        m.remainderFirstMoment -= m.carrierMass_kg * p;
-        m.remainderSecondMoment -= m.carrierMass_kg * p * p.transpose();
+        m.remainderFirstMoment3D.head<2>() -= m.carrierMass_kg * p;
+        m.remainderSecondMoment3D.topLeftCorner<2, 2>() -= m.carrierMass_kg * p * p.transpose();
     }
-    if (!(m.remainderMass_kg > 1e-9 * data.mass_kg))
+    m.remainderFirstMoment = m.remainderFirstMoment3D.head<2>();
+    m.remainderSecondMoment = m.remainderSecondMoment3D.topLeftCorner<2, 2>();
+    if (!(m.remainderMass_kg > 1e-9 * totalMass))
         throw std::invalid_argument(
             "EquivalentMechanism: the carriers take all of the plate's mass (" +
             str(m.remainderMass_kg) + " kg left); use fewer modes");
+    // Bessel's inequality keeps the remainder a physical body when all the
+    // mass lies in the plane (the bare plate, flat carried bodies). Rotary
+    // inertia about in-plane axes from a body's extent along z is reproduced
+    // by carriers far out in the plane, which may take more in-plane second
+    // moment than there is: then the remainder is not a rigid body.
+    if (data.carriedMass_kg > 0) {
+        const Eigen::Vector3d f = m.remainderFirstMoment3D;
+        const Eigen::Matrix3d Ec =
+            m.remainderSecondMoment3D - f * f.transpose() / m.remainderMass_kg;
+        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(Ec);
+        const double tol = 1e-10 * std::max(Ec.trace(), data.secondMoment.trace());
+        if (es.eigenvalues().minCoeff() < -tol) {
+            const Eigen::Vector3d ev = es.eigenvalues();
+            throw std::invalid_argument(
+                "EquivalentMechanism: with these carried masses the remainder (plate and "
+                "carried bodies less the " + std::to_string(n) +
+                " carriers) is not a physical rigid body: its central second moments are (" +
+                str(ev[0]) + ", " + str(ev[1]) + ", " + str(ev[2]) +
+                ") kg m^2, and all must be >= 0 (the carriers of b, c take more in-plane second "
+                "moment than the plate and bodies have, since the bodies' rotary inertia about "
+                "in-plane axes, from their extent along z, is larger than their in-plane second "
+                "moment allows); use fewer modes or a flatter body (Izz closer to Ixx + Iyy), "
+                "or Fidelity::Rigid");
+        }
+    }
 
     // Stiffness and damping in carrier coordinates.
     Eigen::MatrixXd C = Eigen::MatrixXd::Zero(n, n);

@@ -32,11 +32,14 @@ const char* toString(Fidelity f) {
 }
 
 namespace {
-MassProperties laminaMassProperties(double mass, const Eigen::Vector2d& f,
-                                    const Eigen::Matrix2d& S) {
-    // Thin lamina in z = 0: inertia about the body origin.
-    const Inertia I(Vec3(S(1, 1), S(0, 0), S(0, 0) + S(1, 1)), Vec3(-S(0, 1), 0, 0));
-    return MassProperties(mass, Vec3(f[0] / mass, f[1] / mass, 0), I);
+MassProperties laminaMassProperties(double mass, const Eigen::Vector3d& f,
+                                    const Eigen::Matrix3d& S) {
+    // Second moment S = Σ m r rᵀ about the body origin: inertia tr(S) 1 − S
+    // (a thin lamina in z = 0 when the z parts vanish).
+    const double t = S.trace();
+    const Inertia I(Vec3(t - S(0, 0), t - S(1, 1), t - S(2, 2)),
+                    Vec3(-S(0, 1), -S(0, 2), -S(1, 2)));
+    return MassProperties(mass, Vec3(f[0] / mass, f[1] / mass, f[2] / mass), I);
 }
 
 std::vector<double> rowMajor(const Eigen::MatrixXd& M) {
@@ -134,11 +137,15 @@ FlexiblePlate::FlexiblePlate(GeneralForceSubsystem& forces, MobilizedBody& body,
     }
     if (options.fidelity == Fidelity::Rigid) {
         // Damping ratios are still checked so that a scenario is valid in every fidelity.
-        EquivalentMechanism::build(md, options.dampingRatio, false);
+        EquivalentMechanism::checkDampingRatios(options.dampingRatio, options.numModes);
         d->n = 0;
+        // The whole plate and its carried bodies as one rigid body.
+        Eigen::Vector3d f = md.carriedFirstMoment;
+        f.head<2>() += md.firstMoment;
+        Eigen::Matrix3d S = md.carriedSecondMoment;
+        S.topLeftCorner<2, 2>() += md.secondMoment;
         MobilizedBody::Weld lamina(
-            body, X_BF,
-            Body::Rigid(laminaMassProperties(md.mass_kg, md.firstMoment, md.secondMoment)),
+            body, X_BF, Body::Rigid(laminaMassProperties(md.mass_kg + md.carriedMass_kg, f, S)),
             Transform());
         d->lamina = d->frame = lamina.getMobilizedBodyIndex();
         data_ = d;
@@ -166,8 +173,8 @@ FlexiblePlate::FlexiblePlate(GeneralForceSubsystem& forces, MobilizedBody& body,
     // coordinates are F's (and the foreshortening constraint's ancestor is F).
     MobilizedBody::Weld lamina(
         body, X_BF,
-        Body::Rigid(laminaMassProperties(m.remainderMass_kg, m.remainderFirstMoment,
-                                         m.remainderSecondMoment)),
+        Body::Rigid(laminaMassProperties(m.remainderMass_kg, m.remainderFirstMoment3D,
+                                         m.remainderSecondMoment3D)),
         Transform());
     d->lamina = d->frame = lamina.getMobilizedBodyIndex();
 

@@ -191,6 +191,62 @@ std::vector<std::string> foreshorteningModelNames() {
     return enumNames(kForeshorteningNames);
 }
 
+void CarriedMass::validate(const std::string& which) const {
+    auto finite = [&](const char* name, double v, const char* unit) {
+        if (!std::isfinite(v))
+            fail(which + ": " + name + " = " + formatNumber(v) + " " + unit +
+                 " is not finite; allowed: a finite value");
+    };
+    finite("x_m", x_m, "m");
+    finite("y_m", y_m, "m");
+    if (!(mass_kg > 0) || !std::isfinite(mass_kg))
+        fail(which + ": mass_kg = " + formatNumber(mass_kg) +
+             " kg is out of range; allowed: a finite value > 0");
+    const char* offsetNames[3] = {"centreOffset_m[0] (x)", "centreOffset_m[1] (y)",
+                                  "centreOffset_m[2] (z)"};
+    for (int k = 0; k < 3; ++k) finite(offsetNames[k], centreOffset_m[size_t(k)], "m");
+    const char* inertiaNames[6] = {"Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz"};
+    for (int k = 0; k < 6; ++k) {
+        const double v = inertia_kg_m2[size_t(k)];
+        if (!std::isfinite(v))
+            fail(which + ": inertia_kg_m2[" + std::to_string(k) + "] (" + inertiaNames[k] +
+                 ") = " + formatNumber(v) + " kg m^2 is not finite; allowed: a finite value");
+    }
+    const double Ixx = inertia_kg_m2[0], Iyy = inertia_kg_m2[1], Izz = inertia_kg_m2[2];
+    const double tr = Ixx + Iyy + Izz;
+    const double tol = 1e-12 * std::max(std::abs(Ixx) + std::abs(Iyy) + std::abs(Izz), 1e-300);
+    for (int k = 0; k < 3; ++k)
+        if (inertia_kg_m2[size_t(k)] < 0)
+            fail(which + ": inertia_kg_m2[" + std::to_string(k) + "] (" + inertiaNames[k] +
+                 ") = " + formatNumber(inertia_kg_m2[size_t(k)]) +
+                 " kg m^2 is negative; allowed: principal-axis moments >= 0");
+    const double mom[3] = {Ixx, Iyy, Izz};
+    for (int k = 0; k < 3; ++k)
+        if (mom[k] > tr - mom[k] + tol)
+            fail(which + ": inertia " + inertiaNames[k] + " = " + formatNumber(mom[k]) +
+                 " kg m^2 exceeds the sum of the other two moments (" +
+                 formatNumber(tr - mom[k]) +
+                 " kg m^2): not a physical inertia; allowed: each moment <= the sum of the other "
+                 "two (triangle inequality)");
+    // Physical iff the second moment J = ½ tr(I) 1 − I is positive semi-definite.
+    Eigen::Matrix3d I;
+    I << Ixx, inertia_kg_m2[3], inertia_kg_m2[4], inertia_kg_m2[3], Iyy, inertia_kg_m2[5],
+        inertia_kg_m2[4], inertia_kg_m2[5], Izz;
+    const Eigen::Matrix3d J = 0.5 * tr * Eigen::Matrix3d::Identity() - I;
+    const Eigen::Vector3d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(J).eigenvalues();
+    if (ev.minCoeff() < -tol) {
+        const Eigen::Vector3d pm =
+            Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I).eigenvalues();
+        fail(which + ": inertia (Ixx, Iyy, Izz, Ixy, Ixz, Iyz) = (" + formatNumber(Ixx) + ", " +
+             formatNumber(Iyy) + ", " + formatNumber(Izz) + ", " + formatNumber(inertia_kg_m2[3]) +
+             ", " + formatNumber(inertia_kg_m2[4]) + ", " + formatNumber(inertia_kg_m2[5]) +
+             ") kg m^2 is not a physical inertia: its principal moments (" + formatNumber(pm[0]) +
+             ", " + formatNumber(pm[1]) + ", " + formatNumber(pm[2]) +
+             ") break the triangle inequality; allowed: principal moments >= 0, each at most "
+             "the sum of the other two");
+    }
+}
+
 void PlateModelOptions::validate() const {
     if (basis != BasisKind::BeamFunctions && basis != BasisKind::Paper &&
         basis != BasisKind::Polynomial)
@@ -238,6 +294,8 @@ void PlateModelOptions::validate() const {
     checkOrder("quadratureOrderSpan", quadratureOrderSpan, "spanwiseFunctions", spanwiseFunctions);
     checkOrder("quadratureOrderChord", quadratureOrderChord, "chordwiseFunctions",
                chordwiseFunctions);
+    for (size_t k = 0; k < carriedMasses.size(); ++k)
+        carriedMasses[k].validate("PlateModelOptions: carriedMasses[" + std::to_string(k) + "]");
 }
 
 // ------------------------------------------------------------ the basis ----
@@ -463,6 +521,13 @@ struct PlateModel::Impl {
     Eigen::Matrix2d second = Eigen::Matrix2d::Zero();
     Eigen::MatrixXd Mb, Kb;             // basis mass and stiffness
     Eigen::VectorXd ab, bb, cb;         // basis participation integrals
+    Eigen::VectorXd axb, ayb, hzb;      // in-plane and z-rotation participation (carried bodies)
+    // Carried bodies: rigid mass properties and their foreshortening moments
+    // (mode space, the first numCarriedFormModes modes).
+    double carriedMass = 0;
+    Eigen::Vector3d carriedFirst = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d carriedSecond = Eigen::Matrix3d::Zero();
+    std::array<Eigen::MatrixXd, 6> carriedF;
     std::array<Eigen::MatrixXd, 6> Fb;  // basis foreshortening forms
     Eigen::VectorXd omega2;             // ascending
     Eigen::MatrixXd V;                  // modes (columns), basis coefficients
@@ -470,6 +535,8 @@ struct PlateModel::Impl {
     internal::MembraneSolution membrane;  // membrane model only
 
     void assembleMassAndStiffness();
+    void addCarriedMasses(const std::vector<CarriedMass>& bodies);
+    void evalBasis(double x, double y, std::vector<FieldValue>& out) const;
     void assembleChordwiseForms();
     void assembleSpanwiseForms();
     void solve();
@@ -563,6 +630,76 @@ void PlateModel::Impl::assembleMassAndStiffness() {
     second(1, 0) = second(0, 1);
     Mb.noalias() = Phi.transpose() * Phi;
     Kb.noalias() = B.transpose() * B;
+}
+
+void PlateModel::Impl::evalBasis(double x, double y, std::vector<FieldValue>& out) const {
+    const double s = x / map.a;
+    const double t = (y - map.p * x) / map.chord(x);
+    Values1D X, Y;
+    span.eval(s, X);
+    chord.eval(t, Y);
+    const Mapping::Derivs d = map.derivs(s, t);
+    out.assign(size_t(n), FieldValue());
+    for (int i = 0; i < ns; ++i)
+        for (int j = 0; j < nc; ++j) {
+            FieldValue& v = out[size_t(i * nc + j)];
+            v.w = X.f[i] * Y.f[j];
+            const double fs = X.d1[i] * Y.f[j], ft = X.f[i] * Y.d1[j];
+            v.wx = fs / map.a + ft * d.tx;
+            v.wy = ft * d.ty;
+        }
+}
+
+namespace {
+Eigen::Matrix3d inertiaMatrix(const CarriedMass& b) {
+    const auto& I = b.inertia_kg_m2;
+    Eigen::Matrix3d M;
+    M << I[0], I[3], I[4], I[3], I[1], I[5], I[4], I[5], I[2];
+    return M;
+}
+Eigen::Vector3d offsetOf(const CarriedMass& b) {
+    return Eigen::Vector3d(b.centreOffset_m[0], b.centreOffset_m[1], b.centreOffset_m[2]);
+}
+}  // namespace
+
+// A carried body riding the surface at P, to first order in η per basis
+// function: its centre moves by t = w e_z + θ × d, it turns by θ = (w_y,
+// −w_x, 0). Its kinetic energy adds m t_i·t_j + θ_iᵀ I θ_j to the mass
+// matrix; its momentum per unit rate gives the participations
+// (docs/plate-model.md, "Rigid bodies carried by the plate").
+void PlateModel::Impl::addCarriedMasses(const std::vector<CarriedMass>& bodies) {
+    axb.setZero(n);
+    ayb.setZero(n);
+    hzb.setZero(n);
+    std::vector<FieldValue> v;
+    for (const CarriedMass& body : bodies) {
+        const double mb = body.mass_kg;
+        const Eigen::Vector3d d = offsetOf(body);
+        const Eigen::Matrix3d Ic = inertiaMatrix(body);
+        const Eigen::Vector3d rC(body.x_m + d.x(), body.y_m + d.y(), d.z());
+        evalBasis(body.x_m, body.y_m, v);
+        Eigen::MatrixXd T(3, n), Th(3, n);
+        for (int c = 0; c < n; ++c) {
+            const Eigen::Vector3d th(v[size_t(c)].wy, -v[size_t(c)].wx, 0.0);
+            T.col(c) = Eigen::Vector3d(0, 0, v[size_t(c)].w) + th.cross(d);
+            Th.col(c) = th;
+        }
+        Mb.noalias() += mb * T.transpose() * T + Th.transpose() * Ic * Th;
+        for (int c = 0; c < n; ++c) {
+            const Eigen::Vector3d h = mb * rC.cross(Eigen::Vector3d(T.col(c))) + Ic * Th.col(c);
+            ab(c) += mb * T(2, c);
+            axb(c) += mb * T(0, c);
+            ayb(c) += mb * T(1, c);
+            cb(c) += h.x();
+            bb(c) -= h.y();
+            hzb(c) += h.z();
+        }
+        carriedMass += mb;
+        carriedFirst += mb * rC;
+        carriedSecond += mb * rC * rC.transpose() +
+                         0.5 * Ic.trace() * Eigen::Matrix3d::Identity() - Ic;
+    }
+    Mb = 0.5 * (Mb + Mb.transpose()).eval();
 }
 
 // F[1], F[3], F[5] (α = y): −½ ∫ m g H2 dA with H2 = X_p X_q / c · ∫_{t_ref}^{t} Y_p' Y_q' dt'.
@@ -796,7 +933,20 @@ PlateModel::PlateModel(const Planform& planform, const Material& material,
                                ? options_.membraneModes
                                : std::min(PlateModelOptions::kDefaultMembraneModes, I.n);
     }
+    for (size_t k = 0; k < options_.carriedMasses.size(); ++k) {
+        const CarriedMass& b = options_.carriedMasses[k];
+        if (!planform_.contains(b.x_m, b.y_m, kPointTolerance)) {
+            const double xc = std::min(std::max(b.x_m, 0.0), planform_.span_m);
+            fail("PlateModelOptions: carriedMasses[" + std::to_string(k) + "] point (x_m, y_m) = (" +
+                 formatNumber(b.x_m) + ", " + formatNumber(b.y_m) +
+                 ") m is outside the planform; allowed: 0 <= x <= " +
+                 formatNumber(planform_.span_m) + " m and y_LE(x) <= y <= y_TE(x) (at this x: " +
+                 formatNumber(planform_.leadingEdgeY(xc)) + " <= y <= " +
+                 formatNumber(planform_.trailingEdgeY(xc)) + " m)");
+        }
+    }
     I.assembleMassAndStiffness();
+    I.addCarriedMasses(options_.carriedMasses);
     if (!I.useMembrane) {
         I.assembleChordwiseForms();
         I.assembleSpanwiseForms();
@@ -804,7 +954,99 @@ PlateModel::PlateModel(const Planform& planform, const Material& material,
     I.solve();
     I.fixSigns();
     if (I.useMembrane) I.buildMembrane(material_, options_, numMembraneModes, extra);
-    impl_ = std::move(impl);
+    impl_ = impl;
+    // The carried bodies' foreshortening moments need the modes' H fields
+    // at their points (evalH), so they come last.
+    addCarriedForms(I);
+}
+
+namespace {
+/** ∂H/∂x or ∂H/∂y (all pairs, n×n row-major) at (x, y) by a central
+ * difference, one-sided (second order) where the planform ends. */
+void differentiateH(const PlateModel& pm, int n, double x, double y, bool alongX, bool first,
+                    std::vector<double>& out) {
+    const Planform& pf = pm.getPlanform();
+    const double h = 1e-5 * std::max({pf.span_m, pf.rootChord_m, pf.tipChord()});
+    std::vector<double> A(size_t(n) * n), B(size_t(n) * n), C(size_t(n) * n);
+    auto at = [&](double s, std::vector<double>& H) {
+        const double xs = alongX ? x + s : x, ys = alongX ? y : y + s;
+        if (first)
+            pm.evalH(n, xs, ys, H.data(), nullptr);
+        else
+            pm.evalH(n, xs, ys, nullptr, H.data());
+    };
+    auto inside = [&](double s) {
+        return alongX ? pf.contains(x + s, y, 0.0) : pf.contains(x, y + s, 0.0);
+    };
+    out.assign(size_t(n) * n, 0.0);
+    if (inside(h) && inside(-h)) {
+        at(h, A);
+        at(-h, B);
+        for (size_t k = 0; k < out.size(); ++k) out[k] = (A[k] - B[k]) / (2 * h);
+        return;
+    }
+    const double sgn = inside(2 * h) ? 1.0 : -1.0;
+    at(0, A);
+    at(sgn * h, B);
+    at(sgn * 2 * h, C);
+    for (size_t k = 0; k < out.size(); ++k) out[k] = sgn * (-3 * A[k] + 4 * B[k] - C[k]) / (2 * h);
+}
+}  // namespace
+
+// The second-order in-plane displacement of a carried body's material point
+// e (from P, in-plane part): δ = U(P) + θ_z e_z × e − ½ (∇w·e) ∇w, with the
+// in-plane rotation θ_z = ½ (∂U_y/∂x − ∂U_x/∂y). Its moments Σ m g δ_α with
+// g = 1, x, y go into F[k] like the plate's (docs/plate-model.md).
+void PlateModel::addCarriedForms(Impl& I) const {
+    const std::vector<CarriedMass>& bodies = options_.carriedMasses;
+    const int nf = I.useMembrane ? I.membrane.numModes : I.n;
+    for (auto& F : I.carriedF) F.setZero(nf, nf);
+    if (bodies.empty()) return;
+    std::vector<double> H1(size_t(nf) * nf), H2(size_t(nf) * nf), dH1dy, dH2dx;
+    std::vector<FieldValue> v(static_cast<size_t>(nf));
+    using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+    for (const CarriedMass& b : bodies) {
+        const double x = b.x_m, y = b.y_m, mb = b.mass_kg;
+        evalH(nf, x, y, H1.data(), H2.data());
+        differentiateH(*this, nf, x, y, false, true, dH1dy);
+        differentiateH(*this, nf, x, y, true, false, dH2dx);
+        evalModes(nf, x, y, v.data());
+        const Eigen::MatrixXd QU[2] = {-0.5 * Eigen::Map<const Mat>(H1.data(), nf, nf),
+                                       -0.5 * Eigen::Map<const Mat>(H2.data(), nf, nf)};
+        Eigen::MatrixXd Theta = -0.25 * (Eigen::Map<const Mat>(dH2dx.data(), nf, nf) -
+                                         Eigen::Map<const Mat>(dH1dy.data(), nf, nf));
+        Theta = 0.5 * (Theta + Theta.transpose()).eval();
+        Eigen::MatrixXd g(2, nf);
+        for (int i = 0; i < nf; ++i) g.col(i) << v[size_t(i)].wx, v[size_t(i)].wy;
+        Eigen::MatrixXd G[2][2];
+        for (int a = 0; a < 2; ++a)
+            for (int c = 0; c < 2; ++c) {
+                const Eigen::MatrixXd P = g.row(a).transpose() * g.row(c);
+                G[a][c] = 0.5 * (P + P.transpose());
+            }
+        const Eigen::Vector3d d3 = offsetOf(b);
+        const Eigen::Matrix3d Ic = inertiaMatrix(b);
+        const Eigen::Matrix3d Jc = 0.5 * Ic.trace() * Eigen::Matrix3d::Identity() - Ic;
+        const Eigen::Vector2d dm = mb * d3.head<2>();
+        const Eigen::Matrix2d E = mb * d3.head<2>() * d3.head<2>().transpose() +
+                                  Jc.topLeftCorner<2, 2>();
+        const Eigen::Vector2d Jdm(-dm.y(), dm.x());
+        Eigen::Matrix2d EJt;  // (E Jᵀ)_γα = Σ_β E_γβ J_αβ, J = [[0 −1][1 0]]
+        EJt << -E(0, 1), E(0, 0), -E(1, 1), E(1, 0);
+        Eigen::MatrixXd S[2], T[2][2];
+        for (int a = 0; a < 2; ++a) {
+            S[a] = mb * QU[a] + Jdm[a] * Theta - 0.5 * (dm[0] * G[0][a] + dm[1] * G[1][a]);
+            for (int c = 0; c < 2; ++c)
+                T[c][a] = dm[c] * QU[a] + EJt(c, a) * Theta -
+                          0.5 * (E(c, 0) * G[0][a] + E(c, 1) * G[1][a]);
+        }
+        I.carriedF[0] += S[0];
+        I.carriedF[1] += S[1];
+        I.carriedF[2] += x * S[0] + T[0][0];
+        I.carriedF[3] += x * S[1] + T[0][1];
+        I.carriedF[4] += y * S[0] + T[1][0];
+        I.carriedF[5] += y * S[1] + T[1][1];
+    }
 }
 
 int PlateModel::getNumBasisFunctions() const {
@@ -893,6 +1135,12 @@ ModalData PlateModel::calcModalData(int n) const {
     md.a = Vn.transpose() * I.ab;
     md.b = Vn.transpose() * I.bb;
     md.c = Vn.transpose() * I.cb;
+    md.ax = Vn.transpose() * I.axb;
+    md.ay = Vn.transpose() * I.ayb;
+    md.hz = Vn.transpose() * I.hzb;
+    md.carriedMass_kg = I.carriedMass;
+    md.carriedFirstMoment = I.carriedFirst;
+    md.carriedSecondMoment = I.carriedSecond;
     md.omega_rad_s = I.omega2.head(n).cwiseSqrt();
     if (I.useMembrane) {
         md.foreshortening = ForeshorteningModel::Membrane;
@@ -902,6 +1150,7 @@ ModalData PlateModel::calcModalData(int n) const {
     } else {
         for (int k = 0; k < 6; ++k) md.F[k] = project(I.Fb[k]);
     }
+    for (int k = 0; k < 6; ++k) md.F[k] += I.carriedF[k].topLeftCorner(n, n);
     return md;
 }
 

@@ -156,7 +156,40 @@ struct DeckSpec {
     SpinAxis axis = SpinAxis::HingeLine;
     double omega_rad_s = 0;
     std::vector<FePointLoad> loads;
+    std::vector<int> massNodes;  // 0-based mesh nodes of the point masses
+    std::vector<double> masses;  // [kg]
 };
+
+// The mesh node at each point mass; refuses points that are not nodes.
+void placePointMasses(const FeMesh& mesh, const Geometry& g,
+                      const std::vector<FePointMass>& pointMasses, DeckSpec& spec) {
+    const double tol = 1e-9 * std::max(g.a, g.c0);
+    for (std::size_t k = 0; k < pointMasses.size(); ++k) {
+        const FePointMass& p = pointMasses[k];
+        if (!(p.mass_kg > 0) || !std::isfinite(p.mass_kg))
+            bad("point mass " + std::to_string(k) + ": mass " + formatNumber(p.mass_kg) +
+                " kg must be finite and > 0");
+        if (!std::isfinite(p.x_m) || !std::isfinite(p.y_m))
+            bad("point mass " + std::to_string(k) + " at (" + formatNumber(p.x_m) + ", " +
+                formatNumber(p.y_m) + ") m: the point must be finite");
+        std::size_t best = 0;
+        double dbest = std::numeric_limits<double>::infinity();
+        for (std::size_t n = 0; n < mesh.nodes.size(); ++n) {
+            const double d = std::hypot(mesh.nodes[n][0] - p.x_m, mesh.nodes[n][1] - p.y_m);
+            if (d < dbest) {
+                dbest = d;
+                best = n;
+            }
+        }
+        if (!(dbest <= tol))
+            bad("point mass " + std::to_string(k) + " at (" + formatNumber(p.x_m) + ", " +
+                formatNumber(p.y_m) + ") m is not a node of the mesh (nearest node (" +
+                formatNumber(mesh.nodes[best][0]) + ", " + formatNumber(mesh.nodes[best][1]) +
+                ") m, " + formatNumber(dbest) + " m away); allowed: a mesh node");
+        spec.massNodes.push_back(int(best));
+        spec.masses.push_back(p.mass_kg);
+    }
+}
 
 void writeDeckImpl(std::ostream& out, const Geometry& g, const Material& m, const FeMesh& mesh,
                    const DeckSpec& spec) {
@@ -186,6 +219,12 @@ void writeDeckImpl(std::ostream& out, const Geometry& g, const Material& m, cons
         << m.youngsModulus_Pa << ", " << m.poissonRatio << "\n*DENSITY\n"
         << m.density_kg_m3 << "\n";
     out << "*SHELL SECTION, ELSET=EALL, MATERIAL=PLATE\n" << m.thickness_m << "\n";
+    for (std::size_t k = 0; k < spec.massNodes.size(); ++k) {
+        // ccx warns "no elastic constants" for the mass element's set: harmless.
+        out << "*ELEMENT, TYPE=MASS, ELSET=EMASS" << k + 1 << "\n"
+            << mesh.elements.size() + k + 1 << ", " << spec.massNodes[k] + 1 << "\n";
+        out << "*MASS, ELSET=EMASS" << k + 1 << "\n" << spec.masses[k] << "\n";
+    }
     out << "** clamped root edge: all six dofs of the root nodes\n";
     out << "*BOUNDARY\nNROOT, 1, 6\n";
 
@@ -488,7 +527,8 @@ FeMesh CalculixDriver::buildMesh(const Planform& planform, const FeMeshOptions& 
 void CalculixDriver::writeDeck(std::ostream& out, DeckKind kind, const Planform& planform,
                                const Material& material, const FeMeshOptions& meshOptions,
                                int numModes, SpinAxis axis, double omega_rad_s,
-                               const std::vector<FePointLoad>& loads) {
+                               const std::vector<FePointLoad>& loads,
+                               const std::vector<FePointMass>& pointMasses) {
     const Geometry g = checkedGeometry(planform);
     checkMaterial(material);
     if (kind == DeckKind::Frequency || kind == DeckKind::SpinFrequency) checkModes(numModes);
@@ -500,7 +540,8 @@ void CalculixDriver::writeDeck(std::ostream& out, DeckKind kind, const Planform&
         if (!std::isfinite(p.forceZ_N))
             bad("point load " + formatNumber(p.forceZ_N) + " N must be finite");
     const FeMesh mesh = buildMesh(planform, meshOptions);
-    DeckSpec spec{kind, numModes, axis, omega_rad_s, loads};
+    DeckSpec spec{kind, numModes, axis, omega_rad_s, loads, {}, {}};
+    placePointMasses(mesh, g, pointMasses, spec);
     writeDeckImpl(out, g, material, mesh, spec);
 }
 
@@ -627,12 +668,14 @@ FeFrequencyResult toFrequencyResult(const DatFile& d, const FeMesh& mesh, int nu
 
 FeFrequencyResult CalculixDriver::calcFrequencies(const Planform& planform,
                                                   const Material& material, int numModes,
-                                                  const FeMeshOptions& meshOptions) const {
+                                                  const FeMeshOptions& meshOptions,
+                                                  const std::vector<FePointMass>& masses) const {
     const Geometry g = checkedGeometry(planform);
     checkMaterial(material);
     checkModes(numModes);
     const FeMesh mesh = buildMesh(planform, meshOptions);
-    DeckSpec spec{DeckKind::Frequency, numModes, SpinAxis::HingeLine, 0.0, {}};
+    DeckSpec spec{DeckKind::Frequency, numModes, SpinAxis::HingeLine, 0.0, {}, {}, {}};
+    placePointMasses(mesh, g, masses, spec);
     const DatFile d = runDeck(options_, g, material, mesh, spec);
     return toFrequencyResult(d, mesh, numModes, "frequency step");
 }

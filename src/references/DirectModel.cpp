@@ -256,6 +256,11 @@ std::unique_ptr<DirectModel::Impl> DirectModel::Impl::make(std::shared_ptr<const
                                                            const DirectModelOptions& o,
                                                            bool hasRoot) {
     require(plate != nullptr, "DirectModel: the plate model is null");
+    require(plate->getOptions().carriedMasses.empty(),
+            "DirectModel: the plate model carries " +
+                std::to_string(plate->getOptions().carriedMasses.size()) +
+                " rigid bodies (PlateModelOptions::carriedMasses); the direct reference model is "
+                "derived for the bare plate only; allowed: a plate without carried masses");
     o.validate();
     auto im = std::make_unique<DirectModel::Impl>();
     im->opt = o;

@@ -36,10 +36,15 @@ struct EquivalentMechanism {
     std::vector<Eigen::Vector2d> carrierPosition_m;  ///< p_k in F
     Eigen::MatrixXd S;                               ///< ζ = S η
     Eigen::MatrixXd Sinv;                            ///< η = S⁻¹ ζ
-    // Remainder rigid lamina on F.
+    // Remainder rigid body on F: the plate's and the carried bodies' mass
+    // properties less the carriers'. A lamina in F's x-y plane (the 3D
+    // fields have zero z parts) unless bodies are carried off the plane or
+    // with rotary inertia about in-plane axes.
     double remainderMass_kg = 0;
-    Eigen::Vector2d remainderFirstMoment;   ///< [kg m]
-    Eigen::Matrix2d remainderSecondMoment;  ///< ∫ m r rᵀ [kg m²]
+    Eigen::Vector2d remainderFirstMoment;   ///< in-plane part [kg m]
+    Eigen::Matrix2d remainderSecondMoment;  ///< in-plane part of Σ m r rᵀ [kg m²]
+    Eigen::Vector3d remainderFirstMoment3D = Eigen::Vector3d::Zero();   ///< Σ m r [kg m]
+    Eigen::Matrix3d remainderSecondMoment3D = Eigen::Matrix3d::Zero();  ///< Σ m r rᵀ [kg m²]
     // Elastic and damping matrices in carrier coordinates.
     Eigen::MatrixXd stiffness;  ///< S⁻ᵀ K S⁻¹ [N/m]
     Eigen::MatrixXd damping;    ///< S⁻ᵀ C S⁻¹ [N s/m]
@@ -56,11 +61,17 @@ struct EquivalentMechanism {
 
     /** Builds the mechanism. dampingRatio: per Ritz mode (size n or 1, or
      * empty for none), each in [0, 10). Throws std::invalid_argument when
-     * a = 0, when Mff is not positive definite, or, withForeshortening, when
+     * a = 0, when Mff is not positive definite, when carried bodies give
+     * the modes in-plane or z-rotation participation (ModalData::ax, ay, hz
+     * non-zero: the carriers move along z only), when the remainder is not a
+     * physical rigid body (a large rotary inertia of carried bodies about
+     * in-plane axes), or, withForeshortening, when
      * the moment equations have no exact solution (e.g. fewer than three
      * non-collinear carriers for a genuine plate). */
     static EquivalentMechanism build(const ModalData& data, const std::vector<double>& dampingRatio,
                                      bool withForeshortening);
+    /** The checks of build on the damping ratios alone (n modes). */
+    static void checkDampingRatios(const std::vector<double>& dampingRatio, int n);
 };
 
 }  // namespace flexfold

@@ -134,6 +134,37 @@ const char* toString(ForeshorteningModel model);
 ForeshorteningModel foreshorteningModelFromString(const std::string& name);
 std::vector<std::string> foreshorteningModelNames();
 
+/** A rigid body carried by the plate at a plate point: a tip mass, a store,
+ * a winglet. Its mass and rotary inertia are part of the Ritz model (modes,
+ * frequencies, the modal integrals of ModalData and so the Simbody element
+ * in every fidelity). The body rides the surface: its centre is at
+ * P + offset, P = (x_m, y_m) on the mid-surface, and it turns with the
+ * surface's tilt (∂w/∂y, −∂w/∂x, 0) and the in-plane rotation
+ * ½(∂U_y/∂x − ∂U_x/∂y) of the foreshortening (docs/plate-model.md,
+ * "Rigid bodies carried by the plate"). All quantities in F, SI units.
+ * Validated by PlateModelOptions::validate (values) and the PlateModel
+ * constructor (the point lies in the planform). */
+struct CarriedMass {
+    double x_m = 0, y_m = 0;  ///< plate point P in F [m], inside the planform
+    double mass_kg = 0;       ///< m > 0, finite
+    /** From P to the body's centre of mass, in F [m] (finite). A non-zero
+     * z offset (a store below the plate) or inertia products Ixz, Iyz give
+     * the modes in-plane momentum, which the equivalent mechanism of the
+     * linear and nonlinear fidelities cannot represent (refused there; the
+     * Ritz model and the rigid fidelity take it). */
+    std::array<double, 3> centreOffset_m = {0, 0, 0};
+    /** Inertia about the body's centre of mass, in F's axes [kg m²]:
+     * Ixx, Iyy, Izz, Ixy, Ixz, Iyz (the order of SimTK::Inertia(moments,
+     * products)); the products are tensor elements (Ixy = −∫ x y dm). It must
+     * be a physical inertia: moments ≥ 0, each at most the sum of the
+     * other two, positive semi-definite. Zero: a point mass. */
+    std::array<double, 6> inertia_kg_m2 = {0, 0, 0, 0, 0, 0};
+
+    /** Throws std::invalid_argument naming the value and what is allowed;
+     * `which` names the body in the message (e.g. "carriedMasses[0]"). */
+    void validate(const std::string& which = "CarriedMass") const;
+};
+
 struct PlateModelOptions {
     /** Largest number of 1-D functions per direction. */
     static constexpr int kMaxFunctionsPerDirection = 32;
@@ -170,6 +201,11 @@ struct PlateModelOptions {
      * needs n ≤ this. */
     int membraneModes = 0;
 
+    /** Rigid bodies carried by the plate (empty: the bare plate). Each adds
+     * its mass and rotary inertia to the Ritz model; cost: none per
+     * realization (the Simbody element keeps its size). */
+    std::vector<CarriedMass> carriedMasses;
+
     /** Throws std::invalid_argument naming the bad value and the allowed range. */
     void validate() const;
 };
@@ -179,15 +215,36 @@ struct PlateModelOptions {
  *   k = 0: g = 1, α = x;   k = 1: g = 1, α = y;
  *   k = 2: g = x, α = x;   k = 3: g = x, α = y;
  *   k = 4: g = y, α = x;   k = 5: g = y, α = y.
- * (each F[k] symmetric n×n, includes the −½ of U). */
+ * (each F[k] symmetric n×n, includes the −½ of U). Carried bodies add the
+ * same moments of their material's second-order in-plane displacement. */
 struct ModalData {
     int numModes = 0;
-    double mass_kg = 0;            ///< ∫ m dA
-    Eigen::Vector2d firstMoment;   ///< ∫ m (x, y) dA [kg m]
-    Eigen::Matrix2d secondMoment;  ///< ∫ m r r^T dA (in-plane) [kg m²]
-    Eigen::MatrixXd Mff;           ///< ∫ m φ φ^T (identity for Ritz modes)
+    double mass_kg = 0;            ///< ∫ m dA (the bare plate)
+    Eigen::Vector2d firstMoment;   ///< ∫ m (x, y) dA [kg m] (the bare plate)
+    Eigen::Matrix2d secondMoment;  ///< ∫ m r r^T dA (in-plane) [kg m²] (the bare plate)
+    /** The carried bodies (PlateModelOptions::carriedMasses), undeformed, as
+     * one rigid body in F: mass [kg], first moment Σ m r_C [kg m] and second
+     * moment Σ (m r_C r_Cᵀ + J_C) about F's origin [kg m²], J_C = ½ tr(I_C) 1
+     * − I_C each body's second moment about its centre. Zero when none. */
+    double carriedMass_kg = 0;
+    Eigen::Vector3d carriedFirstMoment = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d carriedSecondMoment = Eigen::Matrix3d::Zero();
+    /** Kinetic-energy (mass) matrix of the modes: ∫ m φ φ^T plus the carried
+     * bodies' m t_i·t_j + θ_iᵀ I_C θ_j (t: centre displacement, θ: tilt per
+     * unit η); identity for Ritz modes. */
+    Eigen::MatrixXd Mff;
     Eigen::MatrixXd K;             ///< bending stiffness (diag ω² for Ritz modes)
-    Eigen::VectorXd a, b, c;       ///< ∫ m φ, ∫ m x φ, ∫ m y φ
+    /** Participation of the modes in the rigid motions the plate's normal
+     * motion has: a_j = momentum along z per unit η̇_j, c_j = angular
+     * momentum about F's x axis, −b_j about its y axis (about F's origin).
+     * For the bare plate ∫ m φ, ∫ m x φ, ∫ m y φ; carried bodies add their
+     * translation and rotary inertia. */
+    Eigen::VectorXd a, b, c;
+    /** The other three participations, momentum along x and y and angular
+     * momentum about z per unit η̇ (zero unless a carried body's centre is
+     * off the plate's plane or it has products Ixz, Iyz): what the
+     * equivalent mechanism cannot represent. */
+    Eigen::VectorXd ax, ay, hz;
     std::array<Eigen::MatrixXd, 6> F;
     Eigen::VectorXd omega_rad_s;  ///< natural frequencies of the n modes
     /** Which model produced F. */
@@ -233,7 +290,8 @@ public:
     /** λ_i = ω_i a² sqrt(ρh/D), a = span. */
     double getLambda(int i) const;
 
-    /** Rigid mass properties of the planform, in F. */
+    /** Rigid mass properties of the planform, in F (the bare plate: the
+     * carried bodies are in calcModalData's carried* fields). */
     double getMass_kg() const;
     Eigen::Vector2d getCenterOfMass() const;
     Eigen::Matrix2d getSecondMoment() const;  ///< ∫ m r r^T dA
@@ -284,6 +342,7 @@ private:
     Material material_;
     PlateModelOptions options_;
     struct Impl;
+    void addCarriedForms(Impl& impl) const;
     std::shared_ptr<const Impl> impl_;
 };
 

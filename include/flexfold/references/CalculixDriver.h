@@ -100,6 +100,15 @@ struct FePointLoad {
     double forceZ_N = 0;      ///< force along +z [N]
 };
 
+/** A point mass (*MASS element: translational inertia only) at a mesh node
+ * (x, y) in F: the point must be a node of the mesh (within 1e-9 of the
+ * planform size), e.g. a corner or, with an even element count, a
+ * mid-edge point. */
+struct FePointMass {
+    double x_m = 0, y_m = 0;  ///< mesh node [m]
+    double mass_kg = 0;       ///< > 0, finite
+};
+
 /** The mid-surface mesh as written to the deck (shell nodes only). */
 struct FeMesh {
     Planform planform;
@@ -172,10 +181,12 @@ public:
     /** True when ccx can be found. */
     static bool isAvailable();
 
-    /** Natural frequencies of the clamped plate (first numModes, 1..200). */
+    /** Natural frequencies of the clamped plate (first numModes, 1..200),
+     * with point masses at mesh nodes (throws std::invalid_argument for a
+     * point that is not a node, or a mass that is not finite and > 0). */
     FeFrequencyResult calcFrequencies(const Planform& planform, const Material& material,
-                                      int numModes,
-                                      const FeMeshOptions& mesh = FeMeshOptions()) const;
+                                      int numModes, const FeMeshOptions& mesh = FeMeshOptions(),
+                                      const std::vector<FePointMass>& pointMasses = {}) const;
 
     /** Frequencies about the steady spin Ω = omega_rad_s ≥ 0 (Ω = 0 gives
      * the same prestress-free result through the same two-step deck). */
@@ -208,7 +219,8 @@ public:
     static void writeDeck(std::ostream& out, DeckKind kind, const Planform& planform,
                           const Material& material, const FeMeshOptions& mesh, int numModes,
                           SpinAxis axis = SpinAxis::HingeLine, double omega_rad_s = 0,
-                          const std::vector<FePointLoad>& loads = {});
+                          const std::vector<FePointLoad>& loads = {},
+                          const std::vector<FePointMass>& pointMasses = {});
 
     /** The mesh the deck uses (nodes, elements, root nodes). */
     static FeMesh buildMesh(const Planform& planform, const FeMeshOptions& mesh);

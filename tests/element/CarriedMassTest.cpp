@@ -25,7 +25,23 @@
 
 namespace {
 
-using namespace SimTK;
+// Using-declarations, not the SimTK using-directive: its operator templates
+// would capture Eigen's expressions instantiated in this namespace.
+using SimTK::Body;
+using SimTK::GeneralForceSubsystem;
+using SimTK::Inertia;
+using SimTK::MassProperties;
+using SimTK::Mat33;
+using SimTK::MobilizedBody;
+using SimTK::MultibodySystem;
+using SimTK::Rotation;
+using SimTK::SimbodyMatterSubsystem;
+using SimTK::SpatialVec;
+using SimTK::Stage;
+using SimTK::State;
+using SimTK::Transform;
+using SimTK::Vec3;
+using SimTK::Vector;
 using flexfold::BasisKind;
 using flexfold::CarriedMass;
 using flexfold::Fidelity;
@@ -172,8 +188,13 @@ std::vector<CarriedMass> twoBodies() {
             carried(0.15, 0.12, 0.03, {0, 0.01, 0}, {1e-5, 2e-5, 3e-5, -3e-6, 0, 0})};
 }
 
-std::shared_ptr<const PlateModel> sweptPlateWith(const std::vector<CarriedMass>& bodies) {
+std::shared_ptr<const PlateModel> sweptPlateWith(const std::vector<CarriedMass>& bodies,
+                                                 bool membrane = false) {
     PlateModelOptions o;
+    if (membrane) {
+        o.foreshortening = flexfold::ForeshorteningModel::Membrane;
+        o.membraneModes = 6;
+    }
     o.spanwiseFunctions = 6;
     o.chordwiseFunctions = 4;
     o.carriedMasses = bodies;
@@ -207,7 +228,7 @@ TEST(CarriedMass, SimbodyMassPropertiesAreThePlatesPlusTheBodies) {
         const Transform X_GB(Rotation(0.4, Vec3(1, 2, 3).normalize()), Vec3(0.1, -0.2, 0.3));
         MobilizedBody::Weld host(matter.Ground(), X_GB,
                                  Body::Rigid(MassProperties(0.7, Vec3(0.01, 0.02, 0.03),
-                                                            Inertia(0.01, 0.02, 0.03))),
+                                                            Inertia(0.02, 0.025, 0.03))),
                                  Transform());
         FlexiblePlateOptions o;
         o.fidelity = fid;
@@ -222,7 +243,7 @@ TEST(CarriedMass, SimbodyMassPropertiesAreThePlatesPlusTheBodies) {
         {
             // Simbody's MassProperties inertia is about the body origin: shift it to the centre.
             const Vec3 c(0.01, 0.02, 0.03);
-            const Mat33 Io(0.01, 0, 0, 0, 0.02, 0, 0, 0, 0.03);
+            const Mat33 Io(0.02, 0, 0, 0, 0.025, 0, 0, 0, 0.03);
             addBody(0.7, c, Io - 0.7 * ((~c * c) * Mat33(1) - c * ~c), M, f, E);
         }
         // Plate lamina by its own quadrature: Σ m r, Σ m r rᵀ.
@@ -518,13 +539,14 @@ TEST(CarriedMass, KineticEnergyAtDeflectionFollowsTheDerivedOrders) {
     eta0 << 1.0, -0.4, 0.3, 0.2, -0.1;
     etad << 0.5, 0.8, -0.6, 0.4, 0.3;
     auto errors = [&](const std::vector<CarriedMass>& bodies, Fidelity fid, bool secondOrder,
-                      std::vector<double>& err, std::vector<double>& predicted) {
-        const auto model = sweptPlateWith(bodies);
+                      std::vector<double>& err, std::vector<double>& predicted,
+                      bool membrane = false) {
+        const auto model = sweptPlateWith(bodies, membrane);
         FloatingPlate fp(model, fid, n);
         const double sc = 0.004 * std::sqrt(model->getMass_kg());  // tip deflection ~1 cm
         err.clear();
         predicted.clear();
-        for (double A : {1.0, 0.5, 0.25}) {
+        for (double A : {0.25, 0.125, 0.0625}) {
             fp.host->setUToFitVelocity(fp.state, SpatialVec(Vec3(om0[0], om0[1], om0[2]),
                                                             Vec3(v0[0], v0[1], v0[2])));
             Vector e(n), ed(n);
@@ -544,6 +566,7 @@ TEST(CarriedMass, KineticEnergyAtDeflectionFollowsTheDerivedOrders) {
             }
             const double Td = kin.kineticEnergy(v, om, ee, eed);
             err.push_back((Tm - Td) / Td);
+            std::printf("   A = %.4f: T mech %.12g, direct %.12g, diff %.3e\n", A, Tm, Td, Tm - Td);
             double p = 0;
             for (const CarriedMass& b : bodies) {
                 const auto& I = b.inertia_kg_m2;
@@ -564,15 +587,20 @@ TEST(CarriedMass, KineticEnergyAtDeflectionFollowsTheDerivedOrders) {
     std::printf("flat bodies, nonlinear fidelity: rel. T errors %.3e %.3e %.3e (ratios %.2f %.2f)\n",
                 err[0], err[1], err[2], err[0] / err[1], err[1] / err[2]);
     EXPECT_NEAR(err[1] / err[2], 8.0, 1.0);
-    // A compact body (J_zz = 0.5e-5 kg m²) with everything else switched off
-    // in the comparison: the first-order error is the predicted one.
+    errors(flat, Fidelity::Nonlinear, true, err, pred, true);
+    std::printf("flat bodies, nonlinear fidelity, membrane foreshortening: rel. T errors %.3e "
+                "%.3e %.3e (ratios %.2f %.2f)\n",
+                err[0], err[1], err[2], err[0] / err[1], err[1] / err[2]);
+    EXPECT_NEAR(err[1] / err[2], 8.0, 1.0);
+    // A compact body (a sphere of 40 g and 2 cm radius, J_zz = 3.2e-6 kg m²):
+    // the first-order error is the predicted one.
     const std::vector<CarriedMass> compact = {
-        carried(0.3, 0.17, 0.04, {0, 0, 0}, {3e-4, 3e-4, 2e-4, 0, 0, 0})};
+        carried(0.3, 0.17, 0.04, {0, 0, 0}, {6.4e-6, 6.4e-6, 6.4e-6, 0, 0, 0})};
     errors(compact, Fidelity::Linear, false, err, pred);
     for (int k = 0; k < 3; ++k)
         std::printf("compact body, linear fidelity, A = %.2f: rel. T error %.4e, predicted "
                     "first-order %.4e\n",
-                    std::pow(0.5, k), err[size_t(k)], pred[size_t(k)]);
+                    0.25 * std::pow(0.5, k), err[size_t(k)], pred[size_t(k)]);
     EXPECT_NEAR((err[2] - pred[2]) / pred[2], 0.0, 0.1);
     EXPECT_GT(std::abs(pred[2]), 10 * std::abs(err[2] - pred[2]));
 }
@@ -610,7 +638,7 @@ TEST(CarriedMass, SweptPlateWithAPointMassMatchesCalculix) {
             std::printf("swept plate %s: mode %d Ritz %.5f Hz, CalculiX %.5f Hz, diff %+.3f %%\n",
                         withMass ? "with tip mass" : "bare", i + 1, pm.getNaturalFrequency_Hz(i),
                         feOut[size_t(i)], 100 * e);
-            EXPECT_NEAR(e, 0.0, 0.01) << (withMass ? "with mass, mode " : "bare, mode ") << i;
+            EXPECT_NEAR(e, 0.0, 0.005) << (withMass ? "with mass, mode " : "bare, mode ") << i;
         }
     }
     // A point mass off the mesh's nodes is refused.
@@ -705,7 +733,7 @@ TEST(CarriedMass, BadInputIsRefused) {
                   {"the modes move mass in the plate's plane at first order",
                    "allowed here: carried masses with centreOffset_m[2] = 0 and Ixz = Iyz = 0"});
     c = good;
-    c.inertia_kg_m2[5] = 1e-5;  // Iyz
+    c.inertia_kg_m2 = {2e-4, 2e-4, 2e-4, 0, 0, 1e-5};  // Iyz
     o.carriedMasses = {c};
     expectRefused(attach(std::make_shared<PlateModel>(pf, material(0.3), o), Fidelity::Nonlinear,
                          4),
@@ -725,6 +753,36 @@ TEST(CarriedMass, BadInputIsRefused) {
                    "physical rigid body: its central second moments are (",
                    "use fewer modes or a flatter body"});
     EXPECT_NO_THROW(attach(tall, Fidelity::Rigid, 6)());
+    // A less extreme one: 40 g with J_zz = 2e-4 kg m² (an rms height of 7 cm,
+    // a winglet) at the tip: refused with any number of modes.
+    c.mass_kg = 0.04;
+    c.inertia_kg_m2 = {3e-4, 3e-4, 2e-4, 0, 0, 0};
+    o.carriedMasses = {c};
+    const auto winglet = std::make_shared<PlateModel>(pf, material(0.3), o);
+    for (int n = 1; n <= 6; ++n) {
+        bool ok = true;
+        try {
+            attach(winglet, Fidelity::Linear, n)();
+        } catch (const std::invalid_argument&) {
+            ok = false;
+        }
+        std::printf("winglet-like body, %d modes: %s\n", n, ok ? "accepted" : "refused");
+    }
+    expectRefused(attach(winglet, Fidelity::Linear, 1), {"is not a physical rigid body"});
+    // A sphere of 40 g at the tip (6 x 4 basis): radius 1 cm is taken with 8
+    // modes, 2 cm with up to 5.
+    for (double R : {0.01, 0.02}) {
+        const double I = 0.4 * 0.04 * R * R;
+        c.inertia_kg_m2 = {I, I, I, 0, 0, 0};
+        o.spanwiseFunctions = 6;
+        o.chordwiseFunctions = 4;
+        o.carriedMasses = {c};
+        const auto sphere = std::make_shared<PlateModel>(pf, material(0.3), o);
+        const int nOk = R < 0.015 ? 8 : 5;
+        EXPECT_NO_THROW(attach(sphere, Fidelity::Linear, nOk)()) << "R = " << R;
+        if (R > 0.015)
+            expectRefused(attach(sphere, Fidelity::Linear, 6), {"is not a physical rigid body"});
+    }
 }
 
 }  // namespace

@@ -129,6 +129,10 @@ TEST(CarriedMass, BeamCharacteristicEquationGivesTheKnownRoots) {
         std::printf("mu = %.1f: lambda_1 = %.6f, Rayleigh bound %.6f\n", mu, lam, rayleigh);
         EXPECT_LT(lam, rayleigh);
         EXPECT_GT(lam, 0.997 * rayleigh);
+        // μ = 1: β₁L = 1.24792, the tabulated value (Laura, Pombo & Susemihl,
+        // J. Sound Vib. 37 (1974); Blevins, Formulas for Natural Frequency
+        // and Mode Shape, the cantilever with a tip mass).
+        if (mu == 1.0) EXPECT_NEAR(std::sqrt(lam), 1.24792, 2e-5);
     }
 }
 
@@ -163,7 +167,7 @@ TEST(CarriedMass, TipBodyStripMatchesTheEulerBernoulliBeamWithTipMassAndRotaryIn
                             ns >= 3 ? pm.getLambda(2) / ref[2] - 1 : 0.0);
                 if (ns == 10)
                     for (int i = 0; i < 3; ++i)
-                        EXPECT_NEAR(pm.getLambda(i) / ref[i], 1.0, 5e-3)
+                        EXPECT_NEAR(pm.getLambda(i) / ref[i], 1.0, 1e-6)
                             << "mu " << mu << " j " << j << " mode " << i;
             }
         }

@@ -149,6 +149,11 @@ private:
 
 RigidSegmentGridPlate RigidSegmentGridPlate::fromPlateModel(const PlateModel& plate) {
     const Planform& p = plate.getPlanform();
+    require(plate.getOptions().carriedMasses.empty(),
+            "RigidSegmentGridPlate::fromPlateModel: the plate model carries " +
+                std::to_string(plate.getOptions().carriedMasses.size()) +
+                " rigid bodies (PlateModelOptions::carriedMasses), which this reference does not "
+                "model; allowed: a plate without carried masses");
     require(
         p.leadingEdgeSweep_rad == 0 && p.trailingEdgeSweep_rad == 0,
         "RigidSegmentGridPlate::fromPlateModel: the planform is swept or tapered (leading edge " +

@@ -44,6 +44,11 @@ const Rotation& jointRotation() {
 
 RigidSegmentBeam RigidSegmentBeam::fromPlateModel(const PlateModel& plate) {
     const Planform& p = plate.getPlanform();
+    require(plate.getOptions().carriedMasses.empty(),
+            "RigidSegmentBeam::fromPlateModel: the plate model carries " +
+                std::to_string(plate.getOptions().carriedMasses.size()) +
+                " rigid bodies (PlateModelOptions::carriedMasses), which this reference does not "
+                "model; allowed: a plate without carried masses");
     require(p.leadingEdgeSweep_rad == 0 && p.trailingEdgeSweep_rad == 0,
             "RigidSegmentBeam::fromPlateModel: the planform is swept (leading edge " +
                 num(p.leadingEdgeSweep_rad) + " rad, trailing edge " +

@@ -8,6 +8,9 @@
 #include "flexfold/element/Linearization.h"
 #include "flexfold/element/PlateModel.h"
 #include "flexfold/references/CalculixDriver.h"
+#include "flexfold/references/DirectModel.h"
+#include "flexfold/references/RigidSegmentGrid.h"
+#include "flexfold/references/RigidSegmentPlate.h"
 
 #include "element/internal/Quadrature.h"
 #include "support/TestSupport.h"
@@ -757,6 +760,16 @@ TEST(CarriedMass, BadInputIsRefused) {
                    "physical rigid body: its central second moments are (",
                    "use fewer modes or a flatter body"});
     EXPECT_NO_THROW(attach(tall, Fidelity::Rigid, 6)());
+    // The bare-plate references refuse a plate that carries bodies.
+    o.carriedMasses = {good};
+    const auto carrying =
+        std::make_shared<PlateModel>(Planform::rectangle(0.3, 0.2), material(0.3), o);
+    expectRefused([&] { flexfold::DirectModel(carrying, flexfold::DirectHinge::free()); },
+                  {"DirectModel: the plate model carries 1 rigid bodies"});
+    expectRefused([&] { flexfold::RigidSegmentBeam::fromPlateModel(*carrying); },
+                  {"RigidSegmentBeam::fromPlateModel: the plate model carries 1 rigid bodies"});
+    expectRefused([&] { flexfold::RigidSegmentGridPlate::fromPlateModel(*carrying); },
+                  {"RigidSegmentGridPlate::fromPlateModel: the plate model carries"});
     // A less extreme one: 40 g with J_zz = 2e-4 kg m² (an rms height of 7 cm,
     // a winglet) at the tip: refused with any number of modes.
     c.mass_kg = 0.04;

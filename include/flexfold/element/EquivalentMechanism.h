@@ -12,7 +12,9 @@
  * so that Σ_k μ S_kj (1, p_k) = (a_j, b_j, c_j) and Sᵀ diag(μ) S = Mff:
  * the mechanism's kinetic energy equals the continuum's to second order
  * for every floating-frame motion. The rest of the plate's mass properties
- * (mass, first and second moment less the carriers') is a rigid lamina on F.
+ * (mass, first and second moment less the carriers') is a rigid lamina on F;
+ * bodies the plate carries (PlateModelOptions::carriedMasses) add to it and
+ * to a, b, c, Mff and the forms (docs/plate-model.md, section 8).
  *
  * Foreshortening: three carriers J (the non-collinear triple spanning the
  * largest triangle; all of them when N ≤ 3) also move in the plane by

@@ -15,7 +15,8 @@
  * lies in F's x-y plane. The plate adds generalized coordinates (its
  * carriers' q and u) to the System: see getNumQ() and getQIndices().
  *
- *  - Fidelity::Rigid: the whole plate is one rigid lamina welded to F.
+ *  - Fidelity::Rigid: the whole plate (with its carried bodies) is one
+ *    rigid body welded to F.
  *  - Fidelity::Linear: carriers on Slider mobilizers along F's z (ζ = S η),
  *    bending stiffness ½ ηᵀ K η, no foreshortening (the paper's "linear").
  *  - Fidelity::Nonlinear: carriers on Translation mobilizers and a custom

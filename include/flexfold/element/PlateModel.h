@@ -263,7 +263,8 @@ struct FieldValue {
 };
 
 /** The assumed-mode plate. Construction computes the integrals and solves
- * K v = ω² M v in the chosen basis; throws std::invalid_argument for bad
+ * K v = ω² M v in the chosen basis (M includes the carried bodies of
+ * PlateModelOptions::carriedMasses); throws std::invalid_argument for bad
  * input (message names the value and what is allowed). Mode indices are
  * 0-based; every query with an index or a point out of range throws
  * std::invalid_argument. Immutable after construction; copies share the

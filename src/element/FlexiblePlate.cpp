@@ -42,6 +42,15 @@ MassProperties laminaMassProperties(double mass, const Eigen::Vector3d& f,
     return MassProperties(mass, Vec3(f[0] / mass, f[1] / mass, f[2] / mass), I);
 }
 
+// The undeformed plate and its carried bodies as one rigid body on F.
+MassProperties wholePlateMassProperties(const ModalData& md) {
+    Eigen::Vector3d f = md.carriedFirstMoment;
+    f.head<2>() += md.firstMoment;
+    Eigen::Matrix3d S = md.carriedSecondMoment;
+    S.topLeftCorner<2, 2>() += md.secondMoment;
+    return laminaMassProperties(md.mass_kg + md.carriedMass_kg, f, S);
+}
+
 std::vector<double> rowMajor(const Eigen::MatrixXd& M) {
     std::vector<double> v(size_t(M.rows() * M.cols()));
     for (int i = 0; i < M.rows(); ++i)
@@ -140,13 +149,8 @@ FlexiblePlate::FlexiblePlate(GeneralForceSubsystem& forces, MobilizedBody& body,
         EquivalentMechanism::checkDampingRatios(options.dampingRatio, options.numModes);
         d->n = 0;
         // The whole plate and its carried bodies as one rigid body.
-        Eigen::Vector3d f = md.carriedFirstMoment;
-        f.head<2>() += md.firstMoment;
-        Eigen::Matrix3d S = md.carriedSecondMoment;
-        S.topLeftCorner<2, 2>() += md.secondMoment;
-        MobilizedBody::Weld lamina(
-            body, X_BF, Body::Rigid(laminaMassProperties(md.mass_kg + md.carriedMass_kg, f, S)),
-            Transform());
+        MobilizedBody::Weld lamina(body, X_BF, Body::Rigid(wholePlateMassProperties(md)),
+                                   Transform());
         d->lamina = d->frame = lamina.getMobilizedBodyIndex();
         data_ = d;
         return;
@@ -592,6 +596,39 @@ double FlexiblePlate::calcConstraintError(const State& s) const {
         err = std::max(err, std::abs(q[d.inPlaneQOff[r] + 1] - z.dot(d.mech.Gy[r] * z)));
     }
     return err;
+}
+
+// ------------------------------------ energies and mass properties ----
+
+double FlexiblePlate::calcKineticEnergy(const State& s) const {
+    requireModel(s, "calcKineticEnergy");
+    if (s.getSystemStage() < Stage::Velocity)
+        throw std::logic_error(
+            "FlexiblePlate::calcKineticEnergy: the state is not realized to Velocity stage");
+    const PlateData& d = *data_;
+    // ½ m v·v + m v·(ω × c) + ½ ω·I ω per body, in its own frame (v: origin velocity).
+    auto bodyEnergy = [&](MobilizedBodyIndex b) {
+        const MobilizedBody& mb = d.matter->getMobilizedBody(b);
+        const Rotation& R_GB = mb.getBodyRotation(s);
+        const SpatialVec& V_GB = mb.getBodyVelocity(s);
+        const Vec3 w = ~R_GB * V_GB[0], v = ~R_GB * V_GB[1];
+        const MassProperties& mp = mb.getBodyMassProperties(s);
+        const double m = mp.getMass();
+        return 0.5 * m * dot(v, v) + m * dot(v, w % mp.getMassCenter()) +
+               0.5 * m * dot(w, mp.getUnitInertia() * w);
+    };
+    double T = bodyEnergy(d.lamina);
+    for (MobilizedBodyIndex c : d.carriers) T += bodyEnergy(c);
+    return T;
+}
+
+MassProperties FlexiblePlate::getMassPropertiesInFrame() const {
+    return wholePlateMassProperties(data_->model->calcModalData(1));
+}
+
+MassProperties FlexiblePlate::getMassPropertiesOnBody() const {
+    // calcTransformedMassProps(X_FB) re-expresses F's mass properties in B.
+    return getMassPropertiesInFrame().calcTransformedMassProps(~data_->X_BF);
 }
 
 }  // namespace flexfold

@@ -247,12 +247,6 @@ TEST(CarriedMass, SimbodyMassPropertiesAreThePlatesPlusTheBodies) {
         double M = 0;
         Vec3 f(0);
         Mat33 E(0);
-        {
-            // Simbody's MassProperties inertia is about the body origin: shift it to the centre.
-            const Vec3 c(0.01, 0.02, 0.03);
-            const Mat33 Io(0.02, 0, 0, 0, 0.025, 0, 0, 0, 0.03);
-            addBody(0.7, c, Io - 0.7 * ((~c * c) * Mat33(1) - c * ~c), M, f, E);
-        }
         // Plate lamina by its own quadrature: Σ m r, Σ m r rᵀ.
         const Planform pf = model->getPlanform();
         const double mA = model->getMaterial().arealDensity();
@@ -271,6 +265,22 @@ TEST(CarriedMass, SimbodyMassPropertiesAreThePlatesPlusTheBodies) {
             const Vec3 rC(c.x_m + c.centreOffset_m[0], c.y_m + c.centreOffset_m[1],
                           c.centreOffset_m[2]);
             addBody(c.mass_kg, rC, inertiaOf(c), M, f, E);
+        }
+        // The plate's own mass properties (FlexiblePlate::getMassPropertiesInFrame)
+        // are the plate's and the bodies': about F's origin, in F.
+        {
+            const MassProperties mp = plate.getMassPropertiesInFrame();
+            EXPECT_NEAR(mp.getMass(), M, 1e-14 * M) << flexfold::toString(fid);
+            EXPECT_LT((mp.getMassCenter() - f / M).norm(), 1e-14) << flexfold::toString(fid);
+            const Mat33 Io = (E(0, 0) + E(1, 1) + E(2, 2)) * Mat33(1) - E;
+            EXPECT_LT((mp.getInertia().toMat33() - Io).norm(), 1e-13 * Io.norm())
+                << flexfold::toString(fid);
+        }
+        {
+            // Simbody's MassProperties inertia is about the body origin: shift it to the centre.
+            const Vec3 c(0.01, 0.02, 0.03);
+            const Mat33 Io(0.02, 0, 0, 0, 0.025, 0, 0, 0, 0.03);
+            addBody(0.7, c, Io - 0.7 * ((~c * c) * Mat33(1) - c * ~c), M, f, E);
         }
         const Vec3 com_F = f / M;
         const Mat33 Ec = E - M * com_F * ~com_F;

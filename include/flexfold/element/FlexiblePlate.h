@@ -15,7 +15,8 @@
  * lies in F's x-y plane. The plate adds generalized coordinates (its
  * carriers' q and u) to the System: see getNumQ() and getQIndices().
  *
- *  - Fidelity::Rigid: the whole plate is one rigid lamina welded to F.
+ *  - Fidelity::Rigid: the whole plate (with its carried bodies) is one
+ *    rigid body welded to F.
  *  - Fidelity::Linear: carriers on Slider mobilizers along F's z (ζ = S η),
  *    bending stiffness ½ ηᵀ K η, no foreshortening (the paper's "linear").
  *  - Fidelity::Nonlinear: carriers on Translation mobilizers and a custom
@@ -231,7 +232,8 @@ public:
     /** Rigid mass properties of the undeformed plate (the whole plate, as in
      * every fidelity at η = 0): mass ∫ m dA [kg], mass centre in F [m] and
      * inertia about F's origin, in F [kg m²] (thin lamina in z_F = 0:
-     * I_xx = ∫ m y², I_yy = ∫ m x², I_zz = I_xx + I_yy, I_xy = −∫ m x y). */
+     * I_xx = ∫ m y², I_yy = ∫ m x², I_zz = I_xx + I_yy, I_xy = −∫ m x y),
+     * plus the bodies it carries (PlateModelOptions::carriedMasses). */
     SimTK::MassProperties getMassPropertiesInFrame() const;
     /** The same mass properties on the host body B: about B's origin and in
      * B's frame, the plate placed at X_BF (for controllers and payload

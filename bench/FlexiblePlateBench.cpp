@@ -61,7 +61,11 @@ struct HingedPlate {
      * one extra body on a Free mobilizer held to F by a built-in
      * Constraint::Weld: 13 dofs and 6 holonomic equations in Simbody's
      * cheapest form (one constraint object). */
-    HingedPlate(flexfold::Fidelity fid, int modes, int floor = 0) {
+    /** extra: 0 = the bare plate; 1 = plus one state-dependent point load
+     * (addPointLoad: a force from the point's velocity and a moment from its
+     * normal, with a potential energy); 2 = plus one spring-damper from a
+     * plate point to a Ground station (addPointSpring). */
+    HingedPlate(flexfold::Fidelity fid, int modes, int floor = 0, int extra = 0) {
         const Rotation R(UnitVec3(0, 1, 0), ZAxis);  // Pin z on F's y (the hinge line)
         hinge =
             MobilizedBody::Pin(matter.Ground(), Transform(R),
@@ -71,6 +75,19 @@ struct HingedPlate {
         o.fidelity = fid;
         o.numModes = modes;
         plate = std::make_unique<flexfold::FlexiblePlate>(forces, hinge, section3Plate(), o);
+        if (extra == 1)
+            plate->addPointLoad(
+                0.2, 0.3,
+                [](const State&, const flexfold::PlatePointKinematics& k) {
+                    flexfold::PlatePointLoad l;
+                    l.force_G = -0.5 * k.v_GP;
+                    l.moment_G = 0.01 * k.n_G;
+                    return l;
+                },
+                [](const State&, const flexfold::PlatePointKinematics& k) { return k.p_GP[2]; });
+        else if (extra == 2)
+            plate->addPointSpring(0.2, 0.3, matter.Ground(), Vec3(0.25, 0.3, 0.1), 50.0, 0.05,
+                                  0.5);
         if (floor == 3) {
             MobilizedBody::Free extra(hinge, Transform(Vec3(0.1, 0.2, 0)),
                                       Body::Rigid(MassProperties(0.01, Vec3(0), Inertia(1e-5))),
@@ -105,10 +122,10 @@ flexfold::Fidelity fidelityOf(int code) {
                        : flexfold::Fidelity::Nonlinear;
 }
 
-void realize(benchmark::State& st, bool nudgeQ, int floor = 0) {
+void realize(benchmark::State& st, bool nudgeQ, int floor = 0, int extra = 0) {
     const flexfold::Fidelity fid = fidelityOf(int(st.range(0)));
     const int modes = fid == flexfold::Fidelity::Rigid ? 1 : int(st.range(1));
-    HingedPlate hp(fid, modes, floor);
+    HingedPlate hp(fid, modes, floor, extra);
     State& s = hp.state;
     const int iu = hp.hinge.getFirstUIndex(s), iq = hp.hinge.getFirstQIndex(s);
     double sign = 1;
@@ -124,7 +141,8 @@ void realize(benchmark::State& st, bool nudgeQ, int floor = 0) {
     st.counters["dofs"] = s.getNU();
     st.counters["constraints"] = s.getNQErr();
     st.SetLabel(std::string(flexfold::toString(fid)) +
-                (fid == flexfold::Fidelity::Rigid ? "" : " " + std::to_string(modes) + " modes"));
+                (fid == flexfold::Fidelity::Rigid ? "" : " " + std::to_string(modes) + " modes") +
+                (extra == 1 ? " + point load" : extra == 2 ? " + spring-damper" : ""));
 }
 
 void BM_RealizeAcceleration(benchmark::State& st) {
@@ -151,6 +169,16 @@ void BM_SimbodyFloor_Weld(benchmark::State& st) {
 }
 void BM_SimbodyFloor_Weld_Q(benchmark::State& st) {
     realize(st, true, 3);
+}
+
+// The plate with one state-dependent point load (range(2) = 1) or one
+// spring-damper to Ground (range(2) = 2): compare with BM_RealizeAcceleration
+// of the same fidelity and modes for what a load at a plate point costs.
+void BM_RealizeAcceleration_PointLoad(benchmark::State& st) {
+    realize(st, false, 0, int(st.range(2)));
+}
+void BM_RealizeAcceleration_PointLoad_Q(benchmark::State& st) {
+    realize(st, true, 0, int(st.range(2)));
 }
 
 void BM_SimulateOneSecond(benchmark::State& st) {
@@ -186,6 +214,18 @@ BENCHMARK(BM_SimbodyFloor_PointInPlane)->Args({2, 6})->Unit(benchmark::kMicrosec
 BENCHMARK(BM_SimbodyFloor_PointInPlane_Q)->Args({2, 6})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SimbodyFloor_Weld)->Args({1, 6})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SimbodyFloor_Weld_Q)->Args({1, 6})->Unit(benchmark::kMicrosecond);
+// Arguments: {fidelity, modes, 1 point load / 2 spring-damper}.
+void pointLoadSweep(benchmark::internal::Benchmark* b) {
+    for (int extra : {1, 2}) {
+        b->Args({0, 0, extra});
+        b->Args({1, 6, extra});
+        b->Args({2, 6, extra});
+    }
+}
+BENCHMARK(BM_RealizeAcceleration_PointLoad)->Apply(pointLoadSweep)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RealizeAcceleration_PointLoad_Q)
+    ->Apply(pointLoadSweep)
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SimulateOneSecond)->Apply(modeSweep)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "flexfold/element/FlexiblePlate.h"
 
 #include "element/internal/PlateElements.h"
+#include "element/internal/PlatePointLoad.h"
 
 #include <algorithm>
 #include <cmath>
@@ -296,7 +297,6 @@ void FlexiblePlate::addModalForce(int mode, TimeFunction Q) {
                                     std::to_string(data_->options.numModes - 1) + "]");
     if (!Q) throw std::invalid_argument("FlexiblePlate::addModalForce: the time function is empty");
     internal::PlateLoadForce::Spec spec;
-    spec.modal = true;
     spec.mode = mode;
     spec.f = std::move(Q);
     Force::Custom(*data_->forces, new internal::PlateLoadForce(data_, std::move(spec)));
@@ -304,29 +304,103 @@ void FlexiblePlate::addModalForce(int mode, TimeFunction Q) {
 
 void FlexiblePlate::addPointForce(double x, double y, const Vec3& direction, bool inGround,
                                   TimeFunction f) {
-    const PlateModel& model = *data_->model;
-    checkPoint(model, x, y, "addPointForce");
+    checkPoint(*data_->model, x, y, "addPointForce");
     if (!f) throw std::invalid_argument("FlexiblePlate::addPointForce: the time function is empty");
     const double len = direction.norm();
     if (!(len > 0) || !std::isfinite(len))
         throw std::invalid_argument(
             "FlexiblePlate::addPointForce: the direction must be a non-zero finite vector");
-    internal::PlateLoadForce::Spec spec;
-    spec.modal = false;
-    spec.x = x;
-    spec.y = y;
-    spec.direction = direction / len;
-    spec.inGround = inGround;
-    spec.f = std::move(f);
-    const int n = data_->n;
-    spec.phi.resize(n);
-    for (int i = 0; i < n; ++i) spec.phi[i] = model.evalMode(i, x, y).w;
-    if (data_->options.fidelity == Fidelity::Nonlinear) {
-        spec.H1.resize(size_t(n) * n);
-        spec.H2.resize(size_t(n) * n);
-        model.evalH(n, x, y, spec.H1.data(), spec.H2.data());
-    }
-    Force::Custom(*data_->forces, new internal::PlateLoadForce(data_, std::move(spec)));
+    requireBeforeTopology("addPointForce");
+    // A point load whose force is f(t) times the direction, in F or in Ground.
+    using Load = internal::PlatePointLoadForce;
+    Load::Spec spec;
+    spec.point = internal::PointFields::at(*data_, x, y);
+    spec.frame = inGround ? Load::Frame::Ground : Load::Frame::Plate;
+    spec.load = [dir = direction / len, f = std::move(f)](const State& s,
+                                                          const PlatePointKinematics&) {
+        PlatePointLoad l;
+        l.force_G = f(s.getTime()) * dir;  // in F for Frame::Plate
+        return l;
+    };
+    Force::Custom(*data_->forces, new Load(data_, std::move(spec)));
+}
+
+ForceIndex FlexiblePlate::addPointLoad(const Point& point, PointLoadFunction load,
+                                       PointEnergyFunction energy) {
+    checkOwnPoint(point, "addPointLoad");
+    return addPointLoad(point.x_m(), point.y_m(), std::move(load), std::move(energy));
+}
+
+ForceIndex FlexiblePlate::addPointLoad(double x, double y, PointLoadFunction load,
+                                       PointEnergyFunction energy) {
+    checkPoint(*data_->model, x, y, "addPointLoad");
+    if (!load)
+        throw std::invalid_argument(
+            "FlexiblePlate::addPointLoad: the load function is empty (give a callable returning "
+            "a PlatePointLoad)");
+    requireBeforeTopology("addPointLoad");
+    internal::PlatePointLoadForce::Spec spec;
+    spec.point = internal::PointFields::at(*data_, x, y);
+    spec.load = std::move(load);
+    spec.energy = std::move(energy);
+    return Force::Custom(*data_->forces, new internal::PlatePointLoadForce(data_, std::move(spec)))
+        .getForceIndex();
+}
+
+ForceIndex FlexiblePlate::addPointSpring(const Point& point, const MobilizedBody& body,
+                                         const Vec3& station_B, double k, double L0, double c) {
+    checkOwnPoint(point, "addPointSpring");
+    return addPointSpring(point.x_m(), point.y_m(), body, station_B, k, L0, c);
+}
+
+namespace {
+void checkSpringValue(const char* name, double v, const char* unit) {
+    if (!std::isfinite(v) || v < 0)
+        throw std::invalid_argument(std::string("FlexiblePlate::addPointSpring: ") + name + " = " +
+                                    std::to_string(v) + " " + unit +
+                                    " is not allowed; it must be finite and >= 0");
+}
+}  // namespace
+
+ForceIndex FlexiblePlate::addPointSpring(double x, double y, const MobilizedBody& body,
+                                         const Vec3& station_B, double k, double L0, double c) {
+    checkPoint(*data_->model, x, y, "addPointSpring");
+    if (!body.isInSubsystem())
+        throw std::invalid_argument(
+            "FlexiblePlate::addPointSpring: the body is not part of a matter subsystem (add it "
+            "to the plate's System first)");
+    if (&body.getMatterSubsystem().getSystem() != &data_->matter->getSystem())
+        throw std::invalid_argument(
+            "FlexiblePlate::addPointSpring: the body belongs to another System than the plate "
+            "(the spring's body must be in the plate's SimbodyMatterSubsystem)");
+    if (!station_B.isFinite())
+        throw std::invalid_argument("FlexiblePlate::addPointSpring: station_B = (" +
+                                    std::to_string(station_B[0]) + ", " +
+                                    std::to_string(station_B[1]) + ", " +
+                                    std::to_string(station_B[2]) + ") m is not finite");
+    checkSpringValue("stiffness", k, "N/m");
+    checkSpringValue("rest length", L0, "m");
+    checkSpringValue("damping", c, "N s/m");
+    requireBeforeTopology("addPointSpring");
+    internal::PlatePointSpringForce::Spec spec;
+    spec.point = internal::PointFields::at(*data_, x, y);
+    spec.body = body.getMobilizedBodyIndex();
+    spec.station_B = station_B;
+    spec.k = k;
+    spec.L0 = L0;
+    spec.c = c;
+    return Force::Custom(*data_->forces,
+                         new internal::PlatePointSpringForce(data_, std::move(spec)))
+        .getForceIndex();
+}
+
+void FlexiblePlate::requireBeforeTopology(const char* what) const {
+    // A force added now would invalidate the realized topology and every
+    // State made from it.
+    if (data_->matter->getSystem().systemTopologyHasBeenRealized())
+        throw std::logic_error(std::string("FlexiblePlate::") + what +
+                               ": the System's topology has already been realized; add plate "
+                               "loads and springs before calling realizeTopology()");
 }
 
 void FlexiblePlate::requireModel(const State& state, const char* what) const {

@@ -13,6 +13,7 @@
 // the counters see a new, an Eigen dynamic temporary and Simbody's own
 // allocations.
 #include "element/internal/PlateElements.h"
+#include "element/internal/PlatePointLoad.h"
 #include "flexfold/element/FlexiblePlate.h"
 
 #include <gtest/gtest.h>
@@ -127,6 +128,8 @@ using namespace SimTK;
 using flexfold::internal::PlateElasticForce;
 using flexfold::internal::PlateForeshorteningConstraint;
 using flexfold::internal::PlateLoadForce;
+using flexfold::internal::PlatePointLoadForce;
+using flexfold::internal::PlatePointSpringForce;
 
 /** Heap allocations made while f runs: operator new calls, and malloc-family
  * calls (operator new's among them; -1 when they cannot be counted). */
@@ -169,7 +172,9 @@ struct ConstraintPeek : Constraint::Custom {
 };
 
 /** A damped nonlinear plate with the membrane quartic, a modal and a point
- * load, on a swinging hinge, in a generic moving and deformed state. */
+ * load, a state-dependent point load (force, moment and potential energy)
+ * and a spring-damper to Ground, on a swinging hinge, in a generic moving
+ * and deformed state. */
 struct Fixture {
     MultibodySystem system;
     SimbodyMatterSubsystem matter{system};
@@ -199,6 +204,19 @@ struct Fixture {
         plate->addModalForce(1, [](double t) { return 0.3 * std::sin(20 * t); });
         plate->addPointForce(0.15, 0.1, Vec3(1, 0, 1) / std::sqrt(2.0), false,
                              [](double t) { return 2 + std::cos(5 * t); });
+        // A state-dependent load: a damper on the point's velocity, a
+        // moment and an energy from its location (the callback allocates
+        // nothing itself).
+        plate->addPointLoad(
+            0.12, 0.3,
+            [](const State&, const flexfold::PlatePointKinematics& k) {
+                flexfold::PlatePointLoad l;
+                l.force_G = -0.5 * k.v_GP + Vec3(0.1, 0.2, -0.3);
+                l.moment_G = 0.01 * k.n_G;
+                return l;
+            },
+            [](const State&, const flexfold::PlatePointKinematics& k) { return 3 * k.p_GP[2]; });
+        plate->addPointSpring(0.2, 0.35, matter.Ground(), Vec3(0.3, 0.3, 0.1), 20.0, 0.05, 0.4);
         s = system.realizeTopology();
         system.realize(s, Stage::Model);
         s.updTime() = 0.37;
@@ -247,16 +265,22 @@ TEST(HotPathAllocation, ForceElementsDoNotAllocate) {
     Vector_<SpatialVec> bodyForces(fx.matter.getNumBodies());
     Vector_<Vec3> particleForces(0);
     Vector mobilityForces(s.getNU());
-    int elastic = 0, loads = 0;
+    int elastic = 0, loads = 0, pointLoads = 0, springs = 0;
+    double pointEnergy = 0;  // addPointLoad's energy function was called
     for (ForceIndex i(0); i < fx.forces.getNumForces(); ++i) {
         const Force& f = fx.forces.getForce(i);
         if (!Force::Custom::isInstanceOf(f)) continue;
         const Force::Custom::Implementation& impl = ForcePeek::impl(Force::Custom::downcast(f));
         const bool isElastic = dynamic_cast<const PlateElasticForce*>(&impl) != nullptr;
-        const bool isLoad = dynamic_cast<const PlateLoadForce*>(&impl) != nullptr;
+        const bool isModal = dynamic_cast<const PlateLoadForce*>(&impl) != nullptr;
+        const bool isPoint = dynamic_cast<const PlatePointLoadForce*>(&impl) != nullptr;
+        const bool isSpring = dynamic_cast<const PlatePointSpringForce*>(&impl) != nullptr;
+        const bool isLoad = isModal || isPoint || isSpring;
         ASSERT_TRUE(isElastic || isLoad);
         elastic += isElastic;
-        loads += isLoad;
+        loads += isModal;
+        pointLoads += isPoint;
+        springs += isSpring;
         bodyForces.setToZero();
         mobilityForces.setToZero();
         double energy = 0;
@@ -266,14 +290,22 @@ TEST(HotPathAllocation, ForceElementsDoNotAllocate) {
                 energy += impl.calcPotentialEnergy(s);
             }
         });
-        EXPECT_EQ(n.news, 0) << (isElastic ? "elastic force" : "plate load");
-        EXPECT_LE(n.mallocs, 0) << (isElastic ? "elastic force" : "plate load");
+        const char* what = isElastic ? "elastic force"
+                           : isModal ? "modal load"
+                           : isPoint ? "point load"
+                                     : "spring-damper";
+        EXPECT_EQ(n.news, 0) << what;
+        EXPECT_LE(n.mallocs, 0) << what;
         // The calls did real work.
-        EXPECT_GT(mobilityForces.normInf(), 0.0);
-        if (isElastic) EXPECT_GT(energy, 0.0);
+        EXPECT_GT(mobilityForces.normInf(), 0.0) << what;
+        if (isElastic || isSpring) EXPECT_GT(energy, 0.0) << what;
+        if (isPoint) pointEnergy += energy;
     }
     EXPECT_EQ(elastic, 1);
-    EXPECT_EQ(loads, 2);
+    EXPECT_EQ(loads, 1);       // addModalForce
+    EXPECT_EQ(pointLoads, 2);  // addPointForce and addPointLoad
+    EXPECT_EQ(springs, 1);
+    EXPECT_NE(pointEnergy, 0.0);
 }
 
 TEST(HotPathAllocation, ForeshorteningConstraintDoesNotAllocate) {

@@ -30,6 +30,7 @@
  */
 #include "flexfold/element/EquivalentMechanism.h"
 #include "flexfold/element/PlateModel.h"
+#include "flexfold/element/PlatePointLoad.h"
 
 #include "SimTKsimbody.h"
 
@@ -146,6 +147,50 @@ public:
      * in-plane part through the foreshortening. */
     void addPointForce(double x_m, double y_m, const SimTK::Vec3& direction, bool inGround,
                        TimeFunction magnitude_of_t);
+    class Point;
+    /** A state-dependent load at plate point `point` (or (x, y) [m] in F):
+     * `load` is called at every Dynamics realization with the State and the
+     * point's kinematics (deformed location, velocity, normal, surface
+     * angular velocity, all in Ground) and returns a force [N] and a moment
+     * [N m] in Ground. The force does the exact virtual work of the deformed
+     * point (rigid part on F, modal part, and in nonlinear fidelity its
+     * in-plane part through the foreshortening); the moment acts on F's
+     * rotation exactly and on the modes through the first-order surface
+     * tilt (PlatePointLoad.h states the order). `potentialEnergy`, if given,
+     * is the load's potential [J], reported by the force element's
+     * calcPotentialEnergy (positions only; see PointEnergyFunction).
+     * addPointForce is the special case of a time function.
+     * Returns the index of the Force::Custom in the force subsystem.
+     * Throws std::invalid_argument for a point outside the planform, a Point
+     * of another plate or an empty load function, and std::logic_error once
+     * the System's topology has been realized (add loads before
+     * realizeTopology()). At realization, a non-finite force, moment or
+     * energy throws std::runtime_error naming the point and the time. */
+    SimTK::ForceIndex addPointLoad(const Point& point, PointLoadFunction load,
+                                   PointEnergyFunction potentialEnergy = PointEnergyFunction());
+    SimTK::ForceIndex addPointLoad(double x_m, double y_m, PointLoadFunction load,
+                                   PointEnergyFunction potentialEnergy = PointEnergyFunction());
+    /** A linear spring-damper between plate point P (deformed) and station
+     * S of `body` (station_B in its body frame [m]; any body of this
+     * System, Ground included): with d = p_GS − p_GP, the force on P is
+     *     k (|d| − L0) d/|d| + c (ḋ · d/|d|) d/|d|,
+     * the opposite force acts on the body at S, and the potential energy
+     * ½ k (|d| − L0)² is reported. For L0 = 0 the spring force is k d (no
+     * direction needed); the damper acts along the line, and not at all at
+     * |d| = 0. A spring of positive rest length compressed to |d| = 0 has no
+     * direction: realization throws std::runtime_error naming the point and
+     * the time. stiffness_N_m k ≥ 0 [N/m], restLength_m L0 ≥ 0 [m],
+     * damping_N_s_m c ≥ 0 [N s/m], all finite; the load goes through
+     * addPointLoad's path, with its exact virtual work. Throws
+     * std::invalid_argument for a bad value (named, with the allowed range),
+     * a point outside the planform or a body of another System, and
+     * std::logic_error once the topology has been realized. */
+    SimTK::ForceIndex addPointSpring(const Point& point, const SimTK::MobilizedBody& body,
+                                     const SimTK::Vec3& station_B, double stiffness_N_m,
+                                     double restLength_m, double damping_N_s_m = 0);
+    SimTK::ForceIndex addPointSpring(double x_m, double y_m, const SimTK::MobilizedBody& body,
+                                     const SimTK::Vec3& station_B, double stiffness_N_m,
+                                     double restLength_m, double damping_N_s_m = 0);
 
     // -------------------------------------------------------- queries ----
     /** Modal amplitudes η = S⁻¹ ζ [m kg^½] (mass-normalised modes: the
@@ -206,6 +251,7 @@ private:
     void requireModel(const SimTK::State& state, const char* what) const;
     void checkOwnPoint(const Point& point, const char* what) const;
     Point makePointFor(double x_m, double y_m, const char* what) const;  // checks, naming `what`
+    void requireBeforeTopology(const char* what) const;
     std::shared_ptr<internal::PlateData> data_;
 };
 

@@ -271,54 +271,16 @@ void PlateForeshorteningConstraint::addInPositionConstraintForces(
 
 // ---------------------------------------------------------- plate load ----
 
-void PlateLoadForce::calcForce(const State& s, Vector_<SpatialVec>& bodyForces, Vector_<Vec3>&,
+void PlateLoadForce::calcForce(const State& s, Vector_<SpatialVec>&, Vector_<Vec3>&,
                                Vector& mobilityForces) const {
     const PlateData& d = *d_;
     const int n = d.n;
+    if (n == 0) return;  // rigid fidelity: no modes
     const double f = spec_.f(s.getTime());
     if (f == 0) return;
-    Buf Q;
-    for (int i = 0; i < n; ++i) Q[i] = 0;
-    const MobilizedBody& F = d.matter->getMobilizedBody(d.frame);
-    if (spec_.modal) {
-        if (n == 0) return;
-        Q[spec_.mode] = f;
-    } else {
-        const Rotation& R_GF = F.getBodyRotation(s);
-        const Vec3 P_F = spec_.inGround ? ~R_GF * (f * spec_.direction) : f * spec_.direction;
-        Buf z, eta;
-        double w = 0, ux = 0, uy = 0;
-        const bool fs = d.options.fidelity == Fidelity::Nonlinear;
-        if (d.options.fidelity != Fidelity::Rigid) {
-            d.readZeta(s, z.data());
-            d.toModal(z.data(), eta.data());
-            for (int i = 0; i < n; ++i) w += spec_.phi[i] * eta[i];
-            for (int i = 0; i < n; ++i) {
-                Q[i] = P_F[2] * spec_.phi[i];
-                if (fs) {
-                    double h1 = 0, h2 = 0;
-                    for (int j = 0; j < n; ++j) {
-                        h1 += spec_.H1[i * n + j] * eta[j];
-                        h2 += spec_.H2[i * n + j] * eta[j];
-                    }
-                    Q[i] -= P_F[0] * h1 + P_F[1] * h2;  // P·∂U/∂η_i
-                    ux -= 0.5 * eta[i] * h1;
-                    uy -= 0.5 * eta[i] * h2;
-                }
-            }
-        }
-        // Rigid part on F, at the deformed point.
-        F.applyForceToBodyPoint(s, Vec3(spec_.x + ux, spec_.y + uy, w), R_GF * P_F, bodyForces);
-        if (d.options.fidelity == Fidelity::Rigid) return;
-    }
-    // Modal part on the carriers: f_ζ = S⁻ᵀ Q.
-    if (n == 0) return;
+    // f_ζ = S⁻ᵀ Q with Q = f e_mode.
     double* out = &mobilityForces[d.firstCarrierU(s)];
-    for (int k = 0; k < n; ++k) {
-        double fk = 0;
-        for (int i = 0; i < n; ++i) fk += d.Sinv[i * n + k] * Q[i];
-        out[d.zOff[k]] += fk;
-    }
+    for (int k = 0; k < n; ++k) out[d.zOff[k]] += d.Sinv[spec_.mode * n + k] * f;
 }
 
 }  // namespace internal

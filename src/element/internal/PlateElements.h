@@ -123,18 +123,13 @@ private:
     std::shared_ptr<const PlateData> d_;
 };
 
-/** A load on the plate: modal force or point force, with a time function. */
+/** A generalized force Q(t) on one Ritz mode. (Loads at plate points are
+ * PlatePointLoadForce, PlatePointLoad.h.) */
 class PlateLoadForce : public SimTK::Force::Custom::Implementation {
 public:
     struct Spec {
-        bool modal = true;
         int mode = 0;
-        double x = 0, y = 0;
-        SimTK::Vec3 direction{0, 0, 1};
-        bool inGround = false;
         TimeFunction f;
-        // Point loads: φ_i(x, y) and H1_ij, H2_ij at the point.
-        std::vector<double> phi, H1, H2;
     };
     PlateLoadForce(std::shared_ptr<const PlateData> d, Spec spec)
         : d_(std::move(d)), spec_(std::move(spec)) {}

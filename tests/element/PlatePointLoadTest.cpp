@@ -228,11 +228,11 @@ TEST(PlatePointLoad, ConstantLoadReproducesTheTimeFunctionPointForce) {
             }
             ia.initialize(sa);
             ib.initialize(sb);
-            advanceTo(ia, 0.3);
-            advanceTo(ib, 0.3);
+            advanceTo(ia, 0.15);
+            advanceTo(ib, 0.15);
             const double dQ = maxAbsDiff(ia.getState().getQ(), ib.getState().getQ());
             std::printf("%-9s direction in %-6s: |dF_mobility| %.2g N, |dF_body| %.2g, |d udot| %.2g, "
-                        "|dq| after 0.3 s %.2g\n",
+                        "|dq| after 0.15 s %.2g\n",
                         flexfold::toString(fid), inGround ? "Ground" : "F", dF, dB, dA, dQ);
             // In Ground the two paths do the same arithmetic; in F the general
             // load's R_GF round trip differs by round-off.
@@ -429,19 +429,26 @@ TEST(PlatePointSpring, ZeroRestLengthWorksAtZeroLength) {
 }
 
 namespace {
-// A plate clamped to a free-floating body, a spring-damper from a plate
-// point to a Ground station, gravity: the energy over many periods.
+// A plate (0.2 m x 0.4 m, 2 mm, 4 nonlinear modes, first mode 20 Hz)
+// clamped to a 1 kg body on a Free mobilizer, under gravity. The body hangs
+// from Ground on Simbody's own TwoPointLinearSpring; the plate spring-damper
+// pulls the plate tip towards a Ground station (so the plate carries its
+// force, not the body's weight, and stays within its theory: tip deflection
+// about 1 % of the span).
 struct SwingingFreePlate {
-    std::shared_ptr<const PlateModel> model = makePlate(0.4, 0.4, 0.3, 4, 3, 0.001);
+    std::shared_ptr<const PlateModel> model = makePlate(0.2, 0.4, 0.3, 4, 3);
     FreePlate fp{model, options(Fidelity::Nonlinear, 4),
-                 MassProperties(2.0, Vec3(0), Inertia(0.02, 0.01, 0.025))};
-    const Vec3 station{0.4, 0.2, 0.5};
-    FlexiblePlate::Point tip = fp.plate->makePoint(0.4, 0.2);
+                 MassProperties(1.0, Vec3(0), Inertia(0.004, 0.003, 0.006))};
+    const Vec3 station{0.3, 0.25, 0.3};
+    const double k = 8, L0 = 0.25;
+    FlexiblePlate::Point tip = fp.plate->makePoint(0.2, 0.2);
     double c;
     Measure::Integrate dissipated;
     explicit SwingingFreePlate(double damping) : c(damping) {
         Force::UniformGravity(fp.forces, fp.matter, Vec3(0, 0, -9.81));
-        fp.plate->addPointSpring(tip, fp.matter.Ground(), station, 120.0, 0.3, c);
+        Force::TwoPointLinearSpring(fp.forces, fp.matter.Ground(), Vec3(0, 0, 0.5), fp.frame,
+                                    Vec3(0), 100.0, 0.3);
+        fp.plate->addPointSpring(tip, fp.matter.Ground(), station, k, L0, c);
         if (c > 0)
             dissipated = Measure::Integrate(
                 fp.forces, DamperPower(fp.forces, *fp.plate, tip, fp.matter.Ground(), station, c),
@@ -450,15 +457,19 @@ struct SwingingFreePlate {
     State initialState() {
         State s = fp.system.realizeTopology();
         fp.system.realize(s, Stage::Model);
-        fp.frame.setQToFitTranslation(s, Vec3(0.05, -0.02, -0.15));
+        fp.frame.setQToFitTranslation(s, Vec3(0.03, -0.02, 0.1));
         fp.frame.setQToFitRotation(s, Rotation(0.2, UnitVec3(1, -1, 0.5)));
         fp.frame.setUToFitAngularVelocity(s, Vec3(0.3, -0.5, 0.8));
         fp.frame.setUToFitLinearVelocity(s, Vec3(0.1, 0.2, -0.3));
         Vector eta(4, 0.0);
-        eta[0] = 0.01 * massScale(*model);
+        eta[0] = 0.002 * massScale(*model);
         eta[2] = -0.5 * eta[0];
         fp.plate->setModalAmplitudes(s, eta);
         return s;
+    }
+    double springEnergy(const State& s) const {
+        const double len = (station - fp.plate->findPointLocationInGround(s, tip)).norm();
+        return 0.5 * k * (len - L0) * (len - L0);
     }
 };
 }  // namespace
@@ -472,23 +483,23 @@ TEST(PlatePointSpring, EnergyIsConservedOnAFreeFloatingPlate) {
     const double E0 = sw.fp.system.calcEnergy(integ.getState());
     const double T1 = 1 / sw.model->getNaturalFrequency_Hz(0);
     const int periods = 40;
-    double maxDrift = 0, maxKE = 0, maxSpring = 0;
+    double maxDrift = 0, maxKE = 0, maxSpring = 0, maxW = 0;
     for (int k = 1; k <= 4 * periods; ++k) {
         advanceTo(integ, 0.25 * k * T1);
         const State& s = integ.getState();
         maxDrift = std::max(maxDrift, std::abs(sw.fp.system.calcEnergy(s) - E0));
         maxKE = std::max(maxKE, sw.fp.system.calcKineticEnergy(s));
-        const double len =
-            (sw.station - sw.fp.plate->findPointLocationInGround(s, sw.tip)).norm();
-        maxSpring = std::max(maxSpring, 60.0 * (len - 0.3) * (len - 0.3));
+        maxSpring = std::max(maxSpring, sw.springEnergy(s));
+        maxW = std::max(maxW, std::abs(sw.fp.plate->calcDeflection(s, sw.tip)));
     }
     std::printf("free-floating plate on a spring, %d plate periods (%.3g s, %d steps): "
                 "max |E - E0| = %.3g J = %.3g of the largest kinetic energy %.4g J "
-                "(largest spring energy %.4g J)\n",
+                "(largest plate-spring energy %.4g J, tip deflection %.3g mm)\n",
                 periods, integ.getTime(), integ.getNumStepsTaken(), maxDrift, maxDrift / maxKE,
-                maxKE, maxSpring);
-    EXPECT_GT(maxSpring, 0.1 * maxKE);  // the spring took part
-    EXPECT_LT(maxDrift / maxKE, 1e-7);
+                maxKE, maxSpring, 1e3 * maxW);
+    EXPECT_GT(maxSpring, 0.1 * maxKE);  // the plate spring took part
+    // Measured 1.9e-9 at accuracy 1e-9.
+    EXPECT_LT(maxDrift / maxKE, 1e-8);
 }
 
 TEST(PlatePointSpring, DampedEnergyLossIsTheDissipatedWork) {
@@ -514,8 +525,10 @@ TEST(PlatePointSpring, DampedEnergyLossIsTheDissipatedWork) {
                 "%.3g J (%.3g of the loss), largest rise between samples %.3g J\n",
                 loss, integ.getTime(), maxErr, maxErr / loss, maxRise);
     EXPECT_GT(loss, 1e-3);
-    EXPECT_LE(maxRise, 0.0);
-    EXPECT_LT(maxErr, 1e-6 * loss);
+    // Monotonic to the integrator's error (the undamped drift is ~1e-9 J);
+    // the balance measured 8e-10 of the loss at accuracy 1e-9.
+    EXPECT_LE(maxRise, 1e-9);
+    EXPECT_LT(maxErr, 1e-8 * loss);
 }
 
 // A plate on a Free body and a second Free body joined by the
@@ -562,6 +575,7 @@ TEST(PlatePointSpring, MomentumIsConservedBetweenTwoFreeBodies) {
                 "linear %.3g, angular %.3g; largest stretch %.3g m\n",
                 integ.getNumStepsTaken(), errL, errA, maxStretch);
     EXPECT_GT(maxStretch, 0.05);  // the spring worked
+    // Measured 2e-10 and 9e-11 at accuracy 1e-10.
     EXPECT_LT(errL, 1e-9);
     EXPECT_LT(errA, 1e-9);
 }

@@ -144,7 +144,9 @@ public:
      * when inGround is false, else in Ground) times magnitude(t) [N].
      * Applied with its exact virtual work: rigid part on F at the deformed
      * point, modal part on the carriers, and (nonlinear fidelity) the
-     * in-plane part through the foreshortening. */
+     * in-plane part through the foreshortening: addPointLoad's path, with a
+     * force f(t) times the direction. Call before realizeTopology (after
+     * it, std::logic_error). */
     void addPointForce(double x_m, double y_m, const SimTK::Vec3& direction, bool inGround,
                        TimeFunction magnitude_of_t);
     class Point;

@@ -173,7 +173,7 @@ void PlatePointSpringForce::calcForce(const State& s, Vector_<SpatialVec>& bodyF
     const PlateData& d = *d_;
     const Spec& sp = spec_;
     PointState ps;
-    calcPointState(d, sp.point, s, true, ps);
+    calcPointState(d, sp.point, s, sp.c != 0, ps);  // velocities for the damper only
     const MobilizedBody& B = d.matter->getMobilizedBody(sp.body);
     const Vec3 dv = B.findStationLocationInGround(s, sp.station_B) - ps.kin.p_GP;
     const double len = dv.norm();

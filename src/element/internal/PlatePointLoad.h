@@ -80,7 +80,9 @@ public:
                    SimTK::Vector_<SimTK::Vec3>& particleForces,
                    SimTK::Vector& mobilityForces) const override;
     SimTK::Real calcPotentialEnergy(const SimTK::State& state) const override;
-    bool dependsOnlyOnPositions() const override { return false; }
+    /** Without damping the force depends on q only: Simbody then caches it
+     * across velocity changes, as it does the undamped elastic force. */
+    bool dependsOnlyOnPositions() const override { return spec_.c == 0; }
 
 private:
     std::shared_ptr<const PlateData> d_;

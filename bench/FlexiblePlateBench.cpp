@@ -86,8 +86,7 @@ struct HingedPlate {
                 },
                 [](const State&, const flexfold::PlatePointKinematics& k) { return k.p_GP[2]; });
         else if (extra == 2)
-            plate->addPointSpring(0.2, 0.3, matter.Ground(), Vec3(0.25, 0.3, 0.1), 50.0, 0.05,
-                                  0.5);
+            plate->addPointSpring(0.2, 0.3, matter.Ground(), Vec3(0.25, 0.3, 0.1), 50.0, 0.05, 0.5);
         if (floor == 3) {
             MobilizedBody::Free extra(hinge, Transform(Vec3(0.1, 0.2, 0)),
                                       Body::Rigid(MassProperties(0.01, Vec3(0), Inertia(1e-5))),
@@ -142,7 +141,9 @@ void realize(benchmark::State& st, bool nudgeQ, int floor = 0, int extra = 0) {
     st.counters["constraints"] = s.getNQErr();
     st.SetLabel(std::string(flexfold::toString(fid)) +
                 (fid == flexfold::Fidelity::Rigid ? "" : " " + std::to_string(modes) + " modes") +
-                (extra == 1 ? " + point load" : extra == 2 ? " + spring-damper" : ""));
+                (extra == 1   ? " + point load"
+                 : extra == 2 ? " + spring-damper"
+                              : ""));
 }
 
 void BM_RealizeAcceleration(benchmark::State& st) {
@@ -223,9 +224,7 @@ void pointLoadSweep(benchmark::internal::Benchmark* b) {
     }
 }
 BENCHMARK(BM_RealizeAcceleration_PointLoad)->Apply(pointLoadSweep)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_RealizeAcceleration_PointLoad_Q)
-    ->Apply(pointLoadSweep)
-    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RealizeAcceleration_PointLoad_Q)->Apply(pointLoadSweep)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SimulateOneSecond)->Apply(modeSweep)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -37,10 +37,9 @@ namespace {
 
 const Fidelity kFidelities[] = {Fidelity::Rigid, Fidelity::Linear, Fidelity::Nonlinear};
 
-std::shared_ptr<const PlateModel> makePlate(double span, double chord, double nu, int ns, int nc,
-                                            double thickness = 0.002,
-                                            flexfold::BasisKind basis =
-                                                flexfold::BasisKind::Polynomial) {
+std::shared_ptr<const PlateModel> makePlate(
+    double span, double chord, double nu, int ns, int nc, double thickness = 0.002,
+    flexfold::BasisKind basis = flexfold::BasisKind::Polynomial) {
     Material mat;
     mat.poissonRatio = nu;
     mat.thickness_m = thickness;
@@ -231,9 +230,10 @@ TEST(PlatePointLoad, ConstantLoadReproducesTheTimeFunctionPointForce) {
             advanceTo(ia, 0.15);
             advanceTo(ib, 0.15);
             const double dQ = maxAbsDiff(ia.getState().getQ(), ib.getState().getQ());
-            std::printf("%-9s direction in %-6s: |dF_mobility| %.2g N, |dF_body| %.2g, |d udot| %.2g, "
-                        "|dq| after 0.15 s %.2g\n",
-                        flexfold::toString(fid), inGround ? "Ground" : "F", dF, dB, dA, dQ);
+            std::printf(
+                "%-9s direction in %-6s: |dF_mobility| %.2g N, |dF_body| %.2g, |d udot| %.2g, "
+                "|dq| after 0.15 s %.2g\n",
+                flexfold::toString(fid), inGround ? "Ground" : "F", dF, dB, dA, dQ);
             // In Ground the two paths do the same arithmetic; in F the general
             // load's R_GF round trip differs by round-off.
             const double tol = inGround ? 0.0 : 1e-15;
@@ -256,17 +256,17 @@ TEST(PlatePointLoad, GeneralizedForcesAreTheVirtualWorkOfThePoint) {
     for (Fidelity fid : kFidelities) {
         const int n = fid == Fidelity::Rigid ? 1 : 5;
         FreePlate fp(model, options(fid, n), MassProperties(1, Vec3(0), Inertia(0.1)));
-        const ForceIndex fi = fp.plate->addPointLoad(x, y, [&](const State&,
-                                                               const PlatePointKinematics&) {
-            PlatePointLoad l;
-            l.force_G = P_G;
-            l.moment_G = M_G;
-            return l;
-        });
+        const ForceIndex fi =
+            fp.plate->addPointLoad(x, y, [&](const State&, const PlatePointKinematics&) {
+                PlatePointLoad l;
+                l.force_G = P_G;
+                l.moment_G = M_G;
+                return l;
+            });
         State s = fp.system.realizeTopology();
         fp.system.realize(s, Stage::Model);
-        fp.frame.setQToFitRotation(s, Rotation(BodyRotationSequence, 0.4, XAxis, -0.8, YAxis, 1.9,
-                                               ZAxis));
+        fp.frame.setQToFitRotation(
+            s, Rotation(BodyRotationSequence, 0.4, XAxis, -0.8, YAxis, 1.9, ZAxis));
         fp.frame.setQToFitTranslation(s, Vec3(0.1, -0.2, 0.3));
         if (fid != Fidelity::Rigid) deform(*fp.plate, s, 0.05 * massScale(*model));
         fp.system.realize(s, Stage::Velocity);
@@ -337,9 +337,9 @@ TEST(PlatePointLoad, LoadFunctionSeesThePointKinematics) {
         const Rotation& R = hp.hinge.getBodyRotation(s);
         EXPECT_LT((seen.n_G - R * UnitVec3(-wx, -wy, 1)).norm(), 1e-15);
         EXPECT_GT(std::abs(wx), 1e-3);
-        EXPECT_LT((seen.w_GP - (hp.hinge.getBodyAngularVelocity(s) + R * Vec3(wyd, -wxd, 0)))
-                      .norm(),
-                  1e-14);
+        EXPECT_LT(
+            (seen.w_GP - (hp.hinge.getBodyAngularVelocity(s) + R * Vec3(wyd, -wxd, 0))).norm(),
+            1e-14);
         EXPECT_LT((~seen.R_GF * R).convertRotationToAngleAxis()[0], 1e-15);
     }
 }
@@ -360,8 +360,8 @@ TEST(PlatePointSpring, PotentialEnergyIsHalfKStretchSquared) {
         const Vec3 station(0.02, -0.03, 0.05);
         const double k = 40, L0 = 0.1, k2 = 7;
         const ForceIndex f1 = fp.plate->addPointSpring(0.2, 0.3, other, station, k, L0, 0.5);
-        const ForceIndex f2 = fp.plate->addPointSpring(0.1, 0.1, fp.matter.Ground(),
-                                                        Vec3(0.1, 0.1, 0.2), k2, 0.0);
+        const ForceIndex f2 =
+            fp.plate->addPointSpring(0.1, 0.1, fp.matter.Ground(), Vec3(0.1, 0.1, 0.2), k2, 0.0);
         const ForceIndex f3 = fp.plate->addPointLoad(
             0.05, 0.35, [](const State&, const PlatePointKinematics&) { return PlatePointLoad(); },
             [](const State&, const PlatePointKinematics& kin) { return 2.0 * kin.p_GP[2]; });
@@ -380,9 +380,10 @@ TEST(PlatePointSpring, PotentialEnergyIsHalfKStretchSquared) {
         const auto energy = [&](ForceIndex i) {
             return fp.forces.getForce(i).calcPotentialEnergyContribution(s);
         };
-        std::printf("%-9s: spring energies %.9g J, %.9g J (by hand %.9g, %.9g); load energy %.6g "
-                    "(%.6g)\n",
-                    flexfold::toString(fid), energy(f1), energy(f2), e1, e2, energy(f3), e3);
+        std::printf(
+            "%-9s: spring energies %.9g J, %.9g J (by hand %.9g, %.9g); load energy %.6g "
+            "(%.6g)\n",
+            flexfold::toString(fid), energy(f1), energy(f2), e1, e2, energy(f3), e3);
         EXPECT_NEAR(energy(f1), e1, 1e-15 * std::max(1.0, e1));
         EXPECT_NEAR(energy(f2), e2, 1e-15 * std::max(1.0, e2));
         EXPECT_NEAR(energy(f3), e3, 1e-15);
@@ -415,17 +416,16 @@ TEST(PlatePointSpring, ZeroRestLengthWorksAtZeroLength) {
     hp.hinge.setAngle(s, 0.01);
     hp.system.realize(s, Stage::Velocity);
     const Vec3 d = Vec3(0.2, 0.3, 0) - hp.plate->findPointLocationInGround(s, 0.2, 0.3);
-    EXPECT_NEAR(hp.forces.getForce(fi).calcPotentialEnergyContribution(s), 25 * d.normSqr(),
-                1e-16);
+    EXPECT_NEAR(hp.forces.getForce(fi).calcPotentialEnergyContribution(s), 25 * d.normSqr(), 1e-16);
 
     HingedPlate bad(model, options(Fidelity::Linear, 4), 0);
     bad.plate->addPointSpring(0.2, 0.3, bad.matter.Ground(), Vec3(0.2, 0.3, 0), 50, 0.1);
     State sb = bad.system.realizeTopology();
     sb.updTime() = 0.5;
     EXPECT_THAT([&] { bad.system.realize(sb, Stage::Dynamics); },
-                testing::ThrowsMessage<std::runtime_error>(testing::AllOf(
-                    HasSubstr("plate point (0.2, 0.3) m"), HasSubstr("length 0"),
-                    HasSubstr("t = 0.5 s"), HasSubstr("rest length 0"))));
+                testing::ThrowsMessage<std::runtime_error>(
+                    testing::AllOf(HasSubstr("plate point (0.2, 0.3) m"), HasSubstr("length 0"),
+                                   HasSubstr("t = 0.5 s"), HasSubstr("rest length 0"))));
 }
 
 namespace {
@@ -492,11 +492,12 @@ TEST(PlatePointSpring, EnergyIsConservedOnAFreeFloatingPlate) {
         maxSpring = std::max(maxSpring, sw.springEnergy(s));
         maxW = std::max(maxW, std::abs(sw.fp.plate->calcDeflection(s, sw.tip)));
     }
-    std::printf("free-floating plate on a spring, %d plate periods (%.3g s, %d steps): "
-                "max |E - E0| = %.3g J = %.3g of the largest kinetic energy %.4g J "
-                "(largest plate-spring energy %.4g J, tip deflection %.3g mm)\n",
-                periods, integ.getTime(), integ.getNumStepsTaken(), maxDrift, maxDrift / maxKE,
-                maxKE, maxSpring, 1e3 * maxW);
+    std::printf(
+        "free-floating plate on a spring, %d plate periods (%.3g s, %d steps): "
+        "max |E - E0| = %.3g J = %.3g of the largest kinetic energy %.4g J "
+        "(largest plate-spring energy %.4g J, tip deflection %.3g mm)\n",
+        periods, integ.getTime(), integ.getNumStepsTaken(), maxDrift, maxDrift / maxKE, maxKE,
+        maxSpring, 1e3 * maxW);
     EXPECT_GT(maxSpring, 0.1 * maxKE);  // the plate spring took part
     // Measured 1.9e-9 at accuracy 1e-9.
     EXPECT_LT(maxDrift / maxKE, 1e-8);
@@ -521,9 +522,10 @@ TEST(PlatePointSpring, DampedEnergyLossIsTheDissipatedWork) {
         loss = E0 - E;
         maxErr = std::max(maxErr, std::abs(loss - sw.dissipated.getValue(s)));
     }
-    std::printf("damped: energy lost %.6g J over %.3g s, |loss - integral of c (d'.e)^2| max "
-                "%.3g J (%.3g of the loss), largest rise between samples %.3g J\n",
-                loss, integ.getTime(), maxErr, maxErr / loss, maxRise);
+    std::printf(
+        "damped: energy lost %.6g J over %.3g s, |loss - integral of c (d'.e)^2| max "
+        "%.3g J (%.3g of the loss), largest rise between samples %.3g J\n",
+        loss, integ.getTime(), maxErr, maxErr / loss, maxRise);
     EXPECT_GT(loss, 1e-3);
     // Monotonic to the integrator's error (the undamped drift is ~1e-9 J);
     // the balance measured 8e-10 of the loss at accuracy 1e-9.
@@ -537,10 +539,10 @@ TEST(PlatePointSpring, MomentumIsConservedBetweenTwoFreeBodies) {
     auto model = makePlate(0.4, 0.4, 0.3, 4, 3, 0.001);
     FreePlate fp(model, options(Fidelity::Nonlinear, 4),
                  MassProperties(2.0, Vec3(0), Inertia(0.02, 0.01, 0.025)));
-    MobilizedBody::Free other(fp.matter.Ground(), Transform(Vec3(0.6, 0.2, 0.1)),
-                              Body::Rigid(MassProperties(1.0, Vec3(0.01, 0, 0),
-                                                         Inertia(0.004, 0.006, 0.005))),
-                              Transform());
+    MobilizedBody::Free other(
+        fp.matter.Ground(), Transform(Vec3(0.6, 0.2, 0.1)),
+        Body::Rigid(MassProperties(1.0, Vec3(0.01, 0, 0), Inertia(0.004, 0.006, 0.005))),
+        Transform());
     fp.plate->addPointSpring(0.4, 0.2, other, Vec3(-0.05, 0.02, 0), 80.0, 0.1, 0.3);
     State s = fp.system.realizeTopology();
     fp.system.realize(s, Stage::Model);
@@ -571,9 +573,10 @@ TEST(PlatePointSpring, MomentumIsConservedBetweenTwoFreeBodies) {
                                .norm();
         maxStretch = std::max(maxStretch, std::abs(len - 0.1));
     }
-    std::printf("two free bodies on a spring-damper, 2 s (%d steps): relative momentum change "
-                "linear %.3g, angular %.3g; largest stretch %.3g m\n",
-                integ.getNumStepsTaken(), errL, errA, maxStretch);
+    std::printf(
+        "two free bodies on a spring-damper, 2 s (%d steps): relative momentum change "
+        "linear %.3g, angular %.3g; largest stretch %.3g m\n",
+        integ.getNumStepsTaken(), errL, errA, maxStretch);
     EXPECT_GT(maxStretch, 0.05);  // the spring worked
     // Measured 2e-10 and 9e-11 at accuracy 1e-10.
     EXPECT_LT(errL, 1e-9);
@@ -592,7 +595,8 @@ namespace {
 // which shows what a truncation error looks like.
 constexpr double kL = 0.5, kC = 0.05;
 
-std::shared_ptr<const PlateModel> strip(flexfold::BasisKind basis = flexfold::BasisKind::Polynomial) {
+std::shared_ptr<const PlateModel> strip(
+    flexfold::BasisKind basis = flexfold::BasisKind::Polynomial) {
     return makePlate(kL, kC, 0.0, 6, 1, 0.002, basis);
 }
 double stripEI(const PlateModel& m) {
@@ -643,11 +647,14 @@ TEST(PlatePointSpring, CantileverWithATipSpringDeflectsByTheClosedForm) {
             const State s = settle(cs);
             const double w = cs.plate->calcDeflection(s, tip);
             const double err = std::abs(w / expect - 1);
-            std::printf("%-9s L0 = %.1f m: tip deflection %.9g mm, closed form %.9g mm "
-                        "(relative error %.2g; without the spring it would be %.4g mm)\n",
-                        flexfold::toString(fid), L0, 1e3 * w, 1e3 * expect, err, 1e3 * P / kb);
-            // Linear: exact to the settle's residual. Nonlinear: the in-plane
-            // shortening of the tip (δ²-order) tilts the spring: ~(δ/L)².
+            std::printf(
+                "%-9s L0 = %.1f m: tip deflection %.9g mm, closed form %.9g mm "
+                "(relative error %.2g; without the spring it would be %.4g mm)\n",
+                flexfold::toString(fid), L0, 1e3 * w, 1e3 * expect, err, 1e3 * P / kb);
+            // Linear: exact to the settle's residual. Nonlinear: the tip's
+            // in-plane shortening (order δ²/L) lets the spring pull it back
+            // outward, stiffening the plate through the foreshortening by
+            // a relative amount of order (δ/L)² (measured 2e-6 for L0 = 0).
             EXPECT_LT(err, fid == Fidelity::Linear ? 1e-8 : 1e-5) << flexfold::toString(fid);
         }
 }
@@ -668,10 +675,11 @@ TEST(PlatePointLoad, CantileverUnderATipMomentBendsByTheClosedForm) {
         const double slope = tipSlope(*cs.plate, s), w = cs.plate->calcDeflection(s, kL, 0.5 * kC);
         const double eSlope = std::abs(slope / (M * kL / EI) - 1);
         const double eW = std::abs(w / (M * kL * kL / (2 * EI)) - 1);
-        std::printf("%-10s basis, 6 modes: tip slope %.9g (ML/EI %.9g, error %.2g), deflection "
-                    "%.9g mm (ML^2/2EI %.9g mm, error %.2g)\n",
-                    flexfold::toString(basis), slope, M * kL / EI, eSlope, 1e3 * w,
-                    1e3 * M * kL * kL / (2 * EI), eW);
+        std::printf(
+            "%-10s basis, 6 modes: tip slope %.9g (ML/EI %.9g, error %.2g), deflection "
+            "%.9g mm (ML^2/2EI %.9g mm, error %.2g)\n",
+            flexfold::toString(basis), slope, M * kL / EI, eSlope, 1e3 * w,
+            1e3 * M * kL * kL / (2 * EI), eW);
         if (basis == flexfold::BasisKind::Polynomial) {
             EXPECT_LT(eSlope, 1e-8);
             EXPECT_LT(eW, 1e-8);
@@ -744,24 +752,24 @@ TEST(PlatePointLoad, BadInputIsRefusedClearly) {
     hp.system.realize(s, Stage::Acceleration);  // fine at t = 0
     s.updTime() = 0.25;
     EXPECT_THAT([&] { hp.system.realize(s, Stage::Dynamics); },
-                ThrowsMessage<std::runtime_error>(AllOf(
-                    HasSubstr("plate point (0.15, 0.25) m"), HasSubstr("non-finite load"),
-                    HasSubstr("t = 0.25 s"), HasSubstr("force (0, 0, inf) N"))));
+                ThrowsMessage<std::runtime_error>(
+                    AllOf(HasSubstr("plate point (0.15, 0.25) m"), HasSubstr("non-finite load"),
+                          HasSubstr("t = 0.25 s"), HasSubstr("force (0, 0, inf) N"))));
     EXPECT_THAT([&] { hp.system.calcPotentialEnergy(s); },
                 ThrowsMessage<std::runtime_error>(
                     AllOf(HasSubstr("potential-energy function at plate point (0.05, 0.05) m"),
                           HasSubstr("t = 0.25 s"))));
 
     // Late calls: the topology is realized; each is refused at the call.
-    const auto late = ThrowsMessage<std::logic_error>(
-        AllOf(HasSubstr("topology has already been realized"),
-              HasSubstr("before calling realizeTopology()")));
+    const auto late =
+        ThrowsMessage<std::logic_error>(AllOf(HasSubstr("topology has already been realized"),
+                                              HasSubstr("before calling realizeTopology()")));
     EXPECT_THAT([&] { plate.addPointLoad(0.1, 0.1, noLoad); }, late);
     EXPECT_THAT([&] { plate.addPointLoad(plate.makePoint(0.1, 0.1), noLoad); }, late);
     EXPECT_THAT([&] { plate.addPointSpring(0.1, 0.1, ground, Vec3(0), 1, 0); }, late);
-    EXPECT_THAT([&] { plate.addPointForce(0.1, 0.1, Vec3(0, 0, 1), false,
-                                          [](double) { return 1.0; }); },
-                late);
+    EXPECT_THAT(
+        [&] { plate.addPointForce(0.1, 0.1, Vec3(0, 0, 1), false, [](double) { return 1.0; }); },
+        late);
     EXPECT_TRUE(hp.system.systemTopologyHasBeenRealized());  // nothing was added
 }
 

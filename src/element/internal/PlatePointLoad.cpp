@@ -92,9 +92,9 @@ void calcPointState(const PlateData& d, const PointFields& p, const State& s, bo
     k.w_GP = F.getBodyAngularVelocity(s) + k.R_GF * Vec3(wyd, -wxd, 0);
 }
 
-void applyPointLoad(const PlateData& d, const PointFields& p, const PointState& ps,
-                    const State& s, const Vec3& P_F, const Vec3& M_F,
-                    Vector_<SpatialVec>& bodyForces, Vector& mobilityForces) {
+void applyPointLoad(const PlateData& d, const PointFields& p, const PointState& ps, const State& s,
+                    const Vec3& P_F, const Vec3& M_F, Vector_<SpatialVec>& bodyForces,
+                    Vector& mobilityForces) {
     const MobilizedBody& F = d.matter->getMobilizedBody(d.frame);
     const Rotation& R_GF = ps.kin.R_GF;
     // Rigid part on F: the force at the deformed point, the moment on F.
@@ -135,8 +135,8 @@ std::string timeText(const State& s) {
 
 // ------------------------------------------------------- point load ----
 
-void PlatePointLoadForce::calcForce(const State& s, Vector_<SpatialVec>& bodyForces,
-                                    Vector_<Vec3>&, Vector& mobilityForces) const {
+void PlatePointLoadForce::calcForce(const State& s, Vector_<SpatialVec>& bodyForces, Vector_<Vec3>&,
+                                    Vector& mobilityForces) const {
     const PlateData& d = *d_;
     PointState ps;
     calcPointState(d, spec_.point, s, true, ps);
@@ -144,8 +144,7 @@ void PlatePointLoadForce::calcForce(const State& s, Vector_<SpatialVec>& bodyFor
     if (!l.force_G.isFinite() || !l.moment_G.isFinite())
         throw std::runtime_error("FlexiblePlate: the load function at " + spec_.point.describe() +
                                  " returned a non-finite load at " + timeText(s) + ": force " +
-                                 vecText(l.force_G) + " N, moment " + vecText(l.moment_G) +
-                                 " N m");
+                                 vecText(l.force_G) + " N, moment " + vecText(l.moment_G) + " N m");
     if (l.force_G == Vec3(0) && l.moment_G == Vec3(0)) return;
     const Rotation& R_GF = ps.kin.R_GF;
     const bool inF = spec_.frame == Frame::Plate;

@@ -4,6 +4,7 @@
 // point's own kinematics (the plate's point queries), energy and momentum
 // conservation, Euler-Bernoulli cantilever closed forms.
 #include "flexfold/element/FlexiblePlate.h"
+#include "flexfold/element/StaticEquilibrium.h"
 
 #include "SimTKcommon/internal/MeasureImplementation.h"
 
@@ -647,6 +648,13 @@ TEST(PlatePointSpring, CantileverWithATipSpringDeflectsByTheClosedForm) {
             const State s = settle(cs);
             const double w = cs.plate->calcDeflection(s, tip);
             const double err = std::abs(w / expect - 1);
+            // The same by the static equilibrium solver, from the undeformed strip.
+            State s0 = cs.system.getDefaultState();
+            cs.system.realize(s0, Stage::Model);
+            flexfold::solveStaticEquilibrium(cs.system, s0);
+            const double errStatic = std::abs(cs.plate->calcDeflection(s0, tip) / expect - 1);
+            std::printf("  static equilibrium solver: relative error %.2g\n", errStatic);
+            EXPECT_LT(errStatic, fid == Fidelity::Linear ? 1e-8 : 1e-5) << flexfold::toString(fid);
             std::printf(
                 "%-9s L0 = %.1f m: tip deflection %.9g mm, closed form %.9g mm "
                 "(relative error %.2g; without the spring it would be %.4g mm)\n",

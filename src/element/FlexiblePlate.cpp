@@ -355,6 +355,7 @@ void FlexiblePlate::addModalForce(int mode, TimeFunction Q) {
                                     " is outside the allowed range [0, " +
                                     std::to_string(data_->options.numModes - 1) + "]");
     if (!Q) throw std::invalid_argument("FlexiblePlate::addModalForce: the time function is empty");
+    requireBeforeTopology("addModalForce");
     internal::PlateLoadForce::Spec spec;
     spec.mode = mode;
     spec.f = std::move(Q);
@@ -366,9 +367,14 @@ void FlexiblePlate::addPointForce(double x, double y, const Vec3& direction, boo
     checkPoint(*data_->model, x, y, "addPointForce");
     if (!f) throw std::invalid_argument("FlexiblePlate::addPointForce: the time function is empty");
     const double len = direction.norm();
-    if (!(len > 0) || !std::isfinite(len))
+    // The magnitude is the time function's: a direction of another length
+    // would be silently rescaled, so it is refused.
+    if (!(std::abs(len - 1) <= 1e-9))
         throw std::invalid_argument(
-            "FlexiblePlate::addPointForce: the direction must be a non-zero finite vector");
+            "FlexiblePlate::addPointForce: the direction (" + std::to_string(direction[0]) + ", " +
+            std::to_string(direction[1]) + ", " + std::to_string(direction[2]) +
+            ") has length " + std::to_string(len) +
+            "; give a unit vector (the magnitude is the time function's) or use addPointLoad");
     requireBeforeTopology("addPointForce");
     // A point load whose force is f(t) times the direction, in F or in Ground.
     using Load = internal::PlatePointLoadForce;

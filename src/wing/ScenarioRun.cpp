@@ -69,7 +69,7 @@ ScenarioRun::ScenarioRun(const ScenarioSpec& spec) : impl_(std::make_unique<Impl
             plate.addModalForce(spec.modalLoadMode, spec.modalLoad.toFunction());
         if (spec.hasPointLoad && !spec.pointLoad.isNone())
             plate.addPointForce(spec.pointLoadPoint_m[0], spec.pointLoadPoint_m[1],
-                                spec.pointLoadDirection, spec.pointLoadInGround,
+                                spec.pointLoadDirection / spec.pointLoadDirection.norm(), spec.pointLoadInGround,
                                 spec.pointLoad.toFunction());
     } catch (const std::invalid_argument& e) {
         throw std::invalid_argument(where + ": " + e.what());

@@ -66,6 +66,27 @@ TEST(FlexiblePlateTraps, APlateMadeAfterRealizeTopologyIsRefusedAtTheCall) {
     }
 }
 
+TEST(FlexiblePlateTraps, LoadsAddedAfterRealizeTopologyAndNonUnitDirectionsAreRefused) {
+    const auto model = squarePlate(4, 3);
+    Host h;
+    FlexiblePlateOptions o;
+    o.numModes = 4;
+    FlexiblePlate p(h.forces, h.body, model, o);
+    // (0, 0, 2) used to act as (0, 0, 1) without a word.
+    EXPECT_THAT(messageOf<std::invalid_argument>([&] {
+                    p.addPointForce(0.2, 0.1, Vec3(0, 0, 2), false, [](double) { return 1.0; });
+                }),
+                HasSubstr("has length 2.000000; give a unit vector"));
+    h.sys.realizeTopology();
+    EXPECT_THAT(messageOf<std::logic_error>(
+                    [&] { p.addModalForce(0, [](double) { return 1.0; }); }),
+                HasSubstr("addModalForce"));
+    EXPECT_THAT(messageOf<std::logic_error>([&] {
+                    p.addPointForce(0.2, 0.1, Vec3(0, 0, 1), false, [](double) { return 1.0; });
+                }),
+                HasSubstr("realizeTopology"));
+}
+
 TEST(FlexiblePlateTraps, RigidFidelityTakesNoModesAndRefusesDamping) {
     const auto model = squarePlate(4, 3);
     {

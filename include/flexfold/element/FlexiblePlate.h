@@ -155,11 +155,13 @@ public:
     // ---------------------------------------------------------- loads ----
     /** Generalized force Q(t) on Ritz mode `mode` (0-based): virtual work
      * Q δη_mode, so Q is in N kg^-½ (η in m kg^½, mass-normalised modes).
-     * Call before realizeTopology. In rigid fidelity the plate has no modes
-     * and the force has no effect (so one scenario runs in every fidelity). */
+     * Call before realizeTopology (after it, std::logic_error at the call).
+     * In rigid fidelity the plate has no modes and the force has no effect
+     * (so one scenario runs in every fidelity). */
     void addModalForce(int mode, TimeFunction Q_of_t);
-    /** A point force at plate point (x, y): direction (unit vector, in F
-     * when inGround is false, else in Ground) times magnitude(t) [N].
+    /** A point force at plate point (x, y): direction (a unit vector, in F
+     * when inGround is false, else in Ground; another length is refused
+     * rather than rescaled) times magnitude(t) [N].
      * Applied with its exact virtual work: rigid part on F at the deformed
      * point, modal part on the carriers, and (nonlinear fidelity) the
      * in-plane part through the foreshortening: addPointLoad's path, with a

@@ -3,6 +3,7 @@
 // options a fidelity ignores, index queries before Model stage, and a top
 // retained mode that holds explicit methods to tiny steps.
 #include "flexfold/element/FlexiblePlate.h"
+#include "flexfold/element/PlateValidity.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -85,6 +86,25 @@ TEST(FlexiblePlateTraps, LoadsAddedAfterRealizeTopologyAndNonUnitDirectionsAreRe
                     p.addPointForce(0.2, 0.1, Vec3(0, 0, 1), false, [](double) { return 1.0; });
                 }),
                 HasSubstr("realizeTopology"));
+}
+
+TEST(FlexiblePlateTraps, TheValidityMonitorRefusesAStateBelowPosition) {
+    // It used to answer "valid" for a State realized only to Topology.
+    const auto model = squarePlate(4, 3);
+    for (Fidelity f : {Fidelity::Rigid, Fidelity::Linear, Fidelity::Nonlinear}) {
+        Host h;
+        FlexiblePlateOptions o;
+        o.fidelity = f;
+        o.numModes = 4;
+        FlexiblePlate p(h.forces, h.body, model, o);
+        State s = h.sys.realizeTopology();
+        const flexfold::PlateValidityMonitor monitor(p);
+        EXPECT_THAT(messageOf<std::logic_error>([&] { monitor.check(s); }),
+                    HasSubstr("realized only to Topology stage"))
+            << toString(f);
+        h.sys.realize(s, Stage::Velocity);
+        EXPECT_EQ(monitor.check(s).verdict, flexfold::PlateValidityVerdict::Valid) << toString(f);
+    }
 }
 
 TEST(FlexiblePlateTraps, RigidFidelityTakesNoModesAndRefusesDamping) {

@@ -74,6 +74,7 @@ struct FlexiblePlateOptions {
 
 namespace internal {
 struct PlateData;
+struct PlateDataAccess;  // the point supports and frames (PlatePointSupport.h, PlatePointFrame.h)
 }
 
 /** A time function f(t) [unit of the load] used by the plate loads. */
@@ -203,6 +204,7 @@ public:
     double calcConstraintError(const SimTK::State& state) const;
 
 private:
+    friend struct internal::PlateDataAccess;
     void requireModel(const SimTK::State& state, const char* what) const;
     void checkOwnPoint(const Point& point, const char* what) const;
     Point makePointFor(double x_m, double y_m, const char* what) const;  // checks, naming `what`

@@ -24,7 +24,7 @@ PlatePointFrame::PlatePointFrame(FlexiblePlate& plate, double x, double y,
     internal::checkPlatePointCall(plate, x, y, what);
     const double m = mp.getMass();
     const Vec3& c = mp.getMassCenter();
-    const SymMat33& I = mp.getUnitInertia().asSymMat33();
+    const Mat33 I = mp.getUnitInertia().toMat33();
     bool finite = std::isfinite(m) && std::isfinite(c[0]) && std::isfinite(c[1]) &&
                   std::isfinite(c[2]);
     for (int i = 0; i < 3; ++i)

@@ -287,17 +287,22 @@ void PlatePointConstraintBase::pointAcceleration(
     }
 }
 
-void PlatePointConstraintBase::applyAtPoint(const State& s, const Vec3& f_A, const Vec3& t_A,
+void PlatePointConstraintBase::positionFromState(const State& s, Buf& z, PointRelative& r) const {
+    const int n = d_->n;
+    const Transform& X_AF = getBodyTransformFromState(s, kF);
+    const Vec3 ez = X_AF.R().z().asVec3();
+    for (int k = 0; k < n; ++k)
+        z[size_t(k)] = dot(ez, getBodyOriginLocationFromState(s, carrier(k)) - X_AF.p());
+    calcRelative(z.data(), nullptr, nullptr, r);
+}
+
+void PlatePointConstraintBase::applyAtPoint(const State& s, const Buf& z, const PointRelative& r,
+                                            const Vec3& f_A, const Vec3& t_A,
                                             Array_<SpatialVec, ConstrainedBodyIndex>& F_A) const {
     const PlatePointData& pd = *pd_;
     const int n = d_->n;
     const Transform& X_AF = getBodyTransformFromState(s, kF);
     const Vec3 ez = X_AF.R().z().asVec3();
-    Buf z;
-    for (int k = 0; k < n; ++k)
-        z[size_t(k)] = dot(ez, getBodyOriginLocationFromState(s, carrier(k)) - X_AF.p());
-    PointRelative r;
-    calcRelative(z.data(), nullptr, nullptr, r);
     // The rigid part: on F at the deformed point, and the torque.
     addInStationForce(s, kF, r.p, f_A, F_A);
     if (frame_) addInBodyTorque(s, kF, t_A, F_A);
@@ -336,6 +341,49 @@ void PlatePointConstraintBase::applyAtPoint(const State& s, const Vec3& f_A, con
     F_A[kF][1] -= sumQ * ez;
 }
 
+// ------------------------------------------- P relative to another body ----
+
+// e = p_BP, P's location measured from B's origin in B's frame, and its
+// exact time derivatives. Written in B (not in the ancestor A) so that the
+// forces that do λ·δe are on constrained bodies only: +R_AB λ at P and its
+// opposite at the point of B coincident with P.
+Vec3 PlatePointConstraintBase::relativePosition(
+    const Array_<Transform, ConstrainedBodyIndex>& X_AB, const PointInAncestor& P) const {
+    return ~X_AB[otherBody()] * P.p;
+}
+
+Vec3 PlatePointConstraintBase::relativeVelocity(const State& s,
+                                                const Array_<SpatialVec, ConstrainedBodyIndex>& V_AB,
+                                                const PointInAncestor& P) const {
+    const Transform& X_AB = getBodyTransformFromState(s, otherBody());
+    const SpatialVec& V_B = V_AB[otherBody()];
+    return ~X_AB.R() * (P.v - V_B[1] - V_B[0] % (P.p - X_AB.p()));
+}
+
+Vec3 PlatePointConstraintBase::relativeAcceleration(
+    const State& s, const Array_<SpatialVec, ConstrainedBodyIndex>& A_AB,
+    const PointInAncestor& P) const {
+    const Transform& X_AB = getBodyTransformFromState(s, otherBody());
+    const SpatialVec& V_B = getBodyVelocityFromState(s, otherBody());
+    const SpatialVec& A_B = A_AB[otherBody()];
+    const Vec3 d = P.p - X_AB.p(), dd = P.v - V_B[1];
+    const Vec3 y = dd - V_B[0] % d;
+    const Vec3 yd = P.a - A_B[1] - A_B[0] % d - V_B[0] % dd;
+    return ~X_AB.R() * (yd - V_B[0] % y);
+}
+
+void PlatePointConstraintBase::applyRelative(const State& s, const Buf& z, const PointRelative& r,
+                                             const Vec3& lambda_B, const Vec3& t_A,
+                                             Array_<SpatialVec, ConstrainedBodyIndex>& F_A) const {
+    const Transform& X_AF = getBodyTransformFromState(s, kF);
+    const Transform& X_AB = getBodyTransformFromState(s, otherBody());
+    const Vec3 p_AP = X_AF * r.p;
+    const Vec3 f = X_AB.R() * lambda_B;
+    applyAtPoint(s, z, r, f, t_A, F_A);
+    addInStationForce(s, otherBody(), ~X_AB * p_AP, -f, F_A);
+    if (frame_) addInBodyTorque(s, otherBody(), -t_A, F_A);
+}
+
 // ------------------------------------------------------------------ ball ----
 
 PlateBallConstraint::PlateBallConstraint(SimbodyMatterSubsystem& matter,
@@ -352,7 +400,7 @@ void PlateBallConstraint::calcPositionErrors(const State&,
     PointInAncestor P;
     PointRelative r;
     pointPosition(X_AB, P, r);
-    const Vec3 e = P.p - findStationLocation(X_AB, otherBody(), p_BS_);
+    const Vec3 e = relativePosition(X_AB, P) - p_BS_;
     for (int i = 0; i < 3; ++i) perr[i] = e[i];
 }
 
@@ -363,7 +411,7 @@ void PlateBallConstraint::calcPositionDotErrors(const State& s,
     PointInAncestor P;
     PointRelative r;
     pointVelocity(s, V_AB, P, r);
-    const Vec3 e = P.v - findStationVelocity(s, V_AB, otherBody(), p_BS_);
+    const Vec3 e = relativeVelocity(s, V_AB, P);
     for (int i = 0; i < 3; ++i) pverr[i] = e[i];
 }
 
@@ -373,17 +421,19 @@ void PlateBallConstraint::calcPositionDotDotErrors(
     PointInAncestor P;
     PointRelative r;
     pointAcceleration(s, A_AB, P, r);
-    const Vec3 e = P.a - findStationAcceleration(s, A_AB, otherBody(), p_BS_);
+    const Vec3 e = relativeAcceleration(s, A_AB, P);
     for (int i = 0; i < 3; ++i) paerr[i] = e[i];
 }
 
 void PlateBallConstraint::addInPositionConstraintForces(
     const State& s, const Array_<Real>& lambda, Array_<SpatialVec, ConstrainedBodyIndex>& F_A,
     Array_<Real, ConstrainedQIndex>&) const {
-    const Vec3 f(lambda[0], lambda[1], lambda[2]);
-    if (f == Vec3(0)) return;
-    applyAtPoint(s, f, Vec3(0), F_A);
-    addInStationForce(s, otherBody(), p_BS_, -f, F_A);
+    const Vec3 l(lambda[0], lambda[1], lambda[2]);
+    if (l == Vec3(0)) return;
+    Buf z;
+    PointRelative r;
+    positionFromState(s, z, r);
+    applyRelative(s, z, r, l, Vec3(0), F_A);
 }
 
 // -------------------------------------------------------- point in plane ----
@@ -403,7 +453,7 @@ void PlatePointInPlaneConstraint::calcPositionErrors(
     PointInAncestor P;
     PointRelative r;
     pointPosition(X_AB, P, r);
-    perr[0] = dot(n_B_.asVec3(), ~X_AB[otherBody()] * P.p) - h_;
+    perr[0] = dot(n_B_.asVec3(), relativePosition(X_AB, P)) - h_;
 }
 
 void PlatePointInPlaneConstraint::calcPositionDotErrors(
@@ -412,12 +462,7 @@ void PlatePointInPlaneConstraint::calcPositionDotErrors(
     PointInAncestor P;
     PointRelative r;
     pointVelocity(s, V_AB, P, r);
-    const Transform& X_AB = getBodyTransformFromState(s, otherBody());
-    const SpatialVec& V_B = V_AB[otherBody()];
-    const Vec3 d = P.p - X_AB.p();
-    const Vec3 nA = X_AB.R() * n_B_.asVec3();
-    // d/dt (n_B · p_BP) = n_A · (v_AP − v of B's point at P).
-    pverr[0] = dot(nA, P.v - V_B[1] - V_B[0] % d);
+    pverr[0] = dot(n_B_.asVec3(), relativeVelocity(s, V_AB, P));
 }
 
 void PlatePointInPlaneConstraint::calcPositionDotDotErrors(
@@ -426,32 +471,17 @@ void PlatePointInPlaneConstraint::calcPositionDotDotErrors(
     PointInAncestor P;
     PointRelative r;
     pointAcceleration(s, A_AB, P, r);
-    const Transform& X_AB = getBodyTransformFromState(s, otherBody());
-    const SpatialVec& V_B = getBodyVelocityFromState(s, otherBody());
-    const SpatialVec& A_B = A_AB[otherBody()];
-    const Vec3 d = P.p - X_AB.p(), dd = P.v - V_B[1];
-    const Vec3 nA = X_AB.R() * n_B_.asVec3();
-    const Vec3 y = dd - V_B[0] % d;
-    paerr[0] = dot(V_B[0] % nA, y) + dot(nA, P.a - A_B[1] - A_B[0] % d - V_B[0] % dd);
+    paerr[0] = dot(n_B_.asVec3(), relativeAcceleration(s, A_AB, P));
 }
 
 void PlatePointInPlaneConstraint::addInPositionConstraintForces(
     const State& s, const Array_<Real>& lambda, Array_<SpatialVec, ConstrainedBodyIndex>& F_A,
     Array_<Real, ConstrainedQIndex>&) const {
     if (lambda[0] == 0) return;
-    const int n = d_->n;
-    const Transform& X_AF = getBodyTransformFromState(s, kF);
-    const Vec3 ez = X_AF.R().z().asVec3();
     Buf z;
-    for (int k = 0; k < n; ++k)
-        z[size_t(k)] = dot(ez, getBodyOriginLocationFromState(s, carrier(k)) - X_AF.p());
     PointRelative r;
-    calcRelative(z.data(), nullptr, nullptr, r);
-    const Transform& X_AB = getBodyTransformFromState(s, otherBody());
-    const Vec3 p_AP = X_AF * r.p;
-    const Vec3 f = lambda[0] * (X_AB.R() * n_B_.asVec3());
-    applyAtPoint(s, f, Vec3(0), F_A);
-    addInStationForce(s, otherBody(), ~X_AB * p_AP, -f, F_A);
+    positionFromState(s, z, r);
+    applyRelative(s, z, r, lambda[0] * n_B_.asVec3(), Vec3(0), F_A);
 }
 
 // ----------------------------------------------------------------- frame ----
@@ -492,9 +522,10 @@ void PlateFrameConstraint::realizeTopology(State&) const {
     double minMoment = 0, maxMoment = 0;
     if (ok) {
         const Inertia Ic = I.shiftToMassCenter(moment / mass, mass);
+        const Mat33 Im = Ic.toMat33();
         Eigen::Matrix3d J;
         for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j) J(i, j) = Ic.asSymMat33()(i, j);
+            for (int j = 0; j < 3; ++j) J(i, j) = Im(i, j);
         const Eigen::Vector3d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(J).eigenvalues();
         minMoment = ev.minCoeff();
         maxMoment = ev.maxCoeff();
@@ -525,7 +556,7 @@ void PlateFrameConstraint::calcPositionErrors(const State&,
     perr[0] = dot(RP.x(), RM.y());
     perr[1] = dot(RP.y(), RM.z());
     perr[2] = dot(RP.z(), RM.x());
-    const Vec3 e = X_AM.p() - P.p;
+    const Vec3 e = relativePosition(X_AB, P);  // p_MP
     for (int i = 0; i < 3; ++i) perr[3 + i] = e[i];
 }
 
@@ -543,7 +574,7 @@ void PlateFrameConstraint::calcPositionDotErrors(const State& s,
     pverr[0] = dot(wPM, RP.x() % RM.y());
     pverr[1] = dot(wPM, RP.y() % RM.z());
     pverr[2] = dot(wPM, RP.z() % RM.x());
-    const Vec3 e = V_M[1] - P.v;
+    const Vec3 e = relativeVelocity(s, V_AB, P);
     for (int i = 0; i < 3; ++i) pverr[3 + i] = e[i];
 }
 
@@ -564,7 +595,7 @@ void PlateFrameConstraint::calcPositionDotDotErrors(
     paerr[0] = term(RP.x().asVec3(), RM.y().asVec3());
     paerr[1] = term(RP.y().asVec3(), RM.z().asVec3());
     paerr[2] = term(RP.z().asVec3(), RM.x().asVec3());
-    const Vec3 e = A_M[1] - P.a;
+    const Vec3 e = relativeAcceleration(s, A_AB, P);
     for (int i = 0; i < 3; ++i) paerr[3 + i] = e[i];
 }
 
@@ -573,21 +604,15 @@ void PlateFrameConstraint::addInPositionConstraintForces(
     Array_<Real, ConstrainedQIndex>&) const {
     const Vec3 lr(lambda[0], lambda[1], lambda[2]), lt(lambda[3], lambda[4], lambda[5]);
     if (lr == Vec3(0) && lt == Vec3(0)) return;
-    const int n = d_->n;
-    const Transform& X_AF = getBodyTransformFromState(s, kF);
-    const Vec3 ez = X_AF.R().z().asVec3();
     Buf z;
-    for (int k = 0; k < n; ++k)
-        z[size_t(k)] = dot(ez, getBodyOriginLocationFromState(s, carrier(k)) - X_AF.p());
     PointRelative r;
-    calcRelative(z.data(), nullptr, nullptr, r);
+    positionFromState(s, z, r);
+    const Transform& X_AF = getBodyTransformFromState(s, kF);
     const Rotation RP = X_AF.R() * r.R;
     const Rotation& RM = getBodyRotationFromState(s, otherBody());
     const Vec3 torqueOnP = lr[0] * (RP.x() % RM.y()) + lr[1] * (RP.y() % RM.z()) +
                            lr[2] * (RP.z() % RM.x());
-    applyAtPoint(s, -lt, torqueOnP, F_A);
-    addInBodyTorque(s, otherBody(), -torqueOnP, F_A);
-    F_A[otherBody()][1] += lt;
+    applyRelative(s, z, r, lt, torqueOnP, F_A);
 }
 
 // ------------------------------------------------------------ the checks ----

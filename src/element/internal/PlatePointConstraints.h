@@ -83,9 +83,31 @@ protected:
         const SimTK::State& s,
         const SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>& A_AB,
         PointInAncestor& P, PointRelative& r) const;
+    /** e = p_BP (P from the other body B's origin, in B) and its exact
+     * first and second time derivatives. */
+    SimTK::Vec3 relativePosition(
+        const SimTK::Array_<SimTK::Transform, SimTK::ConstrainedBodyIndex>& X_AB,
+        const PointInAncestor& P) const;
+    SimTK::Vec3 relativeVelocity(
+        const SimTK::State& s,
+        const SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>& V_AB,
+        const PointInAncestor& P) const;
+    SimTK::Vec3 relativeAcceleration(
+        const SimTK::State& s,
+        const SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>& A_AB,
+        const PointInAncestor& P) const;
+    /** The forces of multipliers λ_B on e (in B) and of torque t_A on the
+     * surface frame at P (frames only): R_AB λ_B at P on the plate, its
+     * opposite at B's point coincident with P, and −t_A on B. */
+    void applyRelative(const SimTK::State& s, const Buf& z, const PointRelative& r,
+                       const SimTK::Vec3& lambda_B, const SimTK::Vec3& t_A,
+                       SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>& F_A) const;
+    /** ζ and P's position-level relative kinematics from the state. */
+    void positionFromState(const SimTK::State& s, Buf& z, PointRelative& r) const;
     /** Applies force f_A at P and torque t_A on the surface frame at P (both
      * in A) to F and the carriers with their exact virtual work. */
-    void applyAtPoint(const SimTK::State& s, const SimTK::Vec3& f_A, const SimTK::Vec3& t_A,
+    void applyAtPoint(const SimTK::State& s, const Buf& z, const PointRelative& r,
+                      const SimTK::Vec3& f_A, const SimTK::Vec3& t_A,
                       SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>& F_A) const;
 
     std::shared_ptr<const PlateData> d_;
@@ -93,7 +115,8 @@ protected:
     bool frame_;
 };
 
-/** P coincides with station p_BS of body B: 3 equations, p_AP − p_AS = 0. */
+/** P coincides with station p_BS of body B: 3 equations, p_BP − p_BS = 0
+ * (in B's frame). */
 class PlateBallConstraint : public PlatePointConstraintBase {
 public:
     PlateBallConstraint(SimTK::SimbodyMatterSubsystem& matter, std::shared_ptr<const PlateData> d,
@@ -159,7 +182,7 @@ private:
 
 /** The frame of body M on the surface frame at P: 6 equations, Simbody's
  * ConstantOrientation form for the rotation, (x_P·y_M, y_P·z_M, z_P·x_M) = 0,
- * then p_AM − p_AP = 0. At realizeTopology, refuses (std::logic_error) an M
+ * then p_MP = 0 (P's location in M's frame). At realizeTopology, refuses (std::logic_error) an M
  * whose own and welded descendants' mass properties would leave Simbody's
  * mass matrix singular. */
 class PlateFrameConstraint : public PlatePointConstraintBase {

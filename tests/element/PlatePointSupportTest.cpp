@@ -395,3 +395,219 @@ TEST(PlatePointSupport, ProppedCantileverFrequenciesConvergeToTheClampedPinnedBe
 }
 
 }  // namespace flexfold_test
+
+namespace flexfold_test {
+
+// The propped cantilever's static sag under its weight q = m g:
+// w(x) = q x² (3L² − 5Lx + 2x²)/(48 EI) (clamp at x = 0), largest
+// w_max = qL⁴/(184.6 EI) (the handbooks' 185) at x = 0.5785 L, tip reaction
+// 3qL/8. Simbody: a damped settle (modal damping ratio 1) with the
+// integrator; second formulation at every mode count: the modal statics
+// K η = Q + Gᵀλ, G η = 0 with Q = −g a (a = ∫ m φ).
+TEST(PlatePointSupport, ProppedCantileverSagAndReactionUnderGravity) {
+    const Strip strip;
+    const auto model = strip.model();
+    const double g = 9.81, q = strip.m * g, L = strip.L, tipY = 0.5 * strip.chord;
+    auto wBeam = [&](double x) {
+        return q * x * x * (3 * L * L - 5 * L * x + 2 * x * x) / (48 * strip.EI);
+    };
+    double wRef = 0, xRef = 0;
+    for (int i = 0; i <= 20000; ++i) {
+        const double x = L * i / 20000.0;
+        if (wBeam(x) > wRef) {
+            wRef = wBeam(x);
+            xRef = x;
+        }
+    }
+    EXPECT_NEAR(xRef / L, 0.5785, 1e-4);
+    EXPECT_NEAR(q * std::pow(L, 4) / (strip.EI * wRef), 184.6, 0.1);
+    const double reactionRef = 3 * q * L / 8;
+    // Largest sag of a deflection field sampled along the mid-chord line.
+    auto largest = [&](const std::function<double(double)>& w, double& at) {
+        double best = 0;
+        for (int i = 0; i <= 2000; ++i) {
+            const double x = L * i / 2000.0, v = -w(x);
+            if (v > best) {
+                best = v;
+                at = x;
+            }
+        }
+        return best;
+    };
+    std::printf("[ propped sag ] modes | w_max error, at x/L, tip reaction error (modal statics)\n");
+    double previous = 1, lastReactionError = 1;
+    for (int n : {4, 6, 8, 12}) {
+        const flexfold::ModalData md = model->calcModalData(n);
+        Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n + 1, n + 1);
+        Eigen::VectorXd b = Eigen::VectorXd::Zero(n + 1);
+        A.topLeftCorner(n, n) = md.K;
+        for (int i = 0; i < n; ++i) {
+            A(i, n) = A(n, i) = model->evalMode(i, L, tipY).w;
+            b[i] = -g * md.a[i];
+        }
+        const Eigen::VectorXd sol = A.fullPivLu().solve(b);
+        auto w = [&](double x) {
+            double v = 0;
+            for (int i = 0; i < n; ++i) v += model->evalMode(i, x, tipY).w * sol[i];
+            return v;
+        };
+        double at = 0;
+        const double wmax = largest(w, at);
+        // K η + φ ν = Q: the support's upward force R does the virtual
+        // work R φᵀδη, so R = −ν.
+        const double reaction = -sol[n];
+        const double e = wmax / wRef - 1, er = reaction / reactionRef - 1;
+        std::printf("[ propped sag ] %2d    | %+.3e  %.4f  %+.3e\n", n, e, at / L, er);
+        EXPECT_LT(std::abs(e), previous + 1e-12);
+        previous = std::abs(e);
+        lastReactionError = er;
+        EXPECT_NEAR(at / L, 0.5785, 0.01);
+        if (n == 6 || n == 12) {
+            // Simbody: settle with modal damping ratio 1 and compare.
+            ClampedStrip cs(strip, model, options(Fidelity::Linear, n, 1.0));
+            Force::UniformGravity(cs.forces, cs.matter, Vec3(0, 0, -g));
+            const PlatePointSupport sup = PlatePointSupport::pointInPlane(
+                *cs.plate, L, tipY, cs.matter.Ground(), Vec3(0, 0, 1), 0);
+            State s0 = cs.system.realizeTopology();
+            RungeKuttaMersonIntegrator integ(cs.system);
+            integ.setAccuracy(1e-8);
+            integ.setConstraintTolerance(1e-10);
+            TimeStepper ts(cs.system, integ);
+            ts.initialize(s0);
+            ts.stepTo(12.0);
+            State s = integ.getState();
+            cs.system.realize(s, Stage::Acceleration);
+            const double wSim = largest([&](double x) { return cs.plate->calcDeflection(s, x, tipY); },
+                                        at);
+            const double rSim = sup.findForceOnPlateInGround(s)[2];
+            EXPECT_NEAR(wSim / wmax, 1.0, 1e-6) << n << " modes";
+            EXPECT_NEAR(rSim / reaction, 1.0, 1e-5) << n << " modes";
+            EXPECT_LT(std::abs(cs.plate->calcDeflection(s, L, tipY)), 1e-10);
+            std::printf("[ propped sag ] %2d    | Simbody settle: w_max error %+.3e, reaction "
+                        "error %+.3e, %d steps\n",
+                        n, wSim / wRef - 1, rSim / reactionRef - 1, integ.getNumStepsTaken());
+        }
+    }
+    // 12 modes, measured: the sag to 1.7e-4, the reaction to 2.3e-5.
+    EXPECT_LT(previous, 3e-4);
+    EXPECT_LT(std::abs(lastReactionError), 5e-5);
+}
+
+// Two strips of length L in series, the second clamped on a follower body at
+// the first one's tip (the hinge between them locked): one strip of 2L,
+// Euler-Bernoulli βL = 1.8751, 4.6941, 7.8548, within the truncation error
+// of the two cantilever bases (neither carries the bending moment and shear
+// at the joint), converging as modes are added.
+TEST(PlatePointFrame, TwoStripsInSeriesVibrateAsOneStripOfTwiceTheLength) {
+    const Strip strip;
+    const auto model = strip.model();
+    const double betaL[3] = {1.8751040687119611, 4.6940911329741745, 7.8547574382376126};
+    std::printf("[ strips in series ] modes each | error of w1, w2, w3 vs the 2L cantilever\n");
+    double previous[3] = {1, 1, 1};
+    for (int n : {4, 6, 8, 12}) {
+        ClampedStrip cs(strip, model, options(Fidelity::Linear, n));
+        PlatePointFrame joint(*cs.plate, strip.L, 0, kMassless);
+        EXPECT_EQ(joint.getNumEquations(), 6);
+        FlexiblePlate second(cs.forces, joint.updBody(), model, options(Fidelity::Linear, n));
+        State s = cs.system.realizeTopology();
+        cs.system.realize(s, Stage::Velocity);
+        EXPECT_LT(joint.calcPositionError(s), 1e-15);
+        const auto lin = flexfold::linearize(cs.system, s, {cs.plate.get(), &second});
+        const std::vector<double> w = elasticFrequencies(lin, 0.1 * strip.omega(1.8751, 2 * strip.L), 3);
+        ASSERT_EQ(w.size(), 3u);
+        double e[3];
+        for (int i = 0; i < 3; ++i) {
+            e[i] = w[size_t(i)] / strip.omega(betaL[i], 2 * strip.L) - 1;
+            EXPECT_GT(e[i], -1e-6);  // Ritz: from above
+            EXPECT_LT(e[i], previous[i] + 1e-9) << n << " modes, frequency " << i;
+            previous[i] = e[i];
+        }
+        std::printf("[ strips in series ] %2d         | %+.3e %+.3e %+.3e\n", n, e[0], e[1], e[2]);
+    }
+    // 12 modes each, measured: 4.1e-3, 1.8e-2, 2.5e-5. Slow (about 1/n for
+    // the first two): the first strip's cantilever modes have no bending
+    // moment at their tip, which the joint of the 2L strip carries.
+    EXPECT_LT(previous[0], 5e-3);
+    EXPECT_LT(previous[1], 2e-2);
+    EXPECT_LT(previous[2], 5e-5);
+}
+
+namespace {
+// Clamped-free beam with a tip body (mass m_t, rotary inertia J about the
+// bending axis through the tip): w = A(cosh βx − cos βx) + B(sinh βx − sin βx)
+// with, at x = L (Lagrange: δw'(L) and δw(L) terms),
+//   EI w''(L) = J ω² w'(L),   EI w'''(L) = −m_t ω² w(L),   ω² = β⁴ EI/m.
+// With ξ = βL, μ = m_t/(mL), j = J/(mL³) the 2×2 determinant in (A, B),
+// divided by cosh² ξ, vanishes at the natural frequencies.
+double tipMassDeterminant(double xi, double mu, double j) {
+    const double ch = std::cosh(xi), sh = std::sinh(xi), c = std::cos(xi), s = std::sin(xi);
+    const double j3 = j * xi * xi * xi, mx = mu * xi;
+    const double a11 = (ch + c) - j3 * (sh + s), a12 = (sh + s) - j3 * (ch - c);
+    const double a21 = (sh - s) + mx * (ch - c), a22 = (ch + c) + mx * (sh - s);
+    return (a11 * a22 - a12 * a21) / (ch * ch);
+}
+double tipMassRoot(int k, double mu, double j) {
+    // k-th sign change on a fine grid, then bisection.
+    int found = 0;
+    double lo = 1e-3, flo = tipMassDeterminant(lo, mu, j);
+    for (double xi = lo + 1e-3; xi < 40; xi += 1e-3) {
+        const double f = tipMassDeterminant(xi, mu, j);
+        if ((f > 0) != (flo > 0) && ++found == k) {
+            double a = xi - 1e-3, b = xi;
+            for (int it = 0; it < 100; ++it) {
+                const double m = 0.5 * (a + b);
+                ((tipMassDeterminant(m, mu, j) > 0) == (tipMassDeterminant(a, mu, j) > 0) ? a : b) =
+                    m;
+            }
+            return 0.5 * (a + b);
+        }
+        flo = f;
+    }
+    return NAN;
+}
+}  // namespace
+
+// A tip body welded to a massless follower at the strip's tip: the
+// clamped-free beam with a tip mass and rotary inertia (characteristic
+// equation above, solved here), within 0.5 %.
+TEST(PlatePointFrame, TipBodyWeldedToTheFollowerGivesTheBeamWithTipMass) {
+    const Strip strip;
+    const auto model = strip.model();
+    const double mu = 0.3, j = 0.01;
+    const double mt = mu * strip.m * strip.L, J = j * strip.m * std::pow(strip.L, 3);
+    EXPECT_NEAR(tipMassRoot(1, 0, 0), 1.8751040687, 1e-8);  // no tip body: the cantilever
+    const double xi[2] = {tipMassRoot(1, mu, j), tipMassRoot(2, mu, j)};
+    std::printf("[ tip body ] beta L = %.6f, %.6f (cantilever 1.875104, 4.694091)\n", xi[0], xi[1]);
+    std::printf("[ tip body ] modes | error of w1, w2 vs the beam with tip mass\n");
+    double previous[2] = {1, 1};
+    for (int n : {4, 6, 8, 12}) {
+        ClampedStrip cs(strip, model, options(Fidelity::Linear, n));
+        PlatePointFrame tip(*cs.plate, strip.L, 0.5 * strip.chord, kMassless);
+        // Rotary inertia J about the bending axis (M's y); the others only
+        // keep the body's inertia regular (no mode turns about them).
+        MobilizedBody::Weld tipBody(tip.updBody(), Transform(),
+                                    Body::Rigid(MassProperties(mt, Vec3(0), Inertia(J, J, 2 * J))),
+                                    Transform());
+        State s = cs.system.realizeTopology();
+        cs.system.realize(s, Stage::Velocity);
+        const auto lin = flexfold::linearize(cs.system, s, {cs.plate.get()});
+        const std::vector<double> w = elasticFrequencies(lin, 0.1 * strip.omega(1.8751, strip.L), 2);
+        ASSERT_EQ(w.size(), 2u);
+        const double e1 = w[0] / strip.omega(xi[0], strip.L) - 1;
+        const double e2 = w[1] / strip.omega(xi[1], strip.L) - 1;
+        std::printf("[ tip body ] %2d    | %+.3e %+.3e\n", n, e1, e2);
+        EXPECT_GT(e1, -1e-6);
+        EXPECT_GT(e2, -1e-6);
+        EXPECT_LT(e1, previous[0] + 1e-9);
+        EXPECT_LT(e2, previous[1] + 1e-9);
+        previous[0] = e1;
+        previous[1] = e2;
+    }
+    // 12 modes, measured 5.6e-5 and 1.4e-2: the first within 0.5 %; the
+    // second converges as 1/n (the tip inertia's moment J ω² w'(L) is what
+    // the cantilever modes, free of moment at the tip, cannot carry).
+    EXPECT_LT(previous[0], 5e-3);
+    EXPECT_LT(previous[1], 2e-2);
+}
+
+}  // namespace flexfold_test

@@ -611,3 +611,227 @@ TEST(PlatePointFrame, TipBodyWeldedToTheFollowerGivesTheBeamWithTipMass) {
 }
 
 }  // namespace flexfold_test
+
+namespace flexfold_test {
+
+// A ball at the propped cantilever's tip: in the linear fidelity its two
+// in-plane equations are redundant with the clamp (identically zero rows of
+// G; Simbody's least-squares constraint solution copes), so the frequencies
+// are those of the point in plane. (Not in the nonlinear fidelity: there the
+// ball also holds the tip's foreshortening U_x = −½ ∫ w_x² dx at 0, which
+// the inextensible strip can satisfy only undeformed: it locks.)
+TEST(PlatePointSupport, BallAtTheTipGivesThePointInPlaneFrequencies) {
+    const Strip strip;
+    const auto model = strip.model();
+    for (Fidelity f : {Fidelity::Linear}) {
+        SCOPED_TRACE(flexfold::toString(f));
+        std::vector<double> w[2];
+        for (int ball = 0; ball < 2; ++ball) {
+            ClampedStrip cs(strip, model, options(f, 6));
+            const Vec3 tip(strip.L, 0.5 * strip.chord, 0);
+            const PlatePointSupport sup =
+                ball ? PlatePointSupport::ball(*cs.plate, tip[0], tip[1], cs.matter.Ground(), tip)
+                     : PlatePointSupport::pointInPlane(*cs.plate, tip[0], tip[1],
+                                                       cs.matter.Ground(), Vec3(0, 0, 1), 0);
+            EXPECT_EQ(sup.getNumEquations(), ball ? 3 : 1);
+            State s = cs.system.realizeTopology();
+            cs.system.realize(s, Stage::Velocity);
+            EXPECT_LT(sup.calcPositionError(s), 1e-15);
+            w[ball] = elasticFrequencies(flexfold::linearize(cs.system, s, {cs.plate.get()}),
+                                         0.5 * strip.omega(1.8751, strip.L), 3);
+        }
+        ASSERT_EQ(w[0].size(), 3u);
+        ASSERT_EQ(w[1].size(), 3u);
+        for (int i = 0; i < 3; ++i) EXPECT_NEAR(w[1][size_t(i)] / w[0][size_t(i)], 1.0, 1e-6) << i;
+    }
+}
+
+// An undamped swinging plate (nonlinear fidelity, on a Pin hinge under
+// gravity) carrying every attachment: a follower at the tip with a pendulum
+// on a Pin, a ball to a free body, and a roller keeping the trailing tip
+// corner in a plane of the host. The constraint errors stay at the
+// integrator's constraint tolerance and the energy is conserved.
+TEST(PlatePointSupport, ConstraintErrorsStayAtToleranceAndEnergyIsConserved) {
+    const auto model = genuinePlate();
+    const flexfold::Planform& pf = model->getPlanform();
+    const double L = pf.span_m;
+    MultibodySystem system;
+    SimbodyMatterSubsystem matter(system);
+    GeneralForceSubsystem forces(system);
+    Force::UniformGravity(forces, matter, Vec3(0, 0, -9.81));
+    const Rotation R_y(UnitVec3(0, 1, 0), ZAxis);  // the Pin turns about F's y, the hinge line
+    MobilizedBody::Pin hinge(matter.Ground(), Transform(R_y),
+                             Body::Rigid(MassProperties(0.05, Vec3(0), UnitInertia(1e-3))),
+                             Transform(R_y));
+    FlexiblePlate plate(forces, hinge, model, options(Fidelity::Nonlinear, 5));
+    const double yMid = pf.leadingEdgeY(L) + 0.5 * pf.tipChord();
+    PlatePointFrame follower(plate, L, yMid,
+                             MassProperties(0.01, Vec3(0), UnitInertia(2e-5, 2e-5, 3e-5)));
+    const Rotation R_x(UnitVec3(1, 0, 0), ZAxis);
+    MobilizedBody::Pin pendulum(follower.updBody(), Transform(R_x),
+                                Body::Rigid(MassProperties(0.02, Vec3(0, 0, -0.05),
+                                                           UnitInertia(1e-4).shiftFromCentroid(
+                                                               Vec3(0, 0, -0.05)))),
+                                Transform(R_x));
+    MobilizedBody::Free bob(matter.Ground(), Transform(),
+                            Body::Rigid(MassProperties(0.01, Vec3(0), UnitInertia(1e-4))),
+                            Transform());
+    const double xBall = 0.6 * L, yBall = pf.leadingEdgeY(xBall);
+    const PlatePointSupport ball = PlatePointSupport::ball(plate, xBall, yBall, bob, Vec3(0));
+    // The roller holds the trailing tip corner in the host's plane z = 0
+    // (w = 0 there: a propped plate on a swinging link; its ancestor moves).
+    const double yRoller = pf.trailingEdgeY(L);
+    const PlatePointSupport roller =
+        PlatePointSupport::pointInPlane(plate, L, yRoller, hinge, Vec3(0, 0, 1), 0);
+
+    State s = system.realizeTopology();
+    system.realize(s, Stage::Model);
+    hinge.setAngle(s, 0.4);
+    pendulum.setAngle(s, 0.3);
+    const double sc = std::sqrt(model->getMass_kg()) * L;
+    Vector etad(5, 0.0);
+    etad[0] = 0.3 * sc;
+    etad[1] = -0.2 * sc;
+    etad[3] = 0.1 * sc;
+    plate.setModalRates(s, etad);
+    follower.setBodyToFollow(s);
+    system.realize(s, Stage::Position);
+    bob.setQToFitTranslation(s, plate.findPointLocationInGround(s, xBall, yBall));
+    system.realize(s, Stage::Velocity);
+    bob.setUToFitLinearVelocity(s, plate.findPointVelocityInGround(s, xBall, yBall));
+    system.realize(s, Stage::Velocity);
+    // Positions satisfied (η = 0); the velocities the integrator projects.
+    for (const double e : {ball.calcPositionError(s), roller.calcPositionError(s),
+                           follower.calcPositionError(s)})
+        EXPECT_LT(e, 1e-14);
+
+    RungeKuttaMersonIntegrator integ(system);
+    const double tol = 1e-9;
+    integ.setAccuracy(1e-9);
+    integ.setConstraintTolerance(tol);
+    TimeStepper ts(system, integ);
+    ts.initialize(s);
+    const double E0 = system.calcEnergy(integ.getState());
+    double kMax = 0, dE = 0, perr = 0, verr = 0, tipMax = 0;
+    for (int k = 1; k <= 30; ++k) {
+        ts.stepTo(0.01 * k);
+        const State& st = integ.getState();
+        system.realize(st, Stage::Velocity);
+        kMax = std::max(kMax, system.calcKineticEnergy(st));
+        dE = std::max(dE, std::abs(system.calcEnergy(st) - E0));
+        perr = std::max({perr, ball.calcPositionError(st), roller.calcPositionError(st),
+                         follower.calcPositionError(st)});
+        verr = std::max(verr, maxAbs(st.getUErr()));
+        tipMax = std::max(tipMax, std::abs(plate.calcDeflection(st, L, yMid)));
+    }
+    std::printf("[ energy run ] 0.3 s, %d steps: largest position error %.2e (tolerance %.0e), "
+                "velocity error %.2e, energy change %.2e J of kinetic energy up to %.3g J, tip "
+                "deflection up to %.3g m\n",
+                integ.getNumStepsTaken(), perr, tol, verr, dE, kMax, tipMax);
+    // Simbody projects when the RMS of the errors exceeds the tolerance: the
+    // largest single error may be a little above it.
+    EXPECT_LT(perr, 3 * tol);
+    EXPECT_LT(verr, 10 * tol);
+    EXPECT_LT(dE, 1e-7 * kMax);
+    EXPECT_GT(tipMax, 1e-4);
+}
+
+// Every bad input is refused at the call with a message naming the value and
+// what is allowed.
+TEST(PlatePointSupport, BadInputsAreRefusedWithMessages) {
+    const Strip strip;
+    const auto model = strip.model();
+    ClampedStrip cs(strip, model, options(Fidelity::Linear, 4));
+    FlexiblePlate& plate = *cs.plate;
+    const MobilizedBody& G = cs.matter.Ground();
+    using flexfold::PlatePointSupport;
+    auto throwsArg = [](const std::function<void()>& f, const std::vector<std::string>& parts) {
+        try {
+            f();
+            ADD_FAILURE() << "no exception";
+        } catch (const std::invalid_argument& e) {
+            for (const std::string& p : parts) EXPECT_THAT(e.what(), HasSubstr(p));
+        } catch (const std::exception& e) {
+            ADD_FAILURE() << "wrong exception type: " << e.what();
+        }
+    };
+    throwsArg([&] { PlatePointSupport::ball(plate, 1.2, 0.01, G, Vec3(0)); },
+              {"PlatePointSupport::ball", "(1.2, 0.01) m is outside the planform", "x in [0, 1]"});
+    throwsArg([&] { PlatePointSupport::pointInPlane(plate, 0.5, 0.08, G, Vec3(0, 0, 1), 0); },
+              {"pointInPlane", "outside the planform", "y in [0, 0.05]"});
+    throwsArg([&] { PlatePointSupport::pointInPlane(plate, 0, 0.02, G, Vec3(0, 0, 1), 0); },
+              {"clamped root edge x = 0", "redundant with the clamp", "allowed: 0 < x <= 1 m"});
+    throwsArg([&] { PlatePointSupport::ball(plate, NAN, 0.02, G, Vec3(0)); },
+              {"(nan, 0.02) m is not finite"});
+    throwsArg([&] { PlatePointSupport::ball(plate, 1, 0.02, G, Vec3(0, INFINITY, 0)); },
+              {"p_BS = (0, inf, 0) is not finite"});
+    throwsArg([&] { PlatePointSupport::pointInPlane(plate, 1, 0.02, G, Vec3(0), 0); },
+              {"normal_B = (0, 0, 0) must be a non-zero vector"});
+    throwsArg([&] { PlatePointSupport::pointInPlane(plate, 1, 0.02, G, Vec3(0, 0, 1), NAN); },
+              {"height_m = nan is not finite"});
+    throwsArg(
+        [&] {
+            PlatePointSupport::ball(plate, 1, 0.02, cs.matter.getMobilizedBody(plate.getLaminaBody()),
+                                    Vec3(0));
+        },
+        {"the plate's own lamina or one of its carriers"});
+    {
+        MultibodySystem other;
+        SimbodyMatterSubsystem otherMatter(other);
+        throwsArg([&] { PlatePointSupport::ball(plate, 1, 0.02, otherMatter.Ground(), Vec3(0)); },
+                  {"belongs to another System than the plate"});
+    }
+    throwsArg([&] { PlatePointFrame(plate, 1, 0.02, MassProperties(-1, Vec3(0), Inertia(1))); },
+              {"PlatePointFrame", "mass -1 kg is negative", "allowed: mass >= 0"});
+    throwsArg([&] { PlatePointFrame(plate, 1.5, 0.02, kMassless); },
+              {"PlatePointFrame", "outside the planform"});
+
+    // After realizeTopology: refused at the call, naming what to do.
+    PlatePointFrame frame(plate, 1, 0.02, MassProperties(0.1, Vec3(0), UnitInertia(1e-3)));
+    EXPECT_THAT([&] { frame.calcSurfaceFrameInPlate(State()); },
+                testing::ThrowsMessage<std::logic_error>(HasSubstr("not realized to Model")));
+    cs.system.realizeTopology();
+    EXPECT_THAT([&] { PlatePointSupport::ball(plate, 1, 0.02, G, Vec3(0)); },
+                testing::ThrowsMessage<std::logic_error>(
+                    AllOf(HasSubstr("system.systemTopologyHasBeenRealized()"),
+                          HasSubstr("before realizeTopology()"))));
+    EXPECT_THAT([&] { PlatePointFrame(plate, 1, 0.02, kMassless); },
+                testing::ThrowsMessage<std::logic_error>(
+                    HasSubstr("topology has already been realized")));
+}
+
+// A follower whose own and welded mass properties leave its Free mobilizer
+// singular is refused at realizeTopology (a Pin child does not help); a
+// welded tip body or a plate hosted on it makes it regular.
+TEST(PlatePointFrame, MasslessFollowerIsRefusedUnlessSomethingMassiveIsWeldedToIt) {
+    const Strip strip;
+    const auto model = strip.model();
+    for (int variant = 0; variant < 4; ++variant) {
+        SCOPED_TRACE(variant);
+        ClampedStrip cs(strip, model, options(Fidelity::Linear, 4));
+        const MassProperties mp = variant == 1 ? MassProperties(0.1, Vec3(0), Inertia(0)) : kMassless;
+        PlatePointFrame frame(*cs.plate, strip.L, 0, mp);
+        if (variant == 2)  // a pendulum on a Pin: its axis is still free
+            MobilizedBody::Pin(frame.updBody(), Transform(),
+                               Body::Rigid(MassProperties(
+                                   0.1, Vec3(0, 0, -0.1),
+                                   UnitInertia(1e-3).shiftFromCentroid(Vec3(0, 0, -0.1)))),
+                               Transform());
+        if (variant == 3)
+            MobilizedBody::Weld(frame.updBody(), Transform(Vec3(0.01, 0, 0)),
+                                Body::Rigid(MassProperties(0.1, Vec3(0), UnitInertia(1e-3))),
+                                Transform());
+        if (variant < 3) {
+            EXPECT_THAT([&] { cs.system.realizeTopology(); },
+                        testing::ThrowsMessage<std::logic_error>(
+                            AllOf(HasSubstr("Simbody's mass matrix singular"),
+                                  HasSubstr("weld a body with mass and inertia to it"))));
+        } else {
+            State s = cs.system.realizeTopology();
+            cs.system.realize(s, Stage::Acceleration);
+            EXPECT_TRUE(std::isfinite(s.getUDot()[0]));
+        }
+    }
+}
+
+}  // namespace flexfold_test

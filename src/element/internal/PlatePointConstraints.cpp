@@ -45,42 +45,53 @@ void evalHAt(const PlateModel& model, int n, double x, double y, RowMajor& H1, R
     model.evalH(n, x, y, H1.data(), H2.data());
 }
 
-// ∂H1/∂y and ∂H2/∂x at (x, y): central differences, or one-sided
-// second-order differences where a step would leave the planform (a point
-// on an edge). Step 1e-5 of the planform size: truncation and round-off
-// both near 1e-10 of the field.
+// ∂H1/∂y and ∂H2/∂x at (x, y), by differences in the planform's mapped
+// coordinates (s, t) in [0, 1]² (x = s a, y = y_LE(x) + t c(x)), central
+// inside and one-sided second order on an edge or a corner, where a step
+// along x or y would leave the planform. Step 1e-5: truncation and
+// round-off both near 1e-10 of the field. With y_s = ∂y/∂s at fixed t:
+//   ∂/∂y = (1/c) ∂/∂t,   ∂/∂x = (∂/∂s − y_s ∂/∂y)/a.
 void inPlaneGradients(const PlateModel& model, int n, double x, double y, RowMajor& dH1dy,
                       RowMajor& dH2dx) {
     const Planform& pf = model.getPlanform();
-    const double size = std::max({pf.span_m, pf.rootChord_m, pf.tipChord()});
-    const double h = 1e-5 * size;
-    auto inside = [&](double xx, double yy) { return pf.contains(xx, yy, 1e-12); };
-    RowMajor a1, a2, b1, b2, c1, c2;
-    auto derivative = [&](double ex, double ey, bool first, RowMajor& out) {
-        auto field = [&](double t, RowMajor& H) {
-            evalHAt(model, n, x + t * ex, y + t * ey, a1, a2);
-            H = first ? a1 : a2;
+    double s0, t0;
+    pf.mapFromPlane(x, y, s0, t0);
+    s0 = std::min(std::max(s0, 0.0), 1.0);
+    t0 = std::min(std::max(t0, 0.0), 1.0);
+    const double k = 1e-5;
+    // d/du of (H1, H2) along the mapped direction (ds, dt) at (s0, t0).
+    auto derivative = [&](double ds, double dt, RowMajor& d1, RowMajor& d2) {
+        auto at = [&](double u, RowMajor& a1, RowMajor& a2) {
+            double xx, yy;
+            pf.mapToPlane(s0 + u * ds, t0 + u * dt, xx, yy);
+            evalHAt(model, n, xx, yy, a1, a2);
         };
-        if (inside(x + h * ex, y + h * ey) && inside(x - h * ex, y - h * ey)) {
-            field(h, b1);
-            field(-h, c1);
-            out = (b1 - c1) / (2 * h);
-        } else if (inside(x + 2 * h * ex, y + 2 * h * ey)) {
-            field(0, b2);
-            field(h, b1);
-            field(2 * h, c1);
-            out = (-3 * b2 + 4 * b1 - c1) / (2 * h);
-        } else if (inside(x - 2 * h * ex, y - 2 * h * ey)) {
-            field(0, b2);
-            field(-h, b1);
-            field(-2 * h, c1);
-            out = (3 * b2 - 4 * b1 + c1) / (2 * h);
+        const double c0 = ds != 0 ? s0 : t0;
+        RowMajor p1, p2, m1, m2, q1, q2;
+        if (c0 - k >= 0 && c0 + k <= 1) {
+            at(k, p1, p2);
+            at(-k, m1, m2);
+            d1 = (p1 - m1) / (2 * k);
+            d2 = (p2 - m2) / (2 * k);
         } else {
-            throw std::logic_error("PlatePointData: the planform is thinner than the difference step");
+            const double sg = c0 + 2 * k <= 1 ? 1.0 : -1.0;
+            at(0, q1, q2);
+            at(sg * k, p1, p2);
+            at(sg * 2 * k, m1, m2);
+            d1 = sg * (-3 * q1 + 4 * p1 - m1) / (2 * k);
+            d2 = sg * (-3 * q2 + 4 * p2 - m2) / (2 * k);
         }
     };
-    derivative(0, 1, true, dH1dy);
-    derivative(1, 0, false, dH2dx);
+    RowMajor dH1dt, dH2dt, dH1ds, dH2ds;
+    derivative(0, 1, dH1dt, dH2dt);
+    derivative(1, 0, dH1ds, dH2ds);
+    const double a = pf.span_m, c = pf.chordAt(x);
+    const double ys = a * (std::tan(pf.leadingEdgeSweep_rad) +
+                           t0 * (std::tan(pf.trailingEdgeSweep_rad) -
+                                 std::tan(pf.leadingEdgeSweep_rad)));
+    dH1dy = dH1dt / c;
+    const RowMajor dH2dy = dH2dt / c;
+    dH2dx = (dH2ds - ys * dH2dy) / a;
 }
 
 // H in carrier coordinates: S⁻ᵀ H S⁻¹, symmetrised, into a row-major vector.

@@ -21,7 +21,16 @@
 // The floors replace the plate's constraint by Simbody's own built-in
 // constraints with the same six equations (or add one built-in Weld to the
 // linear plate), so no project code is in the constraint path at all.
+//
+// BM_RealizeAcceleration_Attachment: the same plate with one attachment at
+// its tip (PlatePointSupport.h, PlatePointFrame.h): kind 1 = a point-in-plane
+// support to the hinge body (w = 0 at the tip: 1 equation), 2 = a ball to a
+// free body in Ground (3 equations, +6 dofs), 3 = a follower body (6
+// equations, +6 dofs; compare BM_SimbodyFloor_Weld, Simbody's own Weld on a
+// Free body).
 #include "flexfold/element/FlexiblePlate.h"
+#include "flexfold/element/PlatePointFrame.h"
+#include "flexfold/element/PlatePointSupport.h"
 
 #include <benchmark/benchmark.h>
 
@@ -60,7 +69,9 @@ struct HingedPlate {
      * dynamics costs with no custom code at all. 3 = the linear plate plus
      * one extra body on a Free mobilizer held to F by a built-in
      * Constraint::Weld: 13 dofs and 6 holonomic equations in Simbody's
-     * cheapest form (one constraint object). */
+     * cheapest form (one constraint object). 4 / 5 / 6 = one plate
+     * attachment at the tip (mid-chord): a point-in-plane support to the
+     * hinge body, a ball to a free body, a follower body. */
     HingedPlate(flexfold::Fidelity fid, int modes, int floor = 0) {
         const Rotation R(UnitVec3(0, 1, 0), ZAxis);  // Pin z on F's y (the hinge line)
         hinge =
@@ -76,6 +87,17 @@ struct HingedPlate {
                                       Body::Rigid(MassProperties(0.01, Vec3(0), Inertia(1e-5))),
                                       Transform());
             Constraint::Weld(hinge, Transform(Vec3(0.1, 0.2, 0)), extra, Transform());
+        } else if (floor >= 4) {
+            const double L = 0.2, y = 0.2;
+            const MassProperties mp(0.01, Vec3(0), Inertia(1e-5));
+            if (floor == 4)
+                flexfold::PlatePointSupport::pointInPlane(*plate, L, y, hinge, Vec3(0, 0, 1), 0);
+            if (floor == 5) {
+                MobilizedBody::Free bob(matter.Ground(), Transform(), Body::Rigid(mp), Transform());
+                bobIndex = bob.getMobilizedBodyIndex();
+                flexfold::PlatePointSupport::ball(*plate, L, y, bob, Vec3(0));
+            }
+            if (floor == 6) follower = std::make_unique<flexfold::PlatePointFrame>(*plate, L, y, mp);
         } else if (floor != 0) {
             for (MobilizedBodyIndex c : plate->getCarrierBodies()) {
                 MobilizedBody& mb = matter.updMobilizedBody(c);
@@ -95,8 +117,15 @@ struct HingedPlate {
         system.realize(state, Stage::Model);
         hinge.setAngle(state, 0.3);
         hinge.setRate(state, 0.1);
+        if (bobIndex.isValid()) {
+            system.realize(state, Stage::Position);
+            matter.getMobilizedBody(bobIndex).setQToFitTranslation(
+                state, plate->findPointLocationInGround(state, 0.2, 0.2));
+        }
         system.realize(state, Stage::Acceleration);
     }
+    MobilizedBodyIndex bobIndex;
+    std::unique_ptr<flexfold::PlatePointFrame> follower;
 };
 
 flexfold::Fidelity fidelityOf(int code) {
@@ -153,6 +182,24 @@ void BM_SimbodyFloor_Weld_Q(benchmark::State& st) {
     realize(st, true, 3);
 }
 
+// Arguments: {fidelity, modes, attachment kind 1..3}.
+void BM_RealizeAcceleration_Attachment(benchmark::State& st) {
+    realize(st, false, 3 + int(st.range(2)));
+    const char* kind[] = {"", "point in plane", "ball", "follower body"};
+    st.SetLabel(std::string(flexfold::toString(fidelityOf(int(st.range(0))))) + " " +
+                std::to_string(st.range(1)) + " modes + " + kind[st.range(2)]);
+}
+void BM_RealizeAcceleration_Attachment_Q(benchmark::State& st) {
+    realize(st, true, 3 + int(st.range(2)));
+    const char* kind[] = {"", "point in plane", "ball", "follower body"};
+    st.SetLabel(std::string(flexfold::toString(fidelityOf(int(st.range(0))))) + " " +
+                std::to_string(st.range(1)) + " modes + " + kind[st.range(2)]);
+}
+void attachmentSweep(benchmark::internal::Benchmark* b) {
+    for (int fid : {1, 2})
+        for (int kind : {1, 2, 3}) b->Args({fid, 6, kind});
+}
+
 void BM_SimulateOneSecond(benchmark::State& st) {
     const flexfold::Fidelity fid = fidelityOf(int(st.range(0)));
     const int modes = fid == flexfold::Fidelity::Rigid ? 1 : int(st.range(1));
@@ -186,6 +233,10 @@ BENCHMARK(BM_SimbodyFloor_PointInPlane)->Args({2, 6})->Unit(benchmark::kMicrosec
 BENCHMARK(BM_SimbodyFloor_PointInPlane_Q)->Args({2, 6})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SimbodyFloor_Weld)->Args({1, 6})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SimbodyFloor_Weld_Q)->Args({1, 6})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RealizeAcceleration_Attachment)->Apply(attachmentSweep)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RealizeAcceleration_Attachment_Q)
+    ->Apply(attachmentSweep)
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SimulateOneSecond)->Apply(modeSweep)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -97,7 +97,8 @@ struct HingedPlate {
                 bobIndex = bob.getMobilizedBodyIndex();
                 flexfold::PlatePointSupport::ball(*plate, L, y, bob, Vec3(0));
             }
-            if (floor == 6) follower = std::make_unique<flexfold::PlatePointFrame>(*plate, L, y, mp);
+            if (floor == 6)
+                follower = std::make_unique<flexfold::PlatePointFrame>(*plate, L, y, mp);
         } else if (floor != 0) {
             for (MobilizedBodyIndex c : plate->getCarrierBodies()) {
                 MobilizedBody& mb = matter.updMobilizedBody(c);

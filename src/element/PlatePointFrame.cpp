@@ -25,8 +25,8 @@ PlatePointFrame::PlatePointFrame(FlexiblePlate& plate, double x, double y,
     const double m = mp.getMass();
     const Vec3& c = mp.getMassCenter();
     const Mat33 I = mp.getUnitInertia().toMat33();
-    bool finite = std::isfinite(m) && std::isfinite(c[0]) && std::isfinite(c[1]) &&
-                  std::isfinite(c[2]);
+    bool finite =
+        std::isfinite(m) && std::isfinite(c[0]) && std::isfinite(c[1]) && std::isfinite(c[2]);
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) finite = finite && std::isfinite(I(i, j));
     if (!finite)

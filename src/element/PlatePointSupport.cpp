@@ -59,8 +59,8 @@ PlatePointSupport PlatePointSupport::ball(FlexiblePlate& plate, double x, double
     checkOtherBody(*d, body, what);
     checkFinite(p_BS, what, "p_BS");
     SimbodyMatterSubsystem& matter = internal::updMatterOf(*d);
-    Constraint::Custom c(new internal::PlateBallConstraint(
-        matter, d, PlatePointData::make(*d, x, y), body, p_BS));
+    Constraint::Custom c(
+        new internal::PlateBallConstraint(matter, d, PlatePointData::make(*d, x, y), body, p_BS));
     return PlatePointSupport(matter, c.getConstraintIndex(), Kind::Ball, x, y, Vec3(0));
 }
 
@@ -82,8 +82,7 @@ PlatePointSupport PlatePointSupport::pointInPlane(FlexiblePlate& plate, double x
     const UnitVec3 n(normal_B / len);
     Constraint::Custom c(new internal::PlatePointInPlaneConstraint(
         matter, d, PlatePointData::make(*d, x, y), body, n, height));
-    return PlatePointSupport(matter, c.getConstraintIndex(), Kind::PointInPlane, x, y,
-                             n.asVec3());
+    return PlatePointSupport(matter, c.getConstraintIndex(), Kind::PointInPlane, x, y, n.asVec3());
 }
 
 const Constraint& PlatePointSupport::getConstraint() const {
@@ -104,8 +103,8 @@ Vec3 PlatePointSupport::findForceOnPlateInGround(const State& s) const {
     // Simbody's multipliers enter as M u̇ + Gᵀλ = f: the constraint's force
     // is −Gᵀλ, which on the plate at P is −λ (ball) or −λ n (plane).
     if (kind_ == Kind::Ball) return -(R_GA * Vec3(lambda[0], lambda[1], lambda[2]));
-    const MobilizedBody& B =
-        c.getMobilizedBodyFromConstrainedBody(ConstrainedBodyIndex(c.getNumConstrainedBodies() - 1));
+    const MobilizedBody& B = c.getMobilizedBodyFromConstrainedBody(
+        ConstrainedBodyIndex(c.getNumConstrainedBodies() - 1));
     return -lambda[0] * (B.getBodyRotation(s) * normal_B_);
 }
 

@@ -86,9 +86,9 @@ void inPlaneGradients(const PlateModel& model, int n, double x, double y, RowMaj
     derivative(0, 1, dH1dt, dH2dt);
     derivative(1, 0, dH1ds, dH2ds);
     const double a = pf.span_m, c = pf.chordAt(x);
-    const double ys = a * (std::tan(pf.leadingEdgeSweep_rad) +
-                           t0 * (std::tan(pf.trailingEdgeSweep_rad) -
-                                 std::tan(pf.leadingEdgeSweep_rad)));
+    const double ys =
+        a * (std::tan(pf.leadingEdgeSweep_rad) +
+             t0 * (std::tan(pf.trailingEdgeSweep_rad) - std::tan(pf.leadingEdgeSweep_rad)));
     dH1dy = dH1dt / c;
     const RowMajor dH2dy = dH2dt / c;
     dH2dx = (dH2ds - ys * dH2dy) / a;
@@ -172,8 +172,7 @@ void calcPointRelative(const PlatePointData& pd, bool frame, const double* z, co
             if (frame) thzd = 2 * dotn(zd, hzz.data(), n);
         }
         r.v = Vec3(uxd, uyd, dotn(pd.cw.data(), zd, n));
-        if (frame)
-            r.gd = 0.5 * Vec3(dotn(pd.cwy.data(), zd, n), -dotn(pd.cwx.data(), zd, n), thzd);
+        if (frame) r.gd = 0.5 * Vec3(dotn(pd.cwy.data(), zd, n), -dotn(pd.cwx.data(), zd, n), thzd);
     }
     if (zd && zdd) {
         double uxdd = 0, uydd = 0, thzdd = 0;
@@ -358,14 +357,14 @@ void PlatePointConstraintBase::applyAtPoint(const State& s, const Buf& z, const 
 // exact time derivatives. Written in B (not in the ancestor A) so that the
 // forces that do λ·δe are on constrained bodies only: +R_AB λ at P and its
 // opposite at the point of B coincident with P.
-Vec3 PlatePointConstraintBase::relativePosition(
-    const Array_<Transform, ConstrainedBodyIndex>& X_AB, const PointInAncestor& P) const {
+Vec3 PlatePointConstraintBase::relativePosition(const Array_<Transform, ConstrainedBodyIndex>& X_AB,
+                                                const PointInAncestor& P) const {
     return ~X_AB[otherBody()] * P.p;
 }
 
-Vec3 PlatePointConstraintBase::relativeVelocity(const State& s,
-                                                const Array_<SpatialVec, ConstrainedBodyIndex>& V_AB,
-                                                const PointInAncestor& P) const {
+Vec3 PlatePointConstraintBase::relativeVelocity(
+    const State& s, const Array_<SpatialVec, ConstrainedBodyIndex>& V_AB,
+    const PointInAncestor& P) const {
     const Transform& X_AB = getBodyTransformFromState(s, otherBody());
     const SpatialVec& V_B = V_AB[otherBody()];
     return ~X_AB.R() * (P.v - V_B[1] - V_B[0] % (P.p - X_AB.p()));
@@ -415,10 +414,9 @@ void PlateBallConstraint::calcPositionErrors(const State&,
     for (int i = 0; i < 3; ++i) perr[i] = e[i];
 }
 
-void PlateBallConstraint::calcPositionDotErrors(const State& s,
-                                                const Array_<SpatialVec, ConstrainedBodyIndex>& V_AB,
-                                                const Array_<Real, ConstrainedQIndex>&,
-                                                Array_<Real>& pverr) const {
+void PlateBallConstraint::calcPositionDotErrors(
+    const State& s, const Array_<SpatialVec, ConstrainedBodyIndex>& V_AB,
+    const Array_<Real, ConstrainedQIndex>&, Array_<Real>& pverr) const {
     PointInAncestor P;
     PointRelative r;
     pointVelocity(s, V_AB, P, r);
@@ -449,11 +447,10 @@ void PlateBallConstraint::addInPositionConstraintForces(
 
 // -------------------------------------------------------- point in plane ----
 
-PlatePointInPlaneConstraint::PlatePointInPlaneConstraint(SimbodyMatterSubsystem& matter,
-                                                         std::shared_ptr<const PlateData> d,
-                                                         std::shared_ptr<const PlatePointData> point,
-                                                         const MobilizedBody& body,
-                                                         const UnitVec3& normal_B, double height)
+PlatePointInPlaneConstraint::PlatePointInPlaneConstraint(
+    SimbodyMatterSubsystem& matter, std::shared_ptr<const PlateData> d,
+    std::shared_ptr<const PlatePointData> point, const MobilizedBody& body,
+    const UnitVec3& normal_B, double height)
     : PlatePointConstraintBase(matter, 1, std::move(d), std::move(point), body, false),
       n_B_(normal_B),
       h_(height) {}
@@ -571,10 +568,9 @@ void PlateFrameConstraint::calcPositionErrors(const State&,
     for (int i = 0; i < 3; ++i) perr[3 + i] = e[i];
 }
 
-void PlateFrameConstraint::calcPositionDotErrors(const State& s,
-                                                 const Array_<SpatialVec, ConstrainedBodyIndex>& V_AB,
-                                                 const Array_<Real, ConstrainedQIndex>&,
-                                                 Array_<Real>& pverr) const {
+void PlateFrameConstraint::calcPositionDotErrors(
+    const State& s, const Array_<SpatialVec, ConstrainedBodyIndex>& V_AB,
+    const Array_<Real, ConstrainedQIndex>&, Array_<Real>& pverr) const {
     PointInAncestor P;
     PointRelative r;
     pointVelocity(s, V_AB, P, r);
@@ -621,8 +617,8 @@ void PlateFrameConstraint::addInPositionConstraintForces(
     const Transform& X_AF = getBodyTransformFromState(s, kF);
     const Rotation RP = X_AF.R() * r.R;
     const Rotation& RM = getBodyRotationFromState(s, otherBody());
-    const Vec3 torqueOnP = lr[0] * (RP.x() % RM.y()) + lr[1] * (RP.y() % RM.z()) +
-                           lr[2] * (RP.z() % RM.x());
+    const Vec3 torqueOnP =
+        lr[0] * (RP.x() % RM.y()) + lr[1] * (RP.y() % RM.z()) + lr[2] * (RP.z() % RM.x());
     applyRelative(s, z, r, lt, torqueOnP, F_A);
 }
 
@@ -642,11 +638,10 @@ void checkPlatePointCall(const FlexiblePlate& plate, double x, double y, const s
     const Planform& pf = d.model->getPlanform();
     if (!pf.contains(x, y, 1e-9)) {
         const double xc = std::min(std::max(x, 0.0), pf.span_m);
-        throw std::invalid_argument(what + ": the plate point (x, y) = (" + num(x) + ", " + num(y) +
-                                    ") m is outside the planform (x in [0, " + num(pf.span_m) +
-                                    "] m; at x = " + num(xc) + " m, y in [" +
-                                    num(pf.leadingEdgeY(xc)) + ", " + num(pf.trailingEdgeY(xc)) +
-                                    "] m)");
+        throw std::invalid_argument(
+            what + ": the plate point (x, y) = (" + num(x) + ", " + num(y) +
+            ") m is outside the planform (x in [0, " + num(pf.span_m) + "] m; at x = " + num(xc) +
+            " m, y in [" + num(pf.leadingEdgeY(xc)) + ", " + num(pf.trailingEdgeY(xc)) + "] m)");
     }
     const double size = std::max({pf.span_m, pf.rootChord_m, pf.tipChord()});
     if (x <= 1e-9 * size)

@@ -52,9 +52,9 @@ struct PointRelative {
 
 /** P's motion in the constraint's ancestor A. */
 struct PointInAncestor {
-    SimTK::Vec3 p, v, a;   // p_AP, v_AP, a_AP
-    SimTK::Rotation R;     // R_AP (frames only)
-    SimTK::Vec3 w, b;      // w_AP, b_AP (frames only)
+    SimTK::Vec3 p, v, a;  // p_AP, v_AP, a_AP
+    SimTK::Rotation R;    // R_AP (frames only)
+    SimTK::Vec3 w, b;     // w_AP, b_AP (frames only)
 };
 
 /** Common part of the point constraints: constrained body 0 is the lamina
@@ -120,13 +120,14 @@ protected:
 class PlateBallConstraint : public PlatePointConstraintBase {
 public:
     PlateBallConstraint(SimTK::SimbodyMatterSubsystem& matter, std::shared_ptr<const PlateData> d,
-                        std::shared_ptr<const PlatePointData> point, const SimTK::MobilizedBody& body,
-                        const SimTK::Vec3& p_BS);
+                        std::shared_ptr<const PlatePointData> point,
+                        const SimTK::MobilizedBody& body, const SimTK::Vec3& p_BS);
     Implementation* clone() const override { return new PlateBallConstraint(*this); }
-    void calcPositionErrors(const SimTK::State& s,
-                            const SimTK::Array_<SimTK::Transform, SimTK::ConstrainedBodyIndex>& X_AB,
-                            const SimTK::Array_<SimTK::Real, SimTK::ConstrainedQIndex>& q,
-                            SimTK::Array_<SimTK::Real>& perr) const override;
+    void calcPositionErrors(
+        const SimTK::State& s,
+        const SimTK::Array_<SimTK::Transform, SimTK::ConstrainedBodyIndex>& X_AB,
+        const SimTK::Array_<SimTK::Real, SimTK::ConstrainedQIndex>& q,
+        SimTK::Array_<SimTK::Real>& perr) const override;
     void calcPositionDotErrors(
         const SimTK::State& s,
         const SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>& V_AB,
@@ -156,10 +157,11 @@ public:
                                 const SimTK::MobilizedBody& body, const SimTK::UnitVec3& normal_B,
                                 double height);
     Implementation* clone() const override { return new PlatePointInPlaneConstraint(*this); }
-    void calcPositionErrors(const SimTK::State& s,
-                            const SimTK::Array_<SimTK::Transform, SimTK::ConstrainedBodyIndex>& X_AB,
-                            const SimTK::Array_<SimTK::Real, SimTK::ConstrainedQIndex>& q,
-                            SimTK::Array_<SimTK::Real>& perr) const override;
+    void calcPositionErrors(
+        const SimTK::State& s,
+        const SimTK::Array_<SimTK::Transform, SimTK::ConstrainedBodyIndex>& X_AB,
+        const SimTK::Array_<SimTK::Real, SimTK::ConstrainedQIndex>& q,
+        SimTK::Array_<SimTK::Real>& perr) const override;
     void calcPositionDotErrors(
         const SimTK::State& s,
         const SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>& V_AB,
@@ -192,10 +194,11 @@ public:
                          const SimTK::MobilizedBody& follower);
     Implementation* clone() const override { return new PlateFrameConstraint(*this); }
     void realizeTopology(SimTK::State&) const override;
-    void calcPositionErrors(const SimTK::State& s,
-                            const SimTK::Array_<SimTK::Transform, SimTK::ConstrainedBodyIndex>& X_AB,
-                            const SimTK::Array_<SimTK::Real, SimTK::ConstrainedQIndex>& q,
-                            SimTK::Array_<SimTK::Real>& perr) const override;
+    void calcPositionErrors(
+        const SimTK::State& s,
+        const SimTK::Array_<SimTK::Transform, SimTK::ConstrainedBodyIndex>& X_AB,
+        const SimTK::Array_<SimTK::Real, SimTK::ConstrainedQIndex>& q,
+        SimTK::Array_<SimTK::Real>& perr) const override;
     void calcPositionDotErrors(
         const SimTK::State& s,
         const SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>& V_AB,
@@ -218,7 +221,8 @@ private:
 /** Checks shared by the point supports and the follower body: the plate
  * point (finite, inside the planform, off the clamped root edge x = 0) and
  * that the System's topology is not yet realized. `what` names the call. */
-void checkPlatePointCall(const FlexiblePlate& plate, double x_m, double y_m, const std::string& what);
+void checkPlatePointCall(const FlexiblePlate& plate, double x_m, double y_m,
+                         const std::string& what);
 
 /** The surface frame at P in F, X_FP, and its spatial velocity in F
  * (w_FP, v_FP), from the plate's coordinates in `state` (at Position, and at

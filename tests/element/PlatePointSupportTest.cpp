@@ -13,6 +13,7 @@
 #include "flexfold/element/Linearization.h"
 #include "flexfold/element/PlatePointFrame.h"
 #include "flexfold/element/PlatePointSupport.h"
+#include "flexfold/references/CalculixDriver.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -22,8 +23,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -95,8 +100,8 @@ struct ClampedStrip {
     std::unique_ptr<FlexiblePlate> plate;
     ClampedStrip(const Strip& strip, std::shared_ptr<const PlateModel> model,
                  const FlexiblePlateOptions& o) {
-        host = MobilizedBody::Weld(matter.Ground(), Transform(), Body::Rigid(kMassless),
-                                   Transform());
+        host =
+            MobilizedBody::Weld(matter.Ground(), Transform(), Body::Rigid(kMassless), Transform());
         plate = std::make_unique<FlexiblePlate>(forces, host, model, o);
         (void)strip;
     }
@@ -197,10 +202,9 @@ TEST(PlatePointConstraints, ErrorsAreExactDerivativesAndForcesAreGTranspose) {
         auto randomVec = [&](double sc) { return sc * Vec3(U(rng), U(rng), U(rng)); };
         for (const MobilizedBody* b : {(const MobilizedBody*)&m.host, (const MobilizedBody*)&m.b1,
                                        (const MobilizedBody*)&m.b2, &m.follower->getBody()}) {
-            b->setQToFitTransform(
-                s, Transform(Rotation(BodyRotationSequence, U(rng), XAxis, U(rng), YAxis, U(rng),
-                                      ZAxis),
-                             randomVec(0.3)));
+            b->setQToFitTransform(s, Transform(Rotation(BodyRotationSequence, U(rng), XAxis, U(rng),
+                                                        YAxis, U(rng), ZAxis),
+                                               randomVec(0.3)));
             b->setUToFitVelocity(s, SpatialVec(randomVec(2), randomVec(1)));
         }
         const int n = m.plate->getNumModes();
@@ -215,9 +219,8 @@ TEST(PlatePointConstraints, ErrorsAreExactDerivativesAndForcesAreGTranspose) {
             m.plate->setModalRates(s, etad);
         }
         m.system.realize(s, Stage::Velocity);
-        const std::vector<const Constraint*> cs = {&m.ball->getConstraint(),
-                                                   &m.plane->getConstraint(),
-                                                   &m.follower->getConstraint()};
+        const std::vector<const Constraint*> cs = {
+            &m.ball->getConstraint(), &m.plane->getConstraint(), &m.follower->getConstraint()};
         const Vector qdot = s.getQDot();
         const Vector pverr = errorsOf(cs, s, 1);
         ASSERT_EQ(pverr.size(), 10);
@@ -291,10 +294,10 @@ TEST(PlatePointFrame, SurfaceFrameIsThePolarRotationOfTheDeformedSurface) {
     One lin, nl;
     for (One* o : {&lin, &nl}) {
         const Fidelity f = o == &lin ? Fidelity::Linear : Fidelity::Nonlinear;
-        o->plate = std::make_unique<FlexiblePlate>(o->forces, o->matter.updGround(), model,
-                                                   options(f, 6));
-        o->frame = std::make_unique<PlatePointFrame>(*o->plate, x, y,
-                                                     MassProperties(0.1, Vec3(0), UnitInertia(1e-3)));
+        o->plate =
+            std::make_unique<FlexiblePlate>(o->forces, o->matter.updGround(), model, options(f, 6));
+        o->frame = std::make_unique<PlatePointFrame>(
+            *o->plate, x, y, MassProperties(0.1, Vec3(0), UnitInertia(1e-3)));
         o->s = o->system.realizeTopology();
         o->system.realize(o->s, Stage::Model);
     }
@@ -309,7 +312,9 @@ TEST(PlatePointFrame, SurfaceFrameIsThePolarRotationOfTheDeformedSurface) {
             o->system.realize(o->s, Stage::Position);
         }
         const double h = 1e-6;
-        auto p = [&](double xx, double yy) { return nl.plate->findPointLocationInFrame(nl.s, xx, yy); };
+        auto p = [&](double xx, double yy) {
+            return nl.plate->findPointLocationInFrame(nl.s, xx, yy);
+        };
         const Vec3 tx = (p(x + h, y) - p(x - h, y)) / (2 * h);
         const Vec3 ty = (p(x, y + h) - p(x, y - h)) / (2 * h);
         const Vec3 nz = (tx % ty) / (tx % ty).norm();
@@ -338,10 +343,10 @@ TEST(PlatePointFrame, SurfaceFrameIsThePolarRotationOfTheDeformedSurface) {
     auto order = [&](const std::vector<double>& e) {
         return std::log(e[0] / e[3]) / std::log(amp[0] / amp[3]);
     };
-    std::printf("[ surface frame ] rotation %.3g .. %.3g rad; error of the frame vs the polar "
-                "rotation: nonlinear %.3g .. %.3g (order %.2f), linear %.3g .. %.3g (order %.2f)\n",
-                rot[0], rot[3], errNl[0], errNl[3], order(errNl), errLin[0], errLin[3],
-                order(errLin));
+    std::printf(
+        "[ surface frame ] rotation %.3g .. %.3g rad; error of the frame vs the polar "
+        "rotation: nonlinear %.3g .. %.3g (order %.2f), linear %.3g .. %.3g (order %.2f)\n",
+        rot[0], rot[3], errNl[0], errNl[3], order(errNl), errLin[0], errLin[3], order(errLin));
     EXPECT_GT(rot[0], 0.1);
     EXPECT_NEAR(order(errNl), 3.0, 0.15);
     EXPECT_NEAR(order(errLin), 2.0, 0.15);
@@ -370,7 +375,8 @@ TEST(PlatePointSupport, ProppedCantileverFrequenciesConvergeToTheClampedPinnedBe
         State s = cs.system.realizeTopology();
         cs.system.realize(s, Stage::Velocity);
         const auto lin = flexfold::linearize(cs.system, s, {cs.plate.get()});
-        const std::vector<double> w = elasticFrequencies(lin, 0.5 * strip.omega(1.8751, strip.L), 3);
+        const std::vector<double> w =
+            elasticFrequencies(lin, 0.5 * strip.omega(1.8751, strip.L), 3);
         const std::vector<double> wp =
             projectedFrequencies(*model, n, deflectionRow(*model, n, strip.L, tipY));
         ASSERT_EQ(w.size(), 3u);
@@ -434,7 +440,8 @@ TEST(PlatePointSupport, ProppedCantileverSagAndReactionUnderGravity) {
         }
         return best;
     };
-    std::printf("[ propped sag ] modes | w_max error, at x/L, tip reaction error (modal statics)\n");
+    std::printf(
+        "[ propped sag ] modes | w_max error, at x/L, tip reaction error (modal statics)\n");
     double previous = 1, lastReactionError = 1;
     for (int n : {4, 6, 8, 12}) {
         const flexfold::ModalData md = model->calcModalData(n);
@@ -477,15 +484,16 @@ TEST(PlatePointSupport, ProppedCantileverSagAndReactionUnderGravity) {
             ts.stepTo(12.0);
             State s = integ.getState();
             cs.system.realize(s, Stage::Acceleration);
-            const double wSim = largest([&](double x) { return cs.plate->calcDeflection(s, x, tipY); },
-                                        at);
+            const double wSim =
+                largest([&](double x) { return cs.plate->calcDeflection(s, x, tipY); }, at);
             const double rSim = sup.findForceOnPlateInGround(s)[2];
             EXPECT_NEAR(wSim / wmax, 1.0, 1e-6) << n << " modes";
             EXPECT_NEAR(rSim / reaction, 1.0, 1e-5) << n << " modes";
             EXPECT_LT(std::abs(cs.plate->calcDeflection(s, L, tipY)), 1e-10);
-            std::printf("[ propped sag ] %2d    | Simbody settle: w_max error %+.3e, reaction "
-                        "error %+.3e, %d steps\n",
-                        n, wSim / wRef - 1, rSim / reactionRef - 1, integ.getNumStepsTaken());
+            std::printf(
+                "[ propped sag ] %2d    | Simbody settle: w_max error %+.3e, reaction "
+                "error %+.3e, %d steps\n",
+                n, wSim / wRef - 1, rSim / reactionRef - 1, integ.getNumStepsTaken());
         }
     }
     // 12 modes, measured: the sag to 1.7e-4, the reaction to 2.3e-5.
@@ -513,7 +521,8 @@ TEST(PlatePointFrame, TwoStripsInSeriesVibrateAsOneStripOfTwiceTheLength) {
         cs.system.realize(s, Stage::Velocity);
         EXPECT_LT(joint.calcPositionError(s), 1e-15);
         const auto lin = flexfold::linearize(cs.system, s, {cs.plate.get(), &second});
-        const std::vector<double> w = elasticFrequencies(lin, 0.1 * strip.omega(1.8751, 2 * strip.L), 3);
+        const std::vector<double> w =
+            elasticFrequencies(lin, 0.1 * strip.omega(1.8751, 2 * strip.L), 3);
         ASSERT_EQ(w.size(), 3u);
         double e[3];
         for (int i = 0; i < 3; ++i) {
@@ -591,7 +600,8 @@ TEST(PlatePointFrame, TipBodyWeldedToTheFollowerGivesTheBeamWithTipMass) {
         State s = cs.system.realizeTopology();
         cs.system.realize(s, Stage::Velocity);
         const auto lin = flexfold::linearize(cs.system, s, {cs.plate.get()});
-        const std::vector<double> w = elasticFrequencies(lin, 0.1 * strip.omega(1.8751, strip.L), 2);
+        const std::vector<double> w =
+            elasticFrequencies(lin, 0.1 * strip.omega(1.8751, strip.L), 2);
         ASSERT_EQ(w.size(), 2u);
         const double e1 = w[0] / strip.omega(xi[0], strip.L) - 1;
         const double e2 = w[1] / strip.omega(xi[1], strip.L) - 1;
@@ -668,11 +678,11 @@ TEST(PlatePointSupport, ConstraintErrorsStayAtToleranceAndEnergyIsConserved) {
     PlatePointFrame follower(plate, L, yMid,
                              MassProperties(0.01, Vec3(0), UnitInertia(2e-5, 2e-5, 3e-5)));
     const Rotation R_x(UnitVec3(1, 0, 0), ZAxis);
-    MobilizedBody::Pin pendulum(follower.updBody(), Transform(R_x),
-                                Body::Rigid(MassProperties(0.02, Vec3(0, 0, -0.05),
-                                                           UnitInertia(1e-4).shiftFromCentroid(
-                                                               Vec3(0, 0, -0.05)))),
-                                Transform(R_x));
+    MobilizedBody::Pin pendulum(
+        follower.updBody(), Transform(R_x),
+        Body::Rigid(MassProperties(0.02, Vec3(0, 0, -0.05),
+                                   UnitInertia(1e-4).shiftFromCentroid(Vec3(0, 0, -0.05)))),
+        Transform(R_x));
     MobilizedBody::Free bob(matter.Ground(), Transform(),
                             Body::Rigid(MassProperties(0.01, Vec3(0), UnitInertia(1e-4))),
                             Transform());
@@ -701,8 +711,8 @@ TEST(PlatePointSupport, ConstraintErrorsStayAtToleranceAndEnergyIsConserved) {
     bob.setUToFitLinearVelocity(s, plate.findPointVelocityInGround(s, xBall, yBall));
     system.realize(s, Stage::Velocity);
     // Positions satisfied (η = 0); the velocities the integrator projects.
-    for (const double e : {ball.calcPositionError(s), roller.calcPositionError(s),
-                           follower.calcPositionError(s)})
+    for (const double e :
+         {ball.calcPositionError(s), roller.calcPositionError(s), follower.calcPositionError(s)})
         EXPECT_LT(e, 1e-14);
 
     RungeKuttaMersonIntegrator integ(system);
@@ -724,10 +734,11 @@ TEST(PlatePointSupport, ConstraintErrorsStayAtToleranceAndEnergyIsConserved) {
         verr = std::max(verr, maxAbs(st.getUErr()));
         tipMax = std::max(tipMax, std::abs(plate.calcDeflection(st, L, yMid)));
     }
-    std::printf("[ energy run ] 0.3 s, %d steps: largest position error %.2e (tolerance %.0e), "
-                "velocity error %.2e, energy change %.2e J of kinetic energy up to %.3g J, tip "
-                "deflection up to %.3g m\n",
-                integ.getNumStepsTaken(), perr, tol, verr, dE, kMax, tipMax);
+    std::printf(
+        "[ energy run ] 0.3 s, %d steps: largest position error %.2e (tolerance %.0e), "
+        "velocity error %.2e, energy change %.2e J of kinetic energy up to %.3g J, tip "
+        "deflection up to %.3g m\n",
+        integ.getNumStepsTaken(), perr, tol, verr, dE, kMax, tipMax);
     // Simbody projects when the RMS of the errors exceeds the tolerance: the
     // largest single error may be a little above it.
     EXPECT_LT(perr, 3 * tol);
@@ -771,8 +782,8 @@ TEST(PlatePointSupport, BadInputsAreRefusedWithMessages) {
               {"height_m = nan is not finite"});
     throwsArg(
         [&] {
-            PlatePointSupport::ball(plate, 1, 0.02, cs.matter.getMobilizedBody(plate.getLaminaBody()),
-                                    Vec3(0));
+            PlatePointSupport::ball(plate, 1, 0.02,
+                                    cs.matter.getMobilizedBody(plate.getLaminaBody()), Vec3(0));
         },
         {"the plate's own lamina or one of its carriers"});
     {
@@ -795,9 +806,9 @@ TEST(PlatePointSupport, BadInputsAreRefusedWithMessages) {
                 testing::ThrowsMessage<std::logic_error>(
                     AllOf(HasSubstr("system.systemTopologyHasBeenRealized()"),
                           HasSubstr("before realizeTopology()"))));
-    EXPECT_THAT([&] { PlatePointFrame(plate, 1, 0.02, kMassless); },
-                testing::ThrowsMessage<std::logic_error>(
-                    HasSubstr("topology has already been realized")));
+    EXPECT_THAT(
+        [&] { PlatePointFrame(plate, 1, 0.02, kMassless); },
+        testing::ThrowsMessage<std::logic_error>(HasSubstr("topology has already been realized")));
 }
 
 // A follower whose own and welded mass properties leave its Free mobilizer
@@ -809,14 +820,15 @@ TEST(PlatePointFrame, MasslessFollowerIsRefusedUnlessSomethingMassiveIsWeldedToI
     for (int variant = 0; variant < 4; ++variant) {
         SCOPED_TRACE(variant);
         ClampedStrip cs(strip, model, options(Fidelity::Linear, 4));
-        const MassProperties mp = variant == 1 ? MassProperties(0.1, Vec3(0), Inertia(0)) : kMassless;
+        const MassProperties mp =
+            variant == 1 ? MassProperties(0.1, Vec3(0), Inertia(0)) : kMassless;
         PlatePointFrame frame(*cs.plate, strip.L, 0, mp);
         if (variant == 2)  // a pendulum on a Pin: its axis is still free
-            MobilizedBody::Pin(frame.updBody(), Transform(),
-                               Body::Rigid(MassProperties(
-                                   0.1, Vec3(0, 0, -0.1),
-                                   UnitInertia(1e-3).shiftFromCentroid(Vec3(0, 0, -0.1)))),
-                               Transform());
+            MobilizedBody::Pin(
+                frame.updBody(), Transform(),
+                Body::Rigid(MassProperties(0.1, Vec3(0, 0, -0.1),
+                                           UnitInertia(1e-3).shiftFromCentroid(Vec3(0, 0, -0.1)))),
+                Transform());
         if (variant == 3)
             MobilizedBody::Weld(frame.updBody(), Transform(Vec3(0.01, 0, 0)),
                                 Body::Rigid(MassProperties(0.1, Vec3(0), UnitInertia(1e-3))),
@@ -832,6 +844,119 @@ TEST(PlatePointFrame, MasslessFollowerIsRefusedUnlessSomethingMassiveIsWeldedToI
             EXPECT_TRUE(std::isfinite(s.getUDot()[0]));
         }
     }
+}
+
+}  // namespace flexfold_test
+
+namespace flexfold_test {
+
+namespace {
+// CalculiX frequencies [rad/s] of the clamped plate with w = 0 also at the
+// node nearest (xs, ys): the driver's frequency deck with one more
+// *BOUNDARY line, run by hand, eigenvalues read from job.dat.
+std::vector<double> calculixWithPointSupport(const flexfold::Planform& pf,
+                                             const flexfold::Material& mat,
+                                             const flexfold::FeMeshOptions& mo, int numModes,
+                                             double xs, double ys) {
+    namespace fs = std::filesystem;
+    const flexfold::FeMesh mesh = flexfold::CalculixDriver::buildMesh(pf, mo);
+    size_t best = 0;
+    for (size_t k = 1; k < mesh.nodes.size(); ++k)
+        if ((mesh.nodes[k] - Vec2(xs, ys)).norm() < (mesh.nodes[best] - Vec2(xs, ys)).norm())
+            best = k;
+    EXPECT_LT((mesh.nodes[best] - Vec2(xs, ys)).norm(), 1e-12);
+    std::ostringstream deck;
+    flexfold::CalculixDriver::writeDeck(deck, flexfold::CalculixDriver::DeckKind::Frequency, pf,
+                                        mat, mo, numModes);
+    std::string text = deck.str();
+    const std::string clamp = "*BOUNDARY\nNROOT, 1, 6\n";
+    const size_t at = text.find(clamp);
+    EXPECT_NE(at, std::string::npos);
+    text.insert(at + clamp.size(), std::to_string(best + 1) + ", 3, 3\n");
+    const fs::path dir =
+        fs::temp_directory_path() / ("flexfold-support-" + std::to_string(std::rand()) + "-" +
+                                     std::to_string(int(std::abs(xs * 1e6))));
+    fs::create_directories(dir);
+    std::ofstream(dir / "job.inp") << text;
+    const std::string cmd = "cd '" + dir.string() + "' && '" +
+                            flexfold::CalculixDriver::findExecutable() + "' -i job > ccx.log 2>&1";
+    EXPECT_EQ(std::system(cmd.c_str()), 0);
+    std::ifstream in(dir / "job.dat");
+    std::vector<std::string> lines;
+    for (std::string l; std::getline(in, l);) lines.push_back(l);
+    std::vector<double> w;
+    for (size_t k = 0; k < lines.size(); ++k) {
+        if (lines[k].find("E I G E N V A L U E   O U T P U T") == std::string::npos) continue;
+        w.clear();
+        for (size_t r = k + 1; r < lines.size(); ++r) {
+            std::istringstream ls(lines[r]);
+            int mode;
+            double eig;
+            if (!(ls >> mode >> eig)) {
+                if (!w.empty()) break;
+                continue;
+            }
+            w.push_back(std::sqrt(eig));
+        }
+    }
+    fs::remove_all(dir);
+    return w;
+}
+}  // namespace
+
+// A swept tapered plate (not a beam), clamped at its root and simply
+// supported at its trailing tip corner, against CalculiX (S8R shells, the
+// driver's deck with the corner node's w held): the same offset from
+// CalculiX as the unsupported plate's, plus the support's truncation error.
+TEST(PlatePointSupport, SweptPlateWithATipCornerSupportMatchesCalculix) {
+    if (!flexfold::CalculixDriver::isAvailable()) GTEST_SKIP() << "ccx not found";
+    flexfold::Planform pf = flexfold::Planform::fromTipChord(0.3, 0.2, 0.12, 20 * Pi / 180);
+    const flexfold::Material mat;  // 10 GPa, ν 0.3, 1600 kg/m³, 2 mm
+    flexfold::PlateModelOptions o;
+    o.spanwiseFunctions = 8;
+    o.chordwiseFunctions = 6;
+    const auto model = std::make_shared<PlateModel>(pf, mat, o);
+    const double xs = pf.span_m, ys = pf.trailingEdgeY(pf.span_m);
+    const flexfold::FeMeshOptions mo = flexfold::FeMeshOptions::graded(16, 12);
+    const std::vector<double> wFree =
+        flexfold::CalculixDriver().calcFrequencies(pf, mat, 4, mo).omega_rad_s;
+    const std::vector<double> wFe = calculixWithPointSupport(pf, mat, mo, 4, xs, ys);
+    ASSERT_GE(wFe.size(), 3u);
+    ASSERT_GE(wFree.size(), 3u);
+    std::printf(
+        "[ swept plate ] CalculiX supported: %.2f %.2f %.2f rad/s (unsupported %.2f %.2f "
+        "%.2f)\n",
+        wFe[0], wFe[1], wFe[2], wFree[0], wFree[1], wFree[2]);
+    std::printf(
+        "[ swept plate ] modes | error vs CalculiX: unsupported w1..w3 | supported w1..w3\n");
+    double previous[3] = {1, 1, 1};
+    for (int n : {6, 12, 24, 48}) {
+        MultibodySystem system;
+        SimbodyMatterSubsystem matter(system);
+        GeneralForceSubsystem forces(system);
+        FlexiblePlate plate(forces, matter.updGround(), model, options(Fidelity::Linear, n));
+        PlatePointSupport::pointInPlane(plate, xs, ys, matter.Ground(), Vec3(0, 0, 1), 0);
+        State s = system.realizeTopology();
+        system.realize(s, Stage::Velocity);
+        const std::vector<double> w = elasticFrequencies(
+            flexfold::linearize(system, s, {&plate}), 0.5 * model->getNaturalFrequency_rad_s(0), 3);
+        ASSERT_EQ(w.size(), 3u);
+        double ef[3], es[3];
+        for (int i = 0; i < 3; ++i) {
+            ef[i] = model->getNaturalFrequency_rad_s(i) / wFree[size_t(i)] - 1;
+            es[i] = w[size_t(i)] / wFe[size_t(i)] - 1;
+        }
+        std::printf("[ swept plate ] %2d    | %+.2e %+.2e %+.2e | %+.2e %+.2e %+.2e\n", n, ef[0],
+                    ef[1], ef[2], es[0], es[1], es[2]);
+        for (int i = 0; i < 3; ++i) {
+            EXPECT_LT(es[i], previous[i] + 1e-9) << n << " modes, frequency " << i;
+            previous[i] = es[i];
+        }
+    }
+    // Measured above CalculiX: 6.2e-3, 2.5e-3, 1.3e-2 at 24 modes, 2.6e-3,
+    // 2.0e-3, 3.7e-3 at 48 (the unsupported plate: 1.9e-4, 2.7e-3, 7.9e-4):
+    // a point support on a plate converges slowly, its reaction a point load.
+    for (int i = 0; i < 3; ++i) EXPECT_LT(std::abs(previous[i]), 0.01) << i;
 }
 
 }  // namespace flexfold_test

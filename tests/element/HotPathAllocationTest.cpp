@@ -13,7 +13,10 @@
 // the counters see a new, an Eigen dynamic temporary and Simbody's own
 // allocations.
 #include "element/internal/PlateElements.h"
+#include "element/internal/PlatePointConstraints.h"
 #include "flexfold/element/FlexiblePlate.h"
+#include "flexfold/element/PlatePointFrame.h"
+#include "flexfold/element/PlatePointSupport.h"
 
 #include <gtest/gtest.h>
 
@@ -358,6 +361,99 @@ TEST(HotPathAllocation, ForeshorteningConstraintDoesNotAllocate) {
     for (int k = 0; k < nb; ++k) net += F_A[ConstrainedBodyIndex(k)][1];
     EXPECT_GT(F_A[ConstrainedBodyIndex(1)].norm(), 0.0);
     EXPECT_LT(net.norm(), 1e-12);
+}
+
+// Calls one point constraint's callbacks directly, with the arguments
+// Simbody would pass (bodies relative to the constraint's ancestor),
+// counting allocations, and checks them against Simbody's own errors.
+template <class Impl>
+void expectPointConstraintDoesNotAllocate(const Constraint* c, const State& s) {
+    const auto* impl =
+        dynamic_cast<const Impl*>(&ConstraintPeek::impl(Constraint::Custom::downcast(*c)));
+    ASSERT_NE(impl, nullptr);
+    const MobilizedBody& A = c->getAncestorMobilizedBody();
+    const int nb = c->getNumConstrainedBodies();
+    Array_<Transform, ConstrainedBodyIndex> X_AB(nb);
+    Array_<SpatialVec, ConstrainedBodyIndex> V_AB(nb), A_AB(nb);
+    for (ConstrainedBodyIndex k(0); k < nb; ++k) {
+        const MobilizedBody& B = c->getMobilizedBodyFromConstrainedBody(k);
+        X_AB[k] = B.findBodyTransformInAnotherBody(s, A);
+        V_AB[k] = B.findBodyVelocityInAnotherBody(s, A);
+        A_AB[k] = B.findBodyAccelerationInAnotherBody(s, A);
+    }
+    int m = 0, mv = 0, ma = 0;
+    c->getNumConstraintEquationsInUse(s, m, mv, ma);
+    Array_<Real, ConstrainedQIndex> noQ;
+    Array_<Real> perr(m), pverr(m), paerr(m), lambda(m, 0.0);
+    Array_<SpatialVec, ConstrainedBodyIndex> F_A(nb, SpatialVec(Vec3(0), Vec3(0)));
+    for (int i = 0; i < m; ++i) lambda[i] = 0.1 * (i + 1);
+    const Allocations n = allocationsDuring([&] {
+        for (int rep = 0; rep < 10; ++rep) {
+            impl->calcPositionErrors(s, X_AB, noQ, perr);
+            impl->calcPositionDotErrors(s, V_AB, noQ, pverr);
+            impl->calcPositionDotDotErrors(s, A_AB, noQ, paerr);
+            impl->addInPositionConstraintForces(s, lambda, F_A, noQ);
+        }
+    });
+    EXPECT_EQ(n.news, 0) << m << " equations";
+    EXPECT_LE(n.mallocs, 0) << m << " equations";
+    const Vector pe = c->getPositionErrorsAsVector(s);
+    const Vector ve = c->getVelocityErrorsAsVector(s);
+    const Vector ae = c->getAccelerationErrorsAsVector(s);
+    for (int i = 0; i < m; ++i) {
+        EXPECT_NEAR(perr[i], pe[i], 1e-13) << i;
+        EXPECT_NEAR(pverr[i], ve[i], 1e-11) << i;
+        EXPECT_NEAR(paerr[i], ae[i], 1e-8) << i;
+    }
+    EXPECT_GT(F_A[ConstrainedBodyIndex(0)].norm(), 0.0);
+}
+
+// The point supports' and the follower's constraints (PlatePointSupport,
+// PlatePointFrame) on a hinged nonlinear plate: a ball to Ground, a
+// point in plane on the hinge body and a follower body, each called
+// directly with the arguments Simbody would pass (bodies relative to the
+// constraint's ancestor) and checked against Simbody's own errors.
+TEST(HotPathAllocation, PlatePointConstraintsDoNotAllocate) {
+    flexfold::PlateModelOptions mo;
+    mo.spanwiseFunctions = 5;
+    mo.chordwiseFunctions = 4;
+    auto model = std::make_shared<const flexfold::PlateModel>(
+        flexfold::Planform::rectangle(0.2, 0.4), flexfold::Material(), mo);
+    MultibodySystem system;
+    SimbodyMatterSubsystem matter(system);
+    GeneralForceSubsystem forces(system);
+    const Rotation R(UnitVec3(0, 1, 0), ZAxis);
+    MobilizedBody::Pin hinge(matter.Ground(), Transform(R),
+                             Body::Rigid(MassProperties(0.1, Vec3(0), Inertia(1e-3))),
+                             Transform(R));
+    flexfold::FlexiblePlateOptions o;
+    o.numModes = 6;
+    flexfold::FlexiblePlate plate(forces, hinge, model, o);
+    const flexfold::PlatePointSupport ball =
+        flexfold::PlatePointSupport::ball(plate, 0.2, 0.1, matter.Ground(), Vec3(0.2, 0.1, 0));
+    const flexfold::PlatePointSupport roller =
+        flexfold::PlatePointSupport::pointInPlane(plate, 0.2, 0.3, hinge, Vec3(0, 0, 1), 0);
+    flexfold::PlatePointFrame follower(plate, 0.15, 0.2,
+                                       MassProperties(0.01, Vec3(0), UnitInertia(1e-4)));
+    State s = system.realizeTopology();
+    system.realize(s, Stage::Model);
+    hinge.setAngle(s, 0.2);
+    hinge.setRate(s, -0.7);
+    const double sc = 0.01 * std::sqrt(model->getMass_kg());
+    Vector eta(6), etaDot(6);
+    for (int i = 0; i < 6; ++i) {
+        eta[i] = sc * std::cos(1.0 + i);
+        etaDot[i] = 30 * sc * std::sin(2.0 + i);
+    }
+    plate.setModalAmplitudes(s, eta);
+    plate.setModalRates(s, etaDot);
+    system.realize(s, Stage::Acceleration);
+    expectPointConstraintDoesNotAllocate<flexfold::internal::PlateBallConstraint>(
+        &ball.getConstraint(), s);
+    expectPointConstraintDoesNotAllocate<flexfold::internal::PlatePointInPlaneConstraint>(
+        &roller.getConstraint(), s);
+    expectPointConstraintDoesNotAllocate<flexfold::internal::PlateFrameConstraint>(
+        &follower.getConstraint(), s);
 }
 
 }  // namespace

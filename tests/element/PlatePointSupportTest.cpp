@@ -960,3 +960,38 @@ TEST(PlatePointSupport, SweptPlateWithATipCornerSupportMatchesCalculix) {
 }
 
 }  // namespace flexfold_test
+
+namespace flexfold_test {
+
+// A second support built on a follower body with an ordinary Simbody call
+// (Constraint::PointInPlane between Ground and the follower's origin) is the
+// point-in-plane support: the same propped-cantilever frequencies (the
+// follower carries 1e-6 of the strip's mass, which it needs to be regular).
+TEST(PlatePointFrame, SimbodyConstraintOnTheFollowerIsTheSupport) {
+    const Strip strip;
+    const auto model = strip.model();
+    const double tipY = 0.5 * strip.chord;
+    std::vector<double> w[2];
+    for (int viaFollower = 0; viaFollower < 2; ++viaFollower) {
+        ClampedStrip cs(strip, model, options(Fidelity::Linear, 6));
+        std::unique_ptr<PlatePointFrame> tip;
+        if (viaFollower) {
+            tip = std::make_unique<PlatePointFrame>(
+                *cs.plate, strip.L, tipY, MassProperties(1e-6, Vec3(0), UnitInertia(1e-4)));
+            Constraint::PointInPlane(cs.matter.updGround(), UnitVec3(0, 0, 1), 0, tip->updBody(),
+                                     Vec3(0));
+        } else {
+            PlatePointSupport::pointInPlane(*cs.plate, strip.L, tipY, cs.matter.Ground(),
+                                            Vec3(0, 0, 1), 0);
+        }
+        State s = cs.system.realizeTopology();
+        cs.system.realize(s, Stage::Velocity);
+        w[viaFollower] = elasticFrequencies(flexfold::linearize(cs.system, s, {cs.plate.get()}),
+                                            0.5 * strip.omega(1.8751, strip.L), 3);
+    }
+    ASSERT_EQ(w[0].size(), 3u);
+    ASSERT_EQ(w[1].size(), 3u);
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(w[1][size_t(i)] / w[0][size_t(i)], 1.0, 1e-5) << i;
+}
+
+}  // namespace flexfold_test

@@ -995,3 +995,136 @@ TEST(PlatePointFrame, SimbodyConstraintOnTheFollowerIsTheSupport) {
 }
 
 }  // namespace flexfold_test
+
+namespace flexfold_test {
+
+// Issue 22's cross-check: the same tip body (mass, rotary inertia) given to
+// the plate's Ritz model (PlateModelOptions::carriedMasses, item 2) and
+// welded to a follower of the tip (PlatePointFrame, item 3) gives the same
+// frequencies: the first to the follower's truncation error, the second
+// converging as the follower's modes are added (the cantilever modes carry
+// no tip moment, so that side converges as 1/n), and the carried-mass model
+// on the beam with tip mass of the characteristic equation.
+TEST(PlatePointFrame, TipBodyOnAFollowerGivesTheFrequenciesOfTheCarriedMass) {
+    const Strip strip;
+    const double mu = 0.3, j = 0.01;
+    const double mt = mu * strip.m * strip.L, J = j * strip.m * std::pow(strip.L, 3);
+    // A flat body (Izz = Ixx + Iyy): exact in the carried-mass model.
+    flexfold::CarriedMass body;
+    body.x_m = strip.L;
+    body.y_m = 0.5 * strip.chord;
+    body.mass_kg = mt;
+    body.inertia_kg_m2 = {J, J, 2 * J, 0, 0, 0};
+    Strip carried = strip;
+    carried.functions = 12;
+    const auto bare = carried.model();
+    flexfold::PlateModelOptions po = bare->getOptions();
+    po.carriedMasses = {body};
+    const auto withBody =
+        std::make_shared<PlateModel>(bare->getPlanform(), bare->getMaterial(), po);
+    const double beam[2] = {strip.omega(tipMassRoot(1, mu, j), strip.L),
+                            strip.omega(tipMassRoot(2, mu, j), strip.L)};
+    double ritz[2];
+    {
+        ClampedStrip cs(strip, withBody, options(Fidelity::Linear, 6));
+        State s = cs.system.realizeTopology();
+        cs.system.realize(s, Stage::Velocity);
+        const std::vector<double> w = elasticFrequencies(
+            flexfold::linearize(cs.system, s, {cs.plate.get()}), 0.1 * beam[0], 2);
+        ASSERT_EQ(w.size(), 2u);
+        ritz[0] = w[0];
+        ritz[1] = w[1];
+    }
+    std::printf("[ carried vs follower ] carried mass: w1, w2 = %.6f, %.6f rad/s "
+                "(beam with tip mass %.6f, %.6f)\n",
+                ritz[0], ritz[1], beam[0], beam[1]);
+    EXPECT_NEAR(ritz[0] / beam[0], 1, 1e-6);
+    EXPECT_NEAR(ritz[1] / beam[1], 1, 1e-6);
+    double previous = 1;
+    for (int n : {4, 8, 12}) {
+        ClampedStrip cs(strip, strip.model(), options(Fidelity::Linear, n));
+        PlatePointFrame tip(*cs.plate, strip.L, 0.5 * strip.chord, kMassless);
+        MobilizedBody::Weld tipBody(tip.updBody(), Transform(),
+                                    Body::Rigid(MassProperties(mt, Vec3(0), Inertia(J, J, 2 * J))),
+                                    Transform());
+        State s = cs.system.realizeTopology();
+        cs.system.realize(s, Stage::Velocity);
+        const std::vector<double> w = elasticFrequencies(
+            flexfold::linearize(cs.system, s, {cs.plate.get()}), 0.1 * beam[0], 2);
+        ASSERT_EQ(w.size(), 2u);
+        const double d1 = w[0] / ritz[0] - 1, d2 = w[1] / ritz[1] - 1;
+        std::printf("[ carried vs follower ] %2d modes: follower / carried - 1 = %+.3e, %+.3e\n",
+                    n, d1, d2);
+        EXPECT_LT(std::abs(d1), 5e-3) << n;
+        EXPECT_LT(d2, previous) << n;  // converging from above (Rayleigh-Ritz)
+        EXPECT_GT(d2, -1e-6) << n;
+        previous = d2;
+    }
+    EXPECT_LT(previous, 2e-2);
+}
+
+}  // namespace flexfold_test
+
+namespace flexfold_test {
+
+// Supports on a free-floating system: a plate on a free body, its tip held by
+// a ball to a second free body and a point of its trailing edge on a plane of
+// that body, no gravity, started with arbitrary speeds. The constraint forces
+// are internal, so the linear and angular momentum about Ground's origin stay
+// at their initial values to the integrator's tolerance; the energy too (no
+// damping), and the constraint errors at the constraint tolerance.
+TEST(PlatePointSupport, SupportsOnAFreeFloatingSystemConserveMomentumAndEnergy) {
+    const auto model = genuinePlate();
+    for (Fidelity f : {Fidelity::Linear, Fidelity::Nonlinear}) {
+        MultibodySystem system;
+        SimbodyMatterSubsystem matter(system);
+        GeneralForceSubsystem forces(system);
+        MobilizedBody::Free hub(matter.Ground(), Transform(),
+                                Body::Rigid(MassProperties(2.0, Vec3(0.05, 0.1, 0),
+                                                           Inertia(0.05, 0.04, 0.06))),
+                                Transform());
+        FlexiblePlate plate(forces, hub, model, options(f, 4));
+        const double xt = model->getPlanform().span_m;
+        const double yt = 0.5 * (model->getPlanform().leadingEdgeY(xt) +
+                                 model->getPlanform().trailingEdgeY(xt));
+        // The second body starts where the tip is: its origin at the tip.
+        MobilizedBody::Free other(matter.Ground(), Transform(Vec3(xt, yt, 0)),
+                                  Body::Rigid(MassProperties(0.5, Vec3(0.02, 0, 0),
+                                                             Inertia(0.002, 0.003, 0.004))),
+                                  Transform());
+        const PlatePointSupport ball = PlatePointSupport::ball(plate, xt, yt, other, Vec3(0));
+        const double xe = 0.8 * xt;
+        const double ye = model->getPlanform().trailingEdgeY(xe);
+        const PlatePointSupport plane =
+            PlatePointSupport::pointInPlane(plate, xe, ye, other, Vec3(0, 0, 1), 0);
+        State s = system.realizeTopology();
+        hub.setU(s, SpatialVec(Vec3(0.3, -0.2, 0.5), Vec3(0.1, 0.05, -0.2)));
+        other.setU(s, SpatialVec(Vec3(-0.4, 0.1, 0.2), Vec3(0.2, -0.1, 0.3)));
+        system.realize(s, Stage::Velocity);
+        system.project(s, 1e-12);
+        system.realize(s, Stage::Velocity);
+        const SpatialVec H0 = matter.calcSystemMomentumAboutGroundOrigin(s);
+        const double E0 = system.calcEnergy(s);
+        RungeKuttaMersonIntegrator integ(system);
+        integ.setAccuracy(1e-10);
+        integ.setConstraintTolerance(1e-11);
+        integ.initialize(s);
+        double worstH = 0, worstE = 0, worstC = 0, scaleH = H0.norm();
+        for (int k = 1; k <= 40; ++k) {
+            integ.stepTo(0.025 * k);
+            const State& sk = integ.getState();
+            system.realize(sk, Stage::Velocity);
+            worstH = std::max(worstH, (matter.calcSystemMomentumAboutGroundOrigin(sk) - H0).norm());
+            worstE = std::max(worstE, std::abs(system.calcEnergy(sk) - E0));
+            worstC = std::max({worstC, ball.calcPositionError(sk), plane.calcPositionError(sk)});
+        }
+        std::printf("[ free-floating supports ] %-9s: |H - H0| %.2e of %.3f, |E - E0| %.2e J of "
+                    "%.4f J, largest support error %.2e m\n",
+                    toString(f), worstH, scaleH, worstE, E0, worstC);
+        EXPECT_LT(worstH, 1e-8 * scaleH) << toString(f);
+        EXPECT_LT(worstE, 1e-8 * E0) << toString(f);
+        EXPECT_LT(worstC, 1e-10) << toString(f);
+    }
+}
+
+}  // namespace flexfold_test

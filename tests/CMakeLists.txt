@@ -41,6 +41,7 @@ if(TARGET flexfold_render)
 endif()
 
 set(FLEXFOLD_SLOW_TESTS
+  PublicHeaders.CompileAfterUsingNamespaceSimTK
   FlexiblePlate.EnergyIsConservedInUndampedNonlinearSwing
   FlexiblePlate.MomentumIsConservedOnAFreeBody
   FoldingWing.TorqueWorkEqualsTheChangeOfEnergyUndamped
@@ -114,6 +115,16 @@ add_test(NAME ExampleComposePendulum.Runs
     -P ${CMAKE_CURRENT_SOURCE_DIR}/build/ComposeExample.cmake)
 set_tests_properties(ExampleComposePendulum.Runs PROPERTIES TIMEOUT 600)
 add_dependencies(flexfold_tests ExampleComposePendulum)
+
+# Every public header compiles first after `using namespace SimTK;` (issue 23):
+# one translation unit each, with two controls showing the check can fail.
+get_target_property(_eigen_inc Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+add_test(NAME PublicHeaders.CompileAfterUsingNamespaceSimTK
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+    -DWORK_DIR=${PROJECT_BINARY_DIR}/public-headers -DCXX=${CMAKE_CXX_COMPILER}
+    "-DINCLUDES=${Simbody_INCLUDE_DIR}|${_eigen_inc}"
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/build/PublicHeaders.cmake)
+set_tests_properties(PublicHeaders.CompileAfterUsingNamespaceSimTK PROPERTIES TIMEOUT 1800)
 
 # The layers of docs/architecture.md: no source or header includes a header of
 # a layer above its own.

@@ -27,7 +27,7 @@
  */
 #include "flexfold/element/PlateModel.h"
 
-#include <Eigen/Dense>
+#include "flexfold/element/SimTKSafeEigen.h"
 #include <vector>
 
 namespace flexfold {

@@ -32,7 +32,7 @@
  *
  * This layer knows nothing of Simbody; Eigen is used for the numerics.
  */
-#include <Eigen/Dense>
+#include "flexfold/element/SimTKSafeEigen.h"
 
 #include <array>
 #include <memory>

@@ -13,9 +13,15 @@
 // peak |w_tip|. A choice that fails is printed as failed.
 //
 //   build/bench/IntegrationBench [--repeats N] [--csv FILE] [--cases fold,spinup,swing]
-//                                [--quick]
+//                                [--quick] [--choices METHOD@ACC,...] [--lift-duration T]
+// Cases also: lift (the closed-loop lift of src/element/internal/LiftLinkage.h,
+// --lift-duration s, default 1) and flagship (the fold with its file's
+// [integrator], steps ended at the reports). --choices replaces the list of
+// choices (rho_inf 0.8; "generalized-alpha-full": every evaluation a
+// realize(Acceleration)).
 //
 // Not a timed test: the figures are ratios measured in the same run.
+#include "element/internal/LiftLinkage.h"
 #include "element/internal/SpinHub.h"
 #include "flexfold/element/FlexiblePlate.h"
 #include "flexfold/element/SystemStepper.h"
@@ -142,6 +148,37 @@ Outcome runSpinup(const IntegrationOptions& io) {
     return out;
 }
 
+// The closed-loop lift (src/element/internal/LiftLinkage.h): a parallelogram
+// of 2.5 m bars driven by a Motion, the deck sweeping metres, a linear plate
+// with 4 modes on it; the tip deflection in the plate frame, every 0.01 s.
+double gLiftDuration = 1.0;
+Outcome runLift(const IntegrationOptions& io) {
+    flexfold::internal::LiftLinkage lift;
+    Outcome out;
+    const flexfold::FlexiblePlate* plate = lift.plate.get();
+    const double x = lift.tipX, y = lift.tipY;
+    lift.system.addEventReporter(new TipReporter(
+        0.01, [plate, x, y](const State& s) { return plate->calcDeflection(s, x, y); }, &out.h));
+    const State s = lift.initial();
+    integrate(lift.system, s, gLiftDuration, io, out);
+    return out;
+}
+
+// The flagship as its scenario file integrates it (the file's [integrator]:
+// generalized-alpha 1e-7, steps ended at the reports); io.accuracy replaces
+// the file's only for another method.
+Outcome runFlagship(const IntegrationOptions& io) {
+    flexfold::ScenarioSpec spec =
+        flexfold::loadScenarioFile(sourceDir() + "/examples/scenarios/fold-0-40-0.toml");
+    IntegrationOptions use = io;
+    if (io.method == "generalized-alpha") {
+        use = spec.integration;
+        use.accuracy = io.accuracy;
+        use.fastAccelerations = io.fastAccelerations;
+    }
+    return runFold(use);
+}
+
 // The swing of compare-references, run by its own builder; the wall time is
 // that of the stepping.
 Outcome runSwing(const IntegrationOptions& io) {
@@ -168,7 +205,7 @@ struct Choice {
     double rho;
     std::vector<double> accuracies;
     std::string label() const {
-        if (method != "generalized-alpha") return method;
+        if (method != "generalized-alpha") return method.substr(0, 20);
         char b[48];
         std::snprintf(b, sizeof b, "gen-alpha rho %.2g", rho);
         return b;
@@ -197,6 +234,7 @@ int main(int argc, char** argv) {
     int repeats = 1;
     std::string csv, cases = "fold,spinup,swing";
     bool quick = false;
+    std::string choiceList;
     for (int i = 1; i < argc; ++i) {
         if (!std::strcmp(argv[i], "--repeats") && i + 1 < argc)
             repeats = std::max(1, std::atoi(argv[++i]));
@@ -206,6 +244,10 @@ int main(int argc, char** argv) {
             cases = argv[++i];
         else if (!std::strcmp(argv[i], "--quick"))
             quick = true;
+        else if (!std::strcmp(argv[i], "--choices") && i + 1 < argc)
+            choiceList = argv[++i];
+        else if (!std::strcmp(argv[i], "--lift-duration") && i + 1 < argc)
+            gLiftDuration = std::atof(argv[++i]);
         else {
             std::fprintf(
                 stderr,
@@ -223,11 +265,28 @@ int main(int argc, char** argv) {
         {"generalized-alpha", 0.5, {1e-3, 1e-4, 1e-5}},
     };
     if (quick) choices = {{"rk-merson", 0, {1e-6}}, {"generalized-alpha", 0.8, {1e-4}}};
+    if (!choiceList.empty()) {
+        // METHOD@ACCURACY entries; "generalized-alpha-full" is generalized-alpha
+        // with every evaluation a realize(Acceleration) (no fast accelerations).
+        choices.clear();
+        std::stringstream list(choiceList);
+        std::string e;
+        while (std::getline(list, e, ',')) {
+            const size_t at = e.find('@');
+            const std::string m = e.substr(0, at);
+            const double acc = at == std::string::npos ? 1e-6 : std::atof(e.c_str() + at + 1);
+            choices.push_back({m, 0.8, {acc}});
+        }
+    }
     struct Case {
         std::string name;
         std::function<Outcome(const IntegrationOptions&)> run;
     };
-    std::vector<Case> all = {{"fold", runFold}, {"spinup", runSpinup}, {"swing", runSwing}};
+    std::vector<Case> all = {{"fold", runFold},
+                             {"spinup", runSpinup},
+                             {"swing", runSwing},
+                             {"lift", runLift},
+                             {"flagship", runFlagship}};
     std::ofstream csvOut;
     if (!csv.empty()) {
         csvOut.open(csv);
@@ -251,8 +310,12 @@ int main(int argc, char** argv) {
             for (double acc : ch.accuracies) {
                 IntegrationOptions io;
                 io.method = ch.method;
+                if (ch.method == "generalized-alpha-full") {
+                    io.method = "generalized-alpha";
+                    io.fastAccelerations = false;
+                }
                 io.accuracy = acc;
-                if (ch.method == "generalized-alpha") io.spectralRadius = ch.rho;
+                if (io.method == "generalized-alpha") io.spectralRadius = ch.rho;
                 std::vector<double> walls;
                 Outcome o;
                 for (int r = 0; r < repeats; ++r) {

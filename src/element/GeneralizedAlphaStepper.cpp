@@ -1,5 +1,6 @@
 #include "flexfold/element/GeneralizedAlphaStepper.h"
 
+#include "element/internal/ConstrainedAccelerations.h"
 #include "element/internal/DiscreteState.h"
 
 #include <Eigen/Dense>
@@ -51,6 +52,14 @@ struct GeneralizedAlphaStepper::Impl {
     double newtonTol = 0.1;
     int maxNewton = 6, stepLimit = 0;
     bool interpolate = true;
+    // The fast path (ConstrainedAccelerations.h): u̇ of the evaluations from
+    // Simbody's operators; cur may then be realized only through Dynamics
+    // until something needs its Acceleration stage (realizeCur()).
+    bool wantFast = true, fast = false;
+    long fastEvals = 0;
+    internal::ConstrainedAccelerations ca;
+    const SimTK::SimbodyMatterSubsystem* matter = nullptr;
+    Vector udotFast;
 
     // Coefficients of the scheme.
     double am = 0, af = 0, gamma = 0, beta = 0, gp = 0, bp = 0;
@@ -108,6 +117,15 @@ struct GeneralizedAlphaStepper::Impl {
         sys.prescribeQ(trial);
         sys.realize(trial, Stage::Position);
         sys.prescribeU(trial);
+        if (fast) {
+            sys.realize(trial, Stage::Dynamics);
+            if (ca.calc(trial, udotFast)) {
+                ++fastEvals;
+                for (int i = 0; i < nu; ++i) F[i] = udotFast[i];
+                return;
+            }
+            fast = false;  // redundant constraints: Simbody's rank-revealing solve from now on
+        }
         sys.realize(trial, Stage::Acceleration);
         ++realizations;
         readDerivatives(trial, F);
@@ -316,6 +334,15 @@ struct GeneralizedAlphaStepper::Impl {
         return true;
     }
 
+    // The accepted state through Acceleration, for reporters, event handlers
+    // and getState() (the fast path leaves it at Dynamics or Velocity).
+    void realizeCur() {
+        if (cur.getSystemStage() < Stage::Acceleration) {
+            sys.realize(cur, Stage::Acceleration);
+            ++realizations;
+        }
+    }
+
     // Free u and the weights of the error norm, from the State's Instance stage.
     void readInstanceInfo(const State& s) {
         Array_<SimTK::SystemUIndex> fu;
@@ -334,6 +361,10 @@ struct GeneralizedAlphaStepper::Impl {
     }
 
     void computeNdotU() {
+        if (cur.getSystemStage() < Stage::Acceleration) {  // the fast path's cur
+            matter->multiplyByNDot(cur, false, cur.getU(), cN);
+            return;
+        }
         // Ṅ u = q̈ − N u̇ at the start of the step (zero where N is constant).
         Vector& tmp = vU;
         const Vector& ud = cur.getUDot();
@@ -357,6 +388,7 @@ struct GeneralizedAlphaStepper::Impl {
         int guard = 0;
         while (tRep <= t1 && ++guard < 1000000) {
             if (tRep >= t1 - 1e-14 * std::max(1.0, std::abs(t1))) {
+                realizeCur();
                 sys.reportEvents(cur, SimTK::Event::Cause::Scheduled, repIds);
                 repIds.clear();
                 tRep = kInf;
@@ -391,18 +423,19 @@ struct GeneralizedAlphaStepper::Impl {
                 q[i] = h00 * q0[i] + hs * h10 * qd0[i] + h01 * q1[i] + hs * h11 * qd1[i];
         }
         {
-            const Vector &u0 = trial.getU(), &u1 = cur.getU(), &ud0 = trial.getUDot(),
-                         &ud1 = cur.getUDot();
+            // u̇ at the two ends: the step's start (fPrev) and end (fN), as
+            // evaluated (the fast path leaves the States below Acceleration).
+            const Vector &u0 = trial.getU(), &u1 = cur.getU();
             Vector& u = rep.updU();
             for (int i = 0; i < nu; ++i)
-                u[i] = h00 * u0[i] + hs * h10 * ud0[i] + h01 * u1[i] + hs * h11 * ud1[i];
+                u[i] = h00 * u0[i] + hs * h10 * fPrev[i] + h01 * u1[i] + hs * h11 * fN[i];
         }
         if (nz) {
-            const Vector &z0 = trial.getZ(), &z1 = cur.getZ(), &zd0 = trial.getZDot(),
-                         &zd1 = cur.getZDot();
+            const Vector &z0 = trial.getZ(), &z1 = cur.getZ();
             Vector& z = rep.updZ();
             for (int i = 0; i < nz; ++i)
-                z[i] = h00 * z0[i] + hs * h10 * zd0[i] + h01 * z1[i] + hs * h11 * zd1[i];
+                z[i] = h00 * z0[i] + hs * h10 * fPrev[nu + i] + h01 * z1[i] +
+                       hs * h11 * fN[nu + i];
         }
         sys.realize(rep, Stage::Time);
         sys.prescribeQ(rep);
@@ -414,6 +447,7 @@ struct GeneralizedAlphaStepper::Impl {
 
     // Handles the scheduled events due at cur's time; false: terminate.
     bool handleScheduledEvents() {
+        realizeCur();
         SimTK::HandleEventsOptions ho(constraintTolerance());
         SimTK::HandleEventsResults hr;
         sys.handleEvents(cur, SimTK::Event::Cause::Scheduled, evIds, ho, hr);
@@ -425,6 +459,7 @@ struct GeneralizedAlphaStepper::Impl {
             sys.realize(cur, Stage::Acceleration);
             ++realizations;
             readInstanceInfo(cur);  // a lock or a disabled constraint changes them
+            ca.invalidate();
             restartHistory();
             refreshJacobian = true;  // the handler may have changed the dynamics
         }
@@ -504,6 +539,10 @@ void GeneralizedAlphaStepper::setAllowInterpolation(bool allow) {
     impl_->interpolate = allow;
 }
 
+void GeneralizedAlphaStepper::setUseFastAccelerations(bool use) {
+    impl_->wantFast = use;
+}
+
 double GeneralizedAlphaStepper::getSpectralRadius() const {
     return impl_->rho;
 }
@@ -555,6 +594,14 @@ void GeneralizedAlphaStepper::initialize(const State& initial) {
     d.trialInSync = d.repInSync = true;
     d.numAutoUpdate = internal::countAutoUpdateDiscreteVariables(d.cur);
     d.readInstanceInfo(d.cur);
+    // The fast path needs a MultibodySystem; z derivatives (Measure::Integrate)
+    // and the update values of auto-update variables are computed at
+    // realize(Acceleration), so a System with either keeps full realizations.
+    const bool multibody = d.ca.bind(d.sys);
+    d.fast = d.wantFast && multibody && d.nz == 0 && d.numAutoUpdate == 0;
+    d.matter = d.ca.getMatter();
+    d.udotFast.resize(d.nu);
+    d.fastEvals = 0;
     const int m = d.m;
     for (Eigen::VectorXd* v : {&d.a, &d.aNew, &d.fN, &d.fPrev, &d.x, &d.r, &d.dx, &d.F})
         v->setZero(m);
@@ -594,7 +641,10 @@ GeneralizedAlphaStepper::Status GeneralizedAlphaStepper::stepTo(double tFinal) {
     const bool adaptive = d.hFixed <= 0;
     int stepsHere = 0;
     while (d.cur.getTime() < tFinal) {
-        if (d.stepLimit > 0 && stepsHere >= d.stepLimit) return Status::ReachedStepLimit;
+        if (d.stepLimit > 0 && stepsHere >= d.stepLimit) {
+            d.realizeCur();
+            return Status::ReachedStepLimit;
+        }
         const double t0 = d.cur.getTime();
         double tStop = std::min(tFinal, d.tEv);
         if (!d.interpolate) tStop = std::min(tStop, d.tRep);
@@ -636,10 +686,12 @@ GeneralizedAlphaStepper::Status GeneralizedAlphaStepper::stepTo(double tFinal) {
                     ++d.errFails;
                     ok = false;
                     hWant = hs * std::max(0.2, 0.9 * std::cbrt(1 / err));
-                } else if (!d.project(d.trial, true)) {
+                } else if (!d.project(d.trial, !d.fast)) {
                     ++d.convFails;
                     ok = false;
                     hWant = 0.5 * hs;
+                } else if (d.fast && d.trial.getSystemStage() < Stage::Dynamics) {
+                    d.evaluate();  // the projection moved the state: its u̇
                 }
             }
             if (!ok) {
@@ -656,7 +708,10 @@ GeneralizedAlphaStepper::Status GeneralizedAlphaStepper::stepTo(double tFinal) {
             // Accept.
             if (its > 3) d.refreshJacobian = true;
             d.fPrev = d.fN;
-            d.readDerivatives(d.trial, d.fN);
+            if (d.trial.getSystemStage() >= Stage::Acceleration)
+                d.readDerivatives(d.trial, d.fN);
+            else
+                d.fN = d.F;  // the fast path's u̇ of the accepted state
             d.a = d.aNew;
             d.hPrev = hs;
             d.havePrev = true;
@@ -681,6 +736,7 @@ GeneralizedAlphaStepper::Status GeneralizedAlphaStepper::stepTo(double tFinal) {
             if (!d.handleScheduledEvents()) {
                 d.over = true;
                 d.reportWithin(t0, t1);
+                d.realizeCur();
                 return Status::Terminated;
             }
         }
@@ -689,6 +745,7 @@ GeneralizedAlphaStepper::Status GeneralizedAlphaStepper::stepTo(double tFinal) {
         d.evIds.clear();
         d.sys.calcTimeOfNextScheduledEvent(d.cur, d.tEv, d.evIds, false);
     }
+    d.realizeCur();
     return Status::ReachedFinalTime;
 }
 
@@ -735,6 +792,15 @@ long GeneralizedAlphaStepper::getNumInterpolatedReports() const {
 }
 long GeneralizedAlphaStepper::getNumProjections() const {
     return impl_->projections;
+}
+long GeneralizedAlphaStepper::getNumFastEvaluations() const {
+    return impl_->fastEvals;
+}
+long GeneralizedAlphaStepper::getNumConstraintFactorizations() const {
+    return impl_->ca.getNumFactorizations();
+}
+bool GeneralizedAlphaStepper::isUsingFastAccelerations() const {
+    return impl_->fast;
 }
 
 }  // namespace flexfold

@@ -96,6 +96,7 @@ SystemStepper::SystemStepper(const SimTK::System& system, const IntegrationOptio
         d.ga->setConstraintTolerance(ctol);
         if (options.maxStep_s > 0) d.ga->setMaximumStepSize(options.maxStep_s);
         d.ga->setAllowInterpolation(options.interpolateReports);
+        d.ga->setUseFastAccelerations(options.fastAccelerations);
         return;
     }
     using namespace SimTK;
@@ -192,7 +193,8 @@ long SystemStepper::getNumStepsTaken() const {
 
 long SystemStepper::getNumRealizations() const {
     if (!impl_->initialized) return 0;
-    return impl_->ga ? impl_->ga->getNumRealizations() : long(impl_->integ->getNumRealizations());
+    return impl_->ga ? impl_->ga->getNumRealizations() + impl_->ga->getNumFastEvaluations()
+                     : long(impl_->integ->getNumRealizations());
 }
 
 long SystemStepper::getNumProjections() const {

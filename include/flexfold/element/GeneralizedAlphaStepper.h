@@ -38,6 +38,17 @@
  * constraint manifold (System::projectQ/projectU, local, to the constraint
  * tolerance), as Simbody's own integrators do.
  *
+ * Evaluations: by default (setUseFastAccelerations) Newton's and the
+ * Jacobian's evaluations of f realize only Dynamics and take u̇ from
+ * Simbody's operators with a factor of G M⁻¹ Gᵀ kept across iterations and
+ * steps, the multipliers refined until G u̇ = b holds to round-off (every
+ * constraint of the System; prescribed u̇ kept); the accepted state is
+ * realized through Acceleration only where something reads it (reports at
+ * its time, event handlers, the return of stepTo()). A System with z (whose
+ * ż Simbody computes at realize(Acceleration)), with auto-update discrete
+ * variables, with redundant constraints, or not a MultibodySystem keeps a
+ * realize(Acceleration) per evaluation.
+ *
  * Stops: a stepTo() ends exactly at its final time and at every scheduled
  * event (System::handleEvents); scheduled reports (EventReporter, e.g.
  * PeriodicEventReporter) are given an interpolated state (cubic Hermite in
@@ -107,6 +118,13 @@ public:
     /** Reports from interpolated states (default true), or end a step at
      * each report time. */
     void setAllowInterpolation(bool allow);
+    /** Constrained accelerations of Newton's and the Jacobian's evaluations
+     * from Simbody's operators (the accelerations ignoring constraints, G,
+     * Gᵀ, M⁻¹ and a factor of G M⁻¹ Gᵀ kept across iterations and steps,
+     * the multipliers refined to round-off) instead of realize(Acceleration),
+     * where the System allows it (see docs/integration.md, section 7);
+     * default true. false: every evaluation realizes Acceleration. */
+    void setUseFastAccelerations(bool use);
 
     double getSpectralRadius() const;
     double getAccuracy() const;
@@ -137,11 +155,21 @@ public:
     long getNumJacobianEvaluations() const;
     long getNumFactorizations() const;
     /** realize(Acceleration) calls by the stepper (Newton, Jacobians,
-     * projections). */
+     * projections, the accepted state where it is read); the fast path's
+     * evaluations are counted by getNumFastEvaluations(). */
     long getNumRealizations() const;
     /** Reports given an interpolated state. */
     long getNumInterpolatedReports() const;
     long getNumProjections() const;  ///< projectQ/projectU calls that changed the state
+    /** Evaluations of the accelerations by the fast path (not counted in
+     * getNumRealizations()). */
+    long getNumFastEvaluations() const;
+    /** Factorizations of G M⁻¹ Gᵀ by the fast path. */
+    long getNumConstraintFactorizations() const;
+    /** Whether the fast path is in use for the System given to
+     * initialize() (it needs a MultibodySystem, no z, no auto-update
+     * discrete variables, and a G M⁻¹ Gᵀ of full rank). */
+    bool isUsingFastAccelerations() const;
 
 private:
     struct Impl;

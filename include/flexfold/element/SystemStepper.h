@@ -44,6 +44,12 @@ struct IntegrationOptions {
      * report time ends there, so a report sees a state the method computed
      * (realized through Acceleration, at the cost of shorter steps). */
     bool interpolateReports = true;
+    /** generalized-alpha only: Newton's and the Jacobian's evaluations take
+     * the constrained accelerations from Simbody's operators with a kept
+     * factor of G M⁻¹ Gᵀ instead of realize(Acceleration) where the System
+     * allows it (GeneralizedAlphaStepper::setUseFastAccelerations); false:
+     * every evaluation realizes Acceleration (for comparison). */
+    bool fastAccelerations = true;
     /** Throws std::invalid_argument naming the bad value and its range. */
     void validate() const;
     /** For reports: "rk-merson at accuracy 1e-06", "generalized-alpha

@@ -164,6 +164,42 @@ Outcome runLift(const IntegrationOptions& io) {
     return out;
 }
 
+// Four nonlinear plates (0.2 x 0.4 m, 2 mm, 6 modes) each on its own Pin
+// from Ground, released from 0.3-0.45 rad under gravity, 1 s: 24
+// foreshortening equations, the case the fast accelerations are for; the
+// first plate's tip deflection.
+Outcome runPins(const IntegrationOptions& io) {
+    MultibodySystem system;
+    SimbodyMatterSubsystem matter(system);
+    GeneralForceSubsystem forces(system);
+    Force::UniformGravity(forces, matter, Vec3(0, 0, -9.81));
+    flexfold::PlateModelOptions pmo;
+    pmo.basis = flexfold::BasisKind::Polynomial;
+    pmo.spanwiseFunctions = 6;
+    pmo.chordwiseFunctions = 5;
+    const auto model = std::make_shared<const flexfold::PlateModel>(
+        flexfold::Planform::rectangle(0.2, 0.4), flexfold::Material(), pmo);
+    flexfold::FlexiblePlateOptions po;
+    po.fidelity = flexfold::Fidelity::Nonlinear;
+    po.numModes = 6;
+    std::vector<MobilizedBody::Pin> pins;
+    std::vector<std::unique_ptr<flexfold::FlexiblePlate>> plates;
+    const Rotation R_x(UnitVec3(1, 0, 0), ZAxis);
+    for (int i = 0; i < 4; ++i) {
+        pins.emplace_back(matter.Ground(), Transform(R_x, Vec3(0, 0.5 * i, 0)),
+                          Body::Rigid(MassProperties(0.1, Vec3(0), Inertia(1e-4))), Transform(R_x));
+        plates.push_back(std::make_unique<flexfold::FlexiblePlate>(forces, pins.back(), model, po));
+    }
+    Outcome out;
+    const flexfold::FlexiblePlate* p0 = plates.front().get();
+    system.addEventReporter(new TipReporter(
+        0.01, [p0](const State& s) { return p0->calcDeflection(s, 0.2, 0.2); }, &out.h));
+    State s = system.realizeTopology();
+    for (int i = 0; i < 4; ++i) pins[size_t(i)].setQ(s, 0.3 + 0.05 * i);
+    integrate(system, s, 1.0, io, out);
+    return out;
+}
+
 // The flagship as its scenario file integrates it (the file's [integrator]:
 // generalized-alpha 1e-7, steps ended at the reports); io.accuracy replaces
 // the file's only for another method.
@@ -286,6 +322,7 @@ int main(int argc, char** argv) {
                              {"spinup", runSpinup},
                              {"swing", runSwing},
                              {"lift", runLift},
+                             {"pins", runPins},
                              {"flagship", runFlagship}};
     std::ofstream csvOut;
     if (!csv.empty()) {

@@ -39,6 +39,10 @@ constexpr long kJacobianRefreshAge = 20;
 // After a failure at h, later steps stay below h/2, a bound that grows by
 // this factor per accepted step.
 constexpr double kNewtonLimitGrowth = 1.05;
+// The fast path is given up after this many evaluations if it refactored
+// G M⁻¹ Gᵀ at more than this share of them.
+constexpr long kFastProbe = 200;
+constexpr double kFastMaxRefactorShare = 0.25;
 
 }  // namespace
 
@@ -122,6 +126,12 @@ struct GeneralizedAlphaStepper::Impl {
             if (ca.calc(trial, udotFast)) {
                 ++fastEvals;
                 for (int i = 0; i < nu; ++i) F[i] = udotFast[i];
+                // A constraint matrix that has to be refactored at most
+                // evaluations (a fast-turning loop) makes the fast path cost
+                // what realize(Acceleration) costs, or more: give it up.
+                if (fastEvals == kFastProbe &&
+                    ca.getNumFactorizations() > kFastMaxRefactorShare * kFastProbe)
+                    fast = false;
                 return;
             }
             fast = false;  // redundant constraints: Simbody's rank-revealing solve from now on

@@ -182,7 +182,7 @@ GARun integrateGA(const MultibodySystem& sys, const State& s0, double T, bool us
     ga.setAccuracy(accuracy);
     if (h > 0) ga.setFixedStepSize(h);
     ga.initialize(s0);
-    EXPECT_EQ(ga.isUsingFastAccelerations(), useFast);
+    EXPECT_EQ(ga.isUsingFastAccelerations(), useFast);  // (it may give it up later)
     ga.stepTo(T);
     EXPECT_GE(ga.getState().getSystemStage(), Stage::Acceleration);
     return {ga.getState().getQ(), ga.getState().getU(), ga.getNumStepsTaken(),
@@ -200,7 +200,7 @@ TEST(FastAccelerations, SameTrajectoriesWithAndWithoutTheFastPath) {
             const GARun b = integrateGA(lift.system, s0, 1.0, false, h, 1e-5);
             EXPECT_LT(relDiff(a.q, b.q), h > 0 ? 1e-10 : 1e-7) << "h " << h;
             EXPECT_LT(relDiff(a.u, b.u), h > 0 ? 1e-10 : 1e-6) << "h " << h;
-            EXPECT_GT(a.fast, 0);
+            EXPECT_GE(a.fast, 200);
             EXPECT_LT(a.realizations, b.realizations);
             if (h > 0) EXPECT_EQ(a.steps, b.steps);
         }

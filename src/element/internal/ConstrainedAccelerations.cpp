@@ -33,7 +33,9 @@ bool ConstrainedAccelerations::bind(const SimTK::System& system) {
                : nullptr;
     matter_ = mbs_ ? &mbs_->getMatterSubsystem() : nullptr;
     m_ = nu_ = -1;
-    haveFactor_ = false;
+    haveFactor_ = haveLambda_ = false;
+    factorizations_ = sweeps_ = calls_ = 0;
+    staleRun_ = 0;
     return mbs_ != nullptr;
 }
 
@@ -95,11 +97,11 @@ bool ConstrainedAccelerations::calc(const State& s, Vector& udot) {
     }
     // Warm start: the multipliers of the previous call (a nearby State: the
     // previous Newton iterate or step) leave a much smaller correction.
-    if (haveLambda_) {
+    if (haveLambda_ && !fresh) {
         matter_->multiplyByGTranspose(s, lambdaSum_, f_);
         matter_->multiplyByMInv(s, f_, mf_);
         udot -= mf_;
-    } else {
+    } else {  // (a fresh factor gives the multipliers in one sweep)
         lambdaSum_ = 0;
         haveLambda_ = true;
     }

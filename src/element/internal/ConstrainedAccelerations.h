@@ -30,7 +30,7 @@ namespace flexfold::internal {
 
 class ConstrainedAccelerations {
 public:
-    /** false if the System is not a MultibodySystem. */
+    /** false if the System is not a MultibodySystem. Resets the counters. */
     bool bind(const SimTK::System& system);
 
     /** u̇ into udot (resized once) for s realized through Dynamics. Returns

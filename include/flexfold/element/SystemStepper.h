@@ -92,8 +92,9 @@ public:
     std::string getTerminationReason() const;
 
     long getNumStepsTaken() const;
-    /** realize(Acceleration) calls of the integration (not counting a
-     * caller's own realizations). */
+    /** Evaluations of the accelerations by the integration:
+     * realize(Acceleration) calls, plus generalized-alpha's fast-path
+     * evaluations (not counting a caller's own realizations). */
     long getNumRealizations() const;
     /** Constraint projections that changed the state. */
     long getNumProjections() const;

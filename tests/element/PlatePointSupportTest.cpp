@@ -1098,8 +1098,10 @@ TEST(PlatePointSupport, SupportsOnAFreeFloatingSystemConserveMomentumAndEnergy) 
         const PlatePointSupport plane =
             PlatePointSupport::pointInPlane(plate, xe, ye, other, Vec3(0, 0, 1), 0);
         State s = system.realizeTopology();
-        hub.setU(s, SpatialVec(Vec3(0.3, -0.2, 0.5), Vec3(0.1, 0.05, -0.2)));
-        other.setU(s, SpatialVec(Vec3(-0.4, 0.1, 0.2), Vec3(0.2, -0.1, 0.3)));
+        hub.setUToFitVelocity(s, Vec3(0.1, 0.05, -0.2));
+        hub.setUToFitAngularVelocity(s, Vec3(0.3, -0.2, 0.5));
+        other.setUToFitVelocity(s, Vec3(0.2, -0.1, 0.3));
+        other.setUToFitAngularVelocity(s, Vec3(-0.4, 0.1, 0.2));
         system.realize(s, Stage::Velocity);
         system.project(s, 1e-12);
         system.realize(s, Stage::Velocity);
@@ -1109,12 +1111,14 @@ TEST(PlatePointSupport, SupportsOnAFreeFloatingSystemConserveMomentumAndEnergy) 
         integ.setAccuracy(1e-10);
         integ.setConstraintTolerance(1e-11);
         integ.initialize(s);
-        double worstH = 0, worstE = 0, worstC = 0, scaleH = H0.norm();
+        auto size = [](const SpatialVec& v) { return std::sqrt(v[0].normSqr() + v[1].normSqr()); };
+        double worstH = 0, worstE = 0, worstC = 0;
+        const double scaleH = size(H0);
         for (int k = 1; k <= 40; ++k) {
             integ.stepTo(0.025 * k);
             const State& sk = integ.getState();
             system.realize(sk, Stage::Velocity);
-            worstH = std::max(worstH, (matter.calcSystemMomentumAboutGroundOrigin(sk) - H0).norm());
+            worstH = std::max(worstH, size(matter.calcSystemMomentumAboutGroundOrigin(sk) - H0));
             worstE = std::max(worstE, std::abs(system.calcEnergy(sk) - E0));
             worstC = std::max({worstC, ball.calcPositionError(sk), plane.calcPositionError(sk)});
         }

@@ -38,6 +38,7 @@ struct ScenarioRun::Impl {
     SimbodyMatterSubsystem matter{system};
     GeneralForceSubsystem forces{system};
     std::unique_ptr<FoldingWing> wing;
+    std::vector<PlatePointSupport> supports;
     Measure_<Vec3> work;  // ∫ (P_act, P_load, D) dt, three z states (RunPowers.h)
     std::shared_ptr<RunSampler> sampler;
     bool realized = false;
@@ -71,6 +72,30 @@ ScenarioRun::ScenarioRun(const ScenarioSpec& spec) : impl_(std::make_unique<Impl
             plate.addPointForce(spec.pointLoadPoint_m[0], spec.pointLoadPoint_m[1],
                                 spec.pointLoadDirection / spec.pointLoadDirection.norm(), spec.pointLoadInGround,
                                 spec.pointLoad.toFunction());
+        auto body = [&](ScenarioBody b) -> const MobilizedBody& {
+            return b == ScenarioBody::Inner ? d.wing->getHingeBody(0) : d.matter.getGround();
+        };
+        for (size_t k = 0; k < spec.supports.size(); ++k) {
+            const ScenarioSupport& s = spec.supports[k];
+            const std::string which = "[supports[" + std::to_string(k) + "]] ";
+            try {
+                d.supports.push_back(
+                    s.ball ? PlatePointSupport::ball(plate, s.x_m, s.y_m, body(s.on), s.station_m)
+                           : PlatePointSupport::pointInPlane(plate, s.x_m, s.y_m, body(s.on),
+                                                             s.normal, s.height_m));
+            } catch (const std::invalid_argument& e) {
+                throw std::invalid_argument(which + e.what());
+            }
+        }
+        for (size_t k = 0; k < spec.springs.size(); ++k) {
+            const ScenarioSpring& s = spec.springs[k];
+            try {
+                plate.addPointSpring(s.x_m, s.y_m, body(s.to), s.station_m, s.stiffness_N_m,
+                                     s.restLength_m, s.damping_N_s_m);
+            } catch (const std::invalid_argument& e) {
+                throw std::invalid_argument("[springs[" + std::to_string(k) + "]] " + e.what());
+            }
+        }
     } catch (const std::invalid_argument& e) {
         throw std::invalid_argument(where + ": " + e.what());
     }
@@ -104,6 +129,9 @@ const SimbodyMatterSubsystem& ScenarioRun::getMatter() const {
 }
 const FoldingWing& ScenarioRun::getWing() const {
     return *impl_->wing;
+}
+const std::vector<PlatePointSupport>& ScenarioRun::getSupports() const {
+    return impl_->supports;
 }
 
 const State& ScenarioRun::getInitialState() {

@@ -20,6 +20,8 @@ using internal::TableReader;
 namespace {
 
 const double kDeg = SimTK::Pi / 180.0;
+/** At most this many [[supports]] (and as many [[springs]]) in a file. */
+const std::size_t kMaxScenarioAttachments = 64;
 
 using internal::formatNumber;
 
@@ -225,7 +227,8 @@ ScenarioSpec readScenarioDocument(const toml::table& root, const std::string& fi
     checkKeysAndAngleUnits(root, top,
                            {"description", "model", "fidelity", "modes", "damping_ratio",
                             "duration_s", "report_interval_s", "initial_deflection", "integrator",
-                            "gravity", "hinges", "loads", "output", "frames"});
+                            "gravity", "hinges", "loads", "supports", "springs", "output",
+                            "frames"});
     sp.description = top.getFreeString("description", "");
     if (!top.has("model"))
         throw std::invalid_argument(file +
@@ -334,6 +337,58 @@ ScenarioSpec readScenarioDocument(const toml::table& root, const std::string& fi
         }
     }
     {
+        const Planform pf = sp.wing.outerPlate.planform;
+        const std::vector<std::string> bodies = {"ground", "inner"};
+        auto body = [&](TableReader& r, const std::string& key) {
+            return r.getString(key, "ground", bodies) == "inner" ? ScenarioBody::Inner
+                                                                 : ScenarioBody::Ground;
+        };
+        auto vec3 = [&](TableReader& r, const std::string& key, const std::string& unit) {
+            const std::vector<double> v = readNumberArray(root, r, key, Range::any(), unit, 3, 3);
+            return Vec3(v[0], v[1], v[2]);
+        };
+        for (TableReader& r : top.getTableArray("supports", kMaxScenarioAttachments)) {
+            checkKeysAndAngleUnits(root, r,
+                                   {"x_m", "y_m", "kind", "on", "station_m", "normal", "height_m"});
+            ScenarioSupport s;
+            const auto p = internal::readPlatePoint(r, pf, "a support");
+            s.x_m = p.first;
+            s.y_m = p.second;
+            s.ball = r.getString("kind", {"point-in-plane", "ball"}) == "ball";
+            s.on = body(r, "on");
+            if (s.ball) {
+                for (const char* k : {"normal", "height_m"})
+                    if (r.has(k)) r.fail(k, "only for kind = \"point-in-plane\"");
+                s.station_m = vec3(r, "station_m", "m");
+            } else {
+                if (r.has("station_m")) r.fail("station_m", "only for kind = \"ball\"");
+                const Vec3 n = vec3(r, "normal", "");
+                if (!(n.norm() > 0)) r.fail("normal", "zero; give a non-zero vector");
+                s.normal = n / n.norm();
+                s.height_m = r.getDouble("height_m", 0.0, Range::any(), "m");
+            }
+            sp.supports.push_back(s);
+        }
+        for (TableReader& r : top.getTableArray("springs", kMaxScenarioAttachments)) {
+            checkKeysAndAngleUnits(root, r,
+                                   {"x_m", "y_m", "to", "station_m", "stiffness_N_m",
+                                    "rest_length_m", "damping_N_s_m"});
+            ScenarioSpring s;
+            const auto p = internal::readPlatePoint(r, pf, "");
+            s.x_m = p.first;
+            s.y_m = p.second;
+            s.to = body(r, "to");
+            s.station_m = vec3(r, "station_m", "m");
+            s.stiffness_N_m = r.getDouble("stiffness_N_m", Range::nonNegative(), "N/m");
+            s.restLength_m = r.getDouble("rest_length_m", 0.0, Range::nonNegative(), "m");
+            s.damping_N_s_m = r.getDouble("damping_N_s_m", 0.0, Range::nonNegative(), "N s/m");
+            if (!(s.stiffness_N_m > 0) && !(s.damping_N_s_m > 0))
+                r.fail("stiffness_N_m", "a spring with no stiffness and no damping does nothing; "
+                                        "allowed: stiffness_N_m > 0 or damping_N_s_m > 0");
+            sp.springs.push_back(s);
+        }
+    }
+    {
         TableReader r = TableReader::optional(root, file, "output");
         r.checkKeys({"csv"});
         sp.writeCsv = r.getBool("csv", true);
@@ -376,6 +431,10 @@ ScenarioSpec loadScenarioFile(const std::string& path) {
 ScenarioSpec parseScenarioText(const std::string& text, const std::string& fileName,
                                const std::string& baseDir) {
     return readScenarioDocument(internal::parseTomlString(text, fileName), fileName, baseDir);
+}
+
+const char* toString(ScenarioBody b) {
+    return b == ScenarioBody::Inner ? "inner" : "ground";
 }
 
 Transform scenarioWingPlacement() {

@@ -16,6 +16,8 @@ using internal::TableReader;
 namespace {
 
 const double kDeg = SimTK::Pi / 180.0;
+/** At most this many [[outer.masses]] tables (a file with thousands is a mistake). */
+const std::size_t kMaxCarriedMassesInFile = 64;
 
 using internal::formatNumber;
 
@@ -27,11 +29,37 @@ FoldingWingFileSpec readWingDocument(const toml::table& root, const std::string&
     top.checkKeys({"description", "inner", "outer"});
     FoldingWingFileSpec w;
     w.description = top.getFreeString("description", "");
-    {
-        TableReader o(root, file, "outer");
-        o.checkKeys({"planform", "material", "basis"});
-    }
+    TableReader outer(root, file, "outer");
+    outer.checkKeys({"planform", "material", "basis", "masses"});
     w.outerPlate = internal::readPlateModelSpec(root, file, "outer");
+    // Bodies the outer plate carries ([[outer.masses]]): part of the plate
+    // model (its modes include them), so they belong to the wing file.
+    for (TableReader& m : outer.getTableArray("masses", kMaxCarriedMassesInFile)) {
+        checkKeysAndAngleUnits(root, m, {"x_m", "y_m", "mass_kg", "offset_m", "inertia_kg_m2"});
+        CarriedMass c;
+        const auto p = internal::readPlatePoint(m, w.outerPlate.planform, "");
+        c.x_m = p.first;
+        c.y_m = p.second;
+        c.mass_kg = m.getDouble("mass_kg", Range::positive(), "kg");
+        if (m.has("offset_m")) {
+            const std::vector<double> d =
+                readNumberArray(root, m, "offset_m", Range::any(), "m", 3, 3);
+            c.centreOffset_m = {d[0], d[1], d[2]};
+        }
+        if (m.has("inertia_kg_m2")) {
+            const std::vector<double> d =
+                readNumberArray(root, m, "inertia_kg_m2", Range::any(), "kg m^2", 6, 6);
+            for (int k = 0; k < 6; ++k) c.inertia_kg_m2[size_t(k)] = d[size_t(k)];
+        }
+        try {
+            c.validate("the carried body");
+        } catch (const std::invalid_argument& e) {
+            // The library's physical-inertia check (moments, triangle
+            // inequality, definiteness) names the value and the rule.
+            m.fail("inertia_kg_m2", e.what());
+        }
+        w.outerPlate.options.carriedMasses.push_back(c);
+    }
 
     TableReader r(root, file, "inner");
     const std::vector<std::string> keys = {

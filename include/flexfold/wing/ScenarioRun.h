@@ -17,6 +17,7 @@
  * (docs/robustness.md). The model, the actuation and the outputs:
  * docs/folding-wing.md.
  */
+#include "flexfold/element/PlatePointSupport.h"
 #include "flexfold/util/RunControl.h"
 #include "flexfold/wing/FoldingWing.h"
 #include "flexfold/wing/ScenarioResult.h"
@@ -27,6 +28,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace flexfold {
 
@@ -60,6 +62,9 @@ public:
     const SimTK::MultibodySystem& getSystem() const;
     const SimTK::SimbodyMatterSubsystem& getMatter() const;
     const FoldingWing& getWing() const;
+    /** The scenario's [[supports]], in file order (query their errors and
+     * reaction forces). */
+    const std::vector<PlatePointSupport>& getSupports() const;
 
     /** The initial state (realises the topology on first use; call after
      * adding reporters). */

@@ -45,6 +45,33 @@ struct ScenarioFrames {
     double deformationScale = 1;
 };
 
+/** A body of a scenario a support or spring attaches to: Ground (the
+ * scenario's Ground frame, Z up) or the rigid inner panel (its panel frame
+ * P_0, plate convention: origin at its root leading edge, x spanwise, y
+ * along the chord, z normal; FoldingWing.h). */
+enum class ScenarioBody { Ground, Inner };
+
+/** A support of an outer-plate point ([[supports]]; PlatePointSupport). */
+struct ScenarioSupport {
+    double x_m = 0, y_m = 0;  ///< plate point in F [m], inside, x > 0
+    bool ball = false;        ///< ball (3 eq.) or point-in-plane (1 eq.)
+    ScenarioBody on = ScenarioBody::Ground;
+    SimTK::Vec3 station_m{0, 0, 0};  ///< ball: station on the body [m]
+    SimTK::Vec3 normal{0, 0, 1};     ///< point-in-plane: plane normal in the body (unit)
+    double height_m = 0;             ///< point-in-plane: n·p = height [m]
+};
+
+/** A linear spring-damper from an outer-plate point to a body station
+ * ([[springs]]; FlexiblePlate::addPointSpring). */
+struct ScenarioSpring {
+    double x_m = 0, y_m = 0;  ///< plate point in F [m]
+    ScenarioBody to = ScenarioBody::Ground;
+    SimTK::Vec3 station_m{0, 0, 0};  ///< on the body [m]
+    double stiffness_N_m = 0, restLength_m = 0, damping_N_s_m = 0;
+};
+
+const char* toString(ScenarioBody b);  ///< "ground", "inner"
+
 /** The scenario runner's default integration (ScenarioSpec::integration). */
 IntegrationOptions defaultScenarioIntegration();
 
@@ -90,6 +117,8 @@ struct ScenarioSpec {
     SimTK::Vec3 pointLoadDirection{0, 0, 1};
     bool pointLoadInGround = false;
     TimeSignal pointLoad;  ///< N
+    std::vector<ScenarioSupport> supports;
+    std::vector<ScenarioSpring> springs;
     bool writeCsv = true;
     ScenarioFrames frames;
 };

@@ -448,6 +448,27 @@ bool TableReader::has(const std::string& key) const {
     return node(key) != nullptr;
 }
 
+std::vector<TableReader> TableReader::getTableArray(const std::string& key,
+                                                    std::size_t maxCount) {
+    declare(key);
+    std::vector<TableReader> out;
+    const toml::node* n = node(key);
+    if (!n) return out;
+    const std::string expected = "an array of tables [[" + childPath(path_, key) + "]]";
+    const toml::array* a = n->as_array();
+    if (!a) failType(key, expected);
+    if (a->size() > maxCount)
+        fail(key, std::to_string(a->size()) + " tables; allowed: at most " +
+                      std::to_string(maxCount));
+    for (std::size_t i = 0; i < a->size(); ++i) {
+        const toml::table* t = a->get(i)->as_table();
+        if (!t)
+            fail(key, "element " + std::to_string(i + 1) + " is not a table; expected " + expected);
+        out.push_back(TableReader(t, fileName_, childPath(path_, key) + "[" + std::to_string(i) + "]"));
+    }
+    return out;
+}
+
 std::string TableReader::where(const std::string& key) const {
     const toml::node* n = node(key);
     std::string s = fileName_;
@@ -662,6 +683,22 @@ PlateModelSpec readPlateModelSpec(const toml::table& root, const std::string& fi
         throw std::invalid_argument(fileName + ": " + e.what());
     }
     return spec;
+}
+
+std::pair<double, double> readPlatePoint(TableReader& r, const Planform& pf,
+                                         const std::string& rootEdgeUse) {
+    const double x = r.getDouble("x_m", Range::closed(0, pf.span_m), "m");
+    if (!rootEdgeUse.empty() && x == 0)
+        r.fail("x_m", "on the clamped root edge x = 0, where the plate does not move: " +
+                          rootEdgeUse + " cannot be there; allowed: 0 < x_m <= " +
+                          formatNumber(pf.span_m) + " m");
+    const double y = r.getDouble("y_m", Range::any(), "m");
+    if (!pf.contains(x, y, 1e-9))
+        r.fail("y_m", "the point (" + formatNumber(x) + ", " + formatNumber(y) +
+                          ") m is outside the outer plate (at x = " + formatNumber(x) +
+                          " m the chord runs from y = " + formatNumber(pf.leadingEdgeY(x)) +
+                          " to " + formatNumber(pf.trailingEdgeY(x)) + " m)");
+    return {x, y};
 }
 
 // ------------------------------------------------ arrays and angle units --

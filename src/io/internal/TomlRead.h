@@ -24,6 +24,7 @@
 #include <limits>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace flexfold {
@@ -111,6 +112,13 @@ public:
      * than as a missing required key. */
     void checkKeys(const std::vector<std::string>& keys);
 
+    /** The tables of the array of tables `key` of this table (TOML
+     * `[[path.key]]`), at most maxCount of them, each as a reader whose path
+     * is "path.key[i]" (i from 0, the form toml++'s at_path takes). Declares
+     * `key`; absent: empty. Anything but an array of tables, or more than
+     * maxCount, fails naming the key. */
+    std::vector<TableReader> getTableArray(const std::string& key, std::size_t maxCount);
+
     /** "FILE:LINE: [path] key" for messages about a key. */
     std::string where(const std::string& key) const;
     /** Throws std::invalid_argument "FILE:LINE: [path] key = VALUE: message". */
@@ -134,6 +142,13 @@ private:
  * file). Angles are in degrees in the file. Format: docs/file-formats.md. */
 PlateModelSpec readPlateModelSpec(const toml::table& root, const std::string& fileName,
                                   const std::string& prefix);
+
+/** A plate point: keys x_m and y_m of r, inside `planform` (to 1e-9 m). A
+ * point outside fails on y_m with the chord range at that x. A non-empty
+ * `rootEdgeUse` refuses x = 0 (the clamped root edge, where the plate does
+ * not move), saying that this use ("a support") cannot be there. */
+std::pair<double, double> readPlatePoint(TableReader& r, const Planform& planform,
+                                         const std::string& rootEdgeUse);
 
 /** An array of numbers under [path] key of the document `root` (declared as
  * known on r): each in range, length in [minLen, maxLen]. */

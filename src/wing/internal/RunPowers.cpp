@@ -36,6 +36,22 @@ Vec3 calcRunPowers(const ScenarioSpec& spec, const FoldingWing& wing,
         for (int i = 0; i < m; ++i)
             D += 2 * spec.dampingRatio * omega_rad_s[size_t(i)] * etad[i] * etad[i];
     }
+    // The dampers of the [[springs]]: c (ḋ·d/|d|)² (their springs' energy is
+    // in System::calcEnergy).
+    for (const ScenarioSpring& sp : spec.springs) {
+        if (!(sp.damping_N_s_m > 0)) continue;
+        const MobilizedBody& b = sp.to == ScenarioBody::Inner
+                                     ? wing.getHingeBody(0)
+                                     : wing.getHingeBody(0).getMatterSubsystem().getGround();
+        const Vec3 dd = b.findStationLocationInGround(s, sp.station_m) -
+                        plate.findPointLocationInGround(s, sp.x_m, sp.y_m);
+        const double len = dd.norm();
+        if (!(len > 0)) continue;
+        const Vec3 vd = b.findStationVelocityInGround(s, sp.station_m) -
+                        plate.findPointVelocityInGround(s, sp.x_m, sp.y_m);
+        const double rate = ~vd * dd / len;
+        D += sp.damping_N_s_m * rate * rate;
+    }
     return Vec3(Pact, Pload, D);
 }
 

@@ -131,3 +131,10 @@ add_test(NAME ExampleClosedLoopDeck.Runs
     -P ${CMAKE_CURRENT_SOURCE_DIR}/build/ClosedLoopExample.cmake)
 set_tests_properties(ExampleClosedLoopDeck.Runs PROPERTIES TIMEOUT 600)
 add_dependencies(flexfold_tests ExampleClosedLoopDeck)
+# docs/composing.md's linkage example: a crank folds the outer plate through a
+# rod ending on a plate point; its fold, constraint and energy figures are checked.
+add_test(NAME ExampleLinkageFold.Runs
+  COMMAND ${CMAKE_COMMAND} -DEXAMPLE=$<TARGET_FILE:ExampleLinkageFold>
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/build/LinkageFoldExample.cmake)
+set_tests_properties(ExampleLinkageFold.Runs PROPERTIES TIMEOUT 600)
+add_dependencies(flexfold_tests ExampleLinkageFold)

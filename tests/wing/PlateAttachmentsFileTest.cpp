@@ -137,6 +137,8 @@ TEST(PlateAttachmentsFile, WingFileMassIsReadAndLowersTheFirstFrequencyAsRayleig
     const double w1 = g1.outerPlate->getNaturalFrequency_rad_s(0);
     const double phi = g0.outerPlate->evalMode(0, 0.2, 0.2).w;
     const double rayleigh = w0 / std::sqrt(1 + 0.01 * phi * phi);
+    std::printf("first frequency: bare %.4f Hz, with 10 g at the tip %.4f Hz, Rayleigh %.4f Hz\n",
+                w0 / (2 * Pi), w1 / (2 * Pi), rayleigh / (2 * Pi));
     EXPECT_LT(w1, w0);
     EXPECT_LE(w1, rayleigh * (1 + 1e-9));
     EXPECT_NEAR(w1 / rayleigh, 1.0, 0.01) << "w0 " << w0 << " w1 " << w1 << " R " << rayleigh;

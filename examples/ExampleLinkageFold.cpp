@@ -110,14 +110,15 @@ int main(int argc, char** argv) {
 
         // ------------------------------------------------ the linkage --
         // In the inner panel's frame P_0 (x spanwise, y aft along the chord,
-        // z its normal, which points DOWN here; the pivot is above the panel): the fold hinge is the line
-        // x = 0.4 m; the crank turns about P_0's y axis (the pin's z axis).
+        // z its normal, which points DOWN here; the pivot is above the panel): the fold hinge is
+        // the line x = 0.4 m; the crank turns about P_0's y axis (the pin's z axis).
         const double r = 0.025, amplitude = 70 * Pi / 180, frequency_Hz = 0.5;
         const Vec3 pivot_P(0.33, 0.2, -0.04);
         const Rotation R_PM(-Pi / 2, XAxis);  // pin axis z_M = y_P
         MobilizedBody::Pin crank(inner, Transform(R_PM, pivot_P),
-                                 Body::Rigid(MassProperties(0.02, Vec3(r / 2, 0, 0), Inertia(Vec3(r / 2, 0, 0), 0.02) +
-                                                            Inertia(1e-6, 2e-6, 2e-6))),
+                                 Body::Rigid(MassProperties(
+                                     0.02, Vec3(r / 2, 0, 0),
+                                     Inertia(Vec3(r / 2, 0, 0), 0.02) + Inertia(1e-6, 2e-6, 2e-6))),
                                  Transform());
         Motion::Sinusoid(crank, Motion::Position, amplitude, 2 * Pi * frequency_Hz, 0.0);
         // The rod's plate end: a body following the plate point (5 g fitting).
@@ -130,18 +131,17 @@ int main(int argc, char** argv) {
         const double rodLength = (endAt0_P - pinAt0_P).norm();
         Constraint::Rod rod(crank, pin_B, end.updBody(), Vec3(0), rodLength);
         const flexfold::PrescribedWorkMeasures work = flexfold::addPrescribedWorkMeasures(forces);
-        std::printf("linkage: crank %.0f mm, rod %.1f mm to the plate point (%.0f, %.0f) mm; "
-                    "crank q = %.0f deg sin(2 pi %.1f t); fold hinge free\n",
-                    1e3 * r, 1e3 * rodLength, 1e3 * xA, 1e3 * yA, amplitude * 180 / Pi,
-                    frequency_Hz);
+        std::printf(
+            "linkage: crank %.0f mm, rod %.1f mm to the plate point (%.0f, %.0f) mm; "
+            "crank q = %.0f deg sin(2 pi %.1f t); fold hinge free\n",
+            1e3 * r, 1e3 * rodLength, 1e3 * xA, 1e3 * yA, amplitude * 180 / Pi, frequency_Hz);
 
 #ifdef FLEXFOLD_HAVE_RENDER
         flexfold::FrameReporter* frames = nullptr;
         if (!imageDir.empty()) {
             auto renderer = std::make_shared<flexfold::OffscreenRenderer>(480, 360, 2);
-            renderer->setCamera(flexfold::Camera::lookAt(Vec3(1.25, -1.2, 0.55),
-                                                         Vec3(0.42, -0.2, 0.05), Vec3(0, 0, 1),
-                                                         35 * Pi / 180));
+            renderer->setCamera(flexfold::Camera::lookAt(
+                Vec3(1.25, -1.2, 0.55), Vec3(0.42, -0.2, 0.05), Vec3(0, 0, 1), 35 * Pi / 180));
             flexfold::PlateDecorationOptions d;
             d.colorByDeflection = true;
             d.deflectionRange_m = 0.002;
@@ -175,16 +175,16 @@ int main(int argc, char** argv) {
         double maxResidual = 0, maxWork = 0, maxRodError = 0, maxEndError = 0;
         double minFold = 1e9, maxFold = -1e9;
         const int reports = std::max(1, int(std::lround(duration / 0.05)));
-        std::printf("    t [s]  crank [deg]  fold [deg]  w_tip [mm]  rod error [m]  energy residual [J]\n");
+        std::printf(
+            "    t [s]  crank [deg]  fold [deg]  w_tip [mm]  rod error [m]  energy residual [J]\n");
         for (int k = 0; k <= reports; ++k) {
             if (k > 0) ts.stepTo(duration * k / reports);
             system.realize(st, Stage::Acceleration);
             const double fold = wing.getHingeAngle(st, 1) * 180 / Pi;
-            const double rodError =
-                std::abs((crank.findStationLocationInGround(st, pin_B) -
-                          end.getBody().getBodyOriginLocation(st))
-                             .norm() -
-                         rodLength);
+            const double rodError = std::abs((crank.findStationLocationInGround(st, pin_B) -
+                                              end.getBody().getBodyOriginLocation(st))
+                                                 .norm() -
+                                             rodLength);
             const double residual = balance(st) - B0;
             maxRodError = std::max(maxRodError, rodError);
             maxEndError = std::max(maxEndError, end.calcPositionError(st));
@@ -194,21 +194,22 @@ int main(int argc, char** argv) {
             maxFold = std::max(maxFold, fold);
             if (k % 5 == 0)
                 std::printf("  %7.3f  %11.2f  %10.3f  %10.4f  %13.3g  %19.3g\n", st.getTime(),
-                            crank.getOneQ(st, 0) * 180 / Pi, fold,
-                            1e3 * wing.calcTipDeflection(st), rodError, residual);
+                            crank.getOneQ(st, 0) * 180 / Pi, fold, 1e3 * wing.calcTipDeflection(st),
+                            rodError, residual);
         }
         std::printf("simulated %g s: %d steps; fold angle from %.2f to %.2f deg\n", duration,
                     integ.getNumStepsTaken(), minFold, maxFold);
         std::printf("constraint errors: rod max %.3g m, plate-point frame max %.3g, plate %.3g m\n",
                     maxRodError, maxEndError, plate.calcConstraintError(st));
-        std::printf("energy balance: max |E - E0 - W_motion - W_constraint| = %.3g J "
-                    "(largest |W_motion| %.4f J)\n",
-                    maxResidual, maxWork);
+        std::printf(
+            "energy balance: max |E - E0 - W_motion - W_constraint| = %.3g J "
+            "(largest |W_motion| %.4f J)\n",
+            maxResidual, maxWork);
 #ifdef FLEXFOLD_HAVE_RENDER
         if (frames) {
             const std::string sheet = imageDir + "/contact-sheet.png";
-            flexfold::makeContactSheet(
-                flexfold::pickContactSheetFrames(frames->getFramePaths(), 8), 4, 240, sheet);
+            flexfold::makeContactSheet(flexfold::pickContactSheetFrames(frames->getFramePaths(), 8),
+                                       4, 240, sheet);
             std::printf("wrote %d frames and %s\n", frames->getNumFrames(), sheet.c_str());
         }
 #endif

@@ -224,11 +224,11 @@ ScenarioSpec readScenarioDocument(const toml::table& root, const std::string& fi
     ScenarioSpec sp;
     sp.fileName = file;
     TableReader top(root, file, "");
-    checkKeysAndAngleUnits(root, top,
-                           {"description", "model", "fidelity", "modes", "damping_ratio",
-                            "duration_s", "report_interval_s", "initial_deflection", "integrator",
-                            "gravity", "hinges", "loads", "supports", "springs", "output",
-                            "frames"});
+    checkKeysAndAngleUnits(
+        root, top,
+        {"description", "model", "fidelity", "modes", "damping_ratio", "duration_s",
+         "report_interval_s", "initial_deflection", "integrator", "gravity", "hinges", "loads",
+         "supports", "springs", "output", "frames"});
     sp.description = top.getFreeString("description", "");
     if (!top.has("model"))
         throw std::invalid_argument(file +
@@ -383,8 +383,9 @@ ScenarioSpec readScenarioDocument(const toml::table& root, const std::string& fi
             s.restLength_m = r.getDouble("rest_length_m", 0.0, Range::nonNegative(), "m");
             s.damping_N_s_m = r.getDouble("damping_N_s_m", 0.0, Range::nonNegative(), "N s/m");
             if (!(s.stiffness_N_m > 0) && !(s.damping_N_s_m > 0))
-                r.fail("stiffness_N_m", "a spring with no stiffness and no damping does nothing; "
-                                        "allowed: stiffness_N_m > 0 or damping_N_s_m > 0");
+                r.fail("stiffness_N_m",
+                       "a spring with no stiffness and no damping does nothing; "
+                       "allowed: stiffness_N_m > 0 or damping_N_s_m > 0");
             sp.springs.push_back(s);
         }
     }

@@ -162,12 +162,14 @@ TEST(PlateAttachmentsFile, BadMassesAreRefusedWithTheValueAndTheReason) {
                     {"x_m = 0.3", "0 <= value <= 0.2"});
     expectWingError("[[outer.masses]]\nx_m = 0.1\ny_m = 0.1\nmass_kg = 0\n",
                     {"mass_kg = 0", "> 0"});
-    expectWingError("[[outer.masses]]\nx_m = 0.1\ny_m = 0.1\nmass_kg = 0.01\n"
-                    "inertia_kg_m2 = [1, 0, 0, 0, 0, 0]\n",
-                    {"inertia_kg_m2", "triangle"});
-    expectWingError("[[outer.masses]]\nx_m = 0.1\ny_m = 0.1\nmass_kg = 0.01\n"
-                    "offset_m = [0, 0]\n",
-                    {"offset_m", "3 numbers"});
+    expectWingError(
+        "[[outer.masses]]\nx_m = 0.1\ny_m = 0.1\nmass_kg = 0.01\n"
+        "inertia_kg_m2 = [1, 0, 0, 0, 0, 0]\n",
+        {"inertia_kg_m2", "triangle"});
+    expectWingError(
+        "[[outer.masses]]\nx_m = 0.1\ny_m = 0.1\nmass_kg = 0.01\n"
+        "offset_m = [0, 0]\n",
+        {"offset_m", "3 numbers"});
     expectWingError("[[outer.masses]]\nx_m = 0.1\ny_m = 0.1\nmas_kg = 0.01\n",
                     {"unknown key 'mas_kg'", "did you mean 'mass_kg'"});
     expectWingError("[[outer.masses]]\nx_m = 0.1\ny_m = 0.1\n", {"mass_kg"});
@@ -206,10 +208,11 @@ TEST(PlateAttachmentsFile, SupportsAreReadAndHoldThePointToTheConstraintToleranc
         // does on the held fold, which the projections onto the stiff
         // constrained motion absorb).
         EXPECT_LT(res.maxAbsEnergyResidual_J, 2e-4 * freeRes.energyScale_J) << extra;
-        std::printf("  energy: max |residual| %.3g J, scale %.3g J (free run %.3g J), actuator "
-                    "work %.3g J\n",
-                    res.maxAbsEnergyResidual_J, res.energyScale_J, freeRes.energyScale_J,
-                    res.actuatorWork_J);
+        std::printf(
+            "  energy: max |residual| %.3g J, scale %.3g J (free run %.3g J), actuator "
+            "work %.3g J\n",
+            res.maxAbsEnergyResidual_J, res.energyScale_J, freeRes.energyScale_J,
+            res.actuatorWork_J);
         std::printf("support %s: max position error %.3g m, fold %.4g deg (free %.4g deg)\n",
                     spec.supports[0].ball ? "ball" : "point-in-plane", maxError,
                     res.finalAngles_deg.at(1), freeAngle);
@@ -237,9 +240,10 @@ TEST(PlateAttachmentsFile, BadSupportsAreRefusedWithTheValueAndTheReason) {
     expectScenarioError("[[supports]]\nkind = \"pin\"\nx_m = 0.1\ny_m = 0.2\n",
                         {"kind = 'pin'", "point-in-plane", "ball"});
     expectScenarioError("[[supports]]\nkind = \"ball\"\nx_m = 0.1\ny_m = 0.2\n", {"station_m"});
-    expectScenarioError("[[supports]]\nkind = \"ball\"\nx_m = 0.1\ny_m = 0.2\n"
-                        "station_m = [0, 0, 0]\nnormal = [0, 0, 1]\n",
-                        {"normal", "only for kind = \"point-in-plane\""});
+    expectScenarioError(
+        "[[supports]]\nkind = \"ball\"\nx_m = 0.1\ny_m = 0.2\n"
+        "station_m = [0, 0, 0]\nnormal = [0, 0, 1]\n",
+        {"normal", "only for kind = \"point-in-plane\""});
     expectScenarioError(head + "x_m = 0.1\ny_m = 0.2\nheigth_m = 0\n",
                         {"unknown key 'heigth_m'", "did you mean 'height_m'"});
     try {
@@ -257,8 +261,8 @@ TEST(PlateAttachmentsFile, SpringsAreReadAndTheirEnergyAndDampingCloseTheBalance
     auto spring = [](double k, double c) {
         return "[[springs]]\nx_m = 0.2\ny_m = 0.2\nto = \"ground\"\nstation_m = [0.65, -0.2, "
                "0.1]\nstiffness_N_m = " +
-               std::to_string(k) + "\nrest_length_m = 0.05\ndamping_N_s_m = " +
-               std::to_string(c) + "\n";
+               std::to_string(k) + "\nrest_length_m = 0.05\ndamping_N_s_m = " + std::to_string(c) +
+               "\n";
     };
     const ScenarioSpec spec = parseScenarioText(scenarioText(spring(40, 0.3)), "test.toml", ".");
     ASSERT_EQ(spec.springs.size(), 1u);
@@ -283,10 +287,11 @@ TEST(PlateAttachmentsFile, SpringsAreReadAndTheirEnergyAndDampingCloseTheBalance
         } else {
             EXPECT_EQ(r.dampingLoss_J, 0.0);
         }
-        std::printf("spring c = %g: fold %.4g deg (bare %.4g), damping loss %.3g J, max |residual| "
-                    "%.3g J of scale %.3g J\n",
-                    c, r.finalAngles_deg.at(1), r0.finalAngles_deg.at(1), r.dampingLoss_J,
-                    r.maxAbsEnergyResidual_J, r.energyScale_J);
+        std::printf(
+            "spring c = %g: fold %.4g deg (bare %.4g), damping loss %.3g J, max |residual| "
+            "%.3g J of scale %.3g J\n",
+            c, r.finalAngles_deg.at(1), r0.finalAngles_deg.at(1), r.dampingLoss_J,
+            r.maxAbsEnergyResidual_J, r.energyScale_J);
     }
 }
 

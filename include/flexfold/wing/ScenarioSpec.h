@@ -1,8 +1,8 @@
 #pragma once
 /** @file
  * A scenario: one folding wing on Ground with its actuation, gravity, loads,
- * integrator and outputs, as read from a scenario file (TOML). Format:
- * docs/file-formats.md ("Scenario files"); every problem in a file is a
+ * supports and springs at outer-plate points, integrator and outputs, as read from a scenario file
+ * (TOML). Format: docs/file-formats.md ("Scenario files"); every problem in a file is a
  * std::invalid_argument naming the file, line, table, key, value and what
  * is allowed. Angles are in degrees in files, radians in the structs.
  *

@@ -24,7 +24,8 @@ struct FoldingWingFileSpec {
 };
 
 /** Reads a folding-wing model file ([inner] panel, [outer.planform],
- * [outer.material], [outer.basis]); checks that the panels meet (root chord
+ * [outer.material], [outer.basis], and the bodies the outer plate carries,
+ * [[outer.masses]], into PlateModelOptions::carriedMasses); checks that the panels meet (root chord
  * of the outer plate = tip chord of the inner panel). */
 FoldingWingFileSpec loadFoldingWingFile(const std::string& path);
 FoldingWingFileSpec parseFoldingWingText(const std::string& text, const std::string& fileName);

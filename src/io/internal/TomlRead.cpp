@@ -448,8 +448,7 @@ bool TableReader::has(const std::string& key) const {
     return node(key) != nullptr;
 }
 
-std::vector<TableReader> TableReader::getTableArray(const std::string& key,
-                                                    std::size_t maxCount) {
+std::vector<TableReader> TableReader::getTableArray(const std::string& key, std::size_t maxCount) {
     declare(key);
     std::vector<TableReader> out;
     const toml::node* n = node(key);
@@ -458,13 +457,14 @@ std::vector<TableReader> TableReader::getTableArray(const std::string& key,
     const toml::array* a = n->as_array();
     if (!a) failType(key, expected);
     if (a->size() > maxCount)
-        fail(key, std::to_string(a->size()) + " tables; allowed: at most " +
-                      std::to_string(maxCount));
+        fail(key,
+             std::to_string(a->size()) + " tables; allowed: at most " + std::to_string(maxCount));
     for (std::size_t i = 0; i < a->size(); ++i) {
         const toml::table* t = a->get(i)->as_table();
         if (!t)
             fail(key, "element " + std::to_string(i + 1) + " is not a table; expected " + expected);
-        out.push_back(TableReader(t, fileName_, childPath(path_, key) + "[" + std::to_string(i) + "]"));
+        out.push_back(
+            TableReader(t, fileName_, childPath(path_, key) + "[" + std::to_string(i) + "]"));
     }
     return out;
 }
@@ -689,9 +689,9 @@ std::pair<double, double> readPlatePoint(TableReader& r, const Planform& pf,
                                          const std::string& rootEdgeUse) {
     const double x = r.getDouble("x_m", Range::closed(0, pf.span_m), "m");
     if (!rootEdgeUse.empty() && x == 0)
-        r.fail("x_m", "on the clamped root edge x = 0, where the plate does not move: " +
-                          rootEdgeUse + " cannot be there; allowed: 0 < x_m <= " +
-                          formatNumber(pf.span_m) + " m");
+        r.fail("x_m",
+               "on the clamped root edge x = 0, where the plate does not move: " + rootEdgeUse +
+                   " cannot be there; allowed: 0 < x_m <= " + formatNumber(pf.span_m) + " m");
     const double y = r.getDouble("y_m", Range::any(), "m");
     if (!pf.contains(x, y, 1e-9))
         r.fail("y_m", "the point (" + formatNumber(x) + ", " + formatNumber(y) +

@@ -1098,9 +1098,9 @@ TEST(PlatePointSupport, SupportsOnAFreeFloatingSystemConserveMomentumAndEnergy) 
         const PlatePointSupport plane =
             PlatePointSupport::pointInPlane(plate, xe, ye, other, Vec3(0, 0, 1), 0);
         State s = system.realizeTopology();
-        hub.setUToFitVelocity(s, Vec3(0.1, 0.05, -0.2));
+        hub.setUToFitLinearVelocity(s, Vec3(0.1, 0.05, -0.2));
         hub.setUToFitAngularVelocity(s, Vec3(0.3, -0.2, 0.5));
-        other.setUToFitVelocity(s, Vec3(0.2, -0.1, 0.3));
+        other.setUToFitLinearVelocity(s, Vec3(0.2, -0.1, 0.3));
         other.setUToFitAngularVelocity(s, Vec3(-0.4, 0.1, 0.2));
         system.realize(s, Stage::Velocity);
         system.project(s, 1e-12);

@@ -41,7 +41,6 @@ if(TARGET flexfold_render)
 endif()
 
 set(FLEXFOLD_SLOW_TESTS
-  PublicHeaders.CompileAfterUsingNamespaceSimTK
   FlexiblePlate.EnergyIsConservedInUndampedNonlinearSwing
   FlexiblePlate.MomentumIsConservedOnAFreeBody
   FoldingWing.TorqueWorkEqualsTheChangeOfEnergyUndamped
@@ -124,7 +123,10 @@ add_test(NAME PublicHeaders.CompileAfterUsingNamespaceSimTK
     -DWORK_DIR=${PROJECT_BINARY_DIR}/public-headers -DCXX=${CMAKE_CXX_COMPILER}
     "-DINCLUDES=${Simbody_INCLUDE_DIR}|${_eigen_inc}"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/build/PublicHeaders.cmake)
-set_tests_properties(PublicHeaders.CompileAfterUsingNamespaceSimTK PROPERTIES TIMEOUT 1800)
+# Labelled slow (about a minute per ten headers): the first CI step runs it,
+# the sanitizer step leaves it out (it compiles, it runs nothing).
+set_tests_properties(PublicHeaders.CompileAfterUsingNamespaceSimTK PROPERTIES TIMEOUT 1800
+  LABELS slow)
 
 # The layers of docs/architecture.md: no source or header includes a header of
 # a layer above its own.

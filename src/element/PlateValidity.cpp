@@ -122,13 +122,14 @@ PlateValidityMonitor::PlateValidityMonitor(const FlexiblePlate& plate,
 
 PlateValidity PlateValidityMonitor::check(const SimTK::State& state,
                                           const PlateValidity* previous) const {
-    // Below Position the amplitudes, deflection and constraint error are not
-    // known: a verdict would be made up (it used to say "valid").
-    if (state.getSystemStage() < SimTK::Stage::Position)
+    // Below Model the plate's coordinates are not known: a verdict would be
+    // made up (it used to say "valid"). The rate checks need Velocity and are
+    // made only when the State is realized that far.
+    if (state.getSystemStage() < SimTK::Stage::Model)
         throw std::logic_error(
             std::string("PlateValidityMonitor::check: the State is realized only to ") +
             state.getSystemStage().getName() +
-            " stage; realize it to Position at least (Velocity for the checks that use rates)");
+            " stage; realize it to Model at least (Velocity for the checks that use rates)");
     PlateValidity v;
     v.time_s = state.getTime();
     if (n_ == 0) {

@@ -287,7 +287,9 @@ TEST(PlateCoordinates, RandomisingTheOtherCoordinatesKeepsThePlateAtRest) {
     State all = s;
     for (int i = 0; i < all.getNQ(); ++i) all.updQ()[i] = U(rng);
     c.system.realize(all, Stage::Position);
-    const PlateValidity bad = monitor.check(all);
+    // Given the check before the q were written (at the same time, at rest),
+    // the jump the rates do not explain gets the hint.
+    const PlateValidity bad = monitor.check(all, &v);
     EXPECT_EQ(bad.verdict, PlateValidityVerdict::Invalid) << bad.message;
     EXPECT_GT(bad.deflectionRatio, 1.0);
     EXPECT_THAT(bad.message, HasSubstr("ownsQ"));

@@ -88,7 +88,7 @@ TEST(FlexiblePlateTraps, LoadsAddedAfterRealizeTopologyAndNonUnitDirectionsAreRe
                 HasSubstr("realizeTopology"));
 }
 
-TEST(FlexiblePlateTraps, TheValidityMonitorRefusesAStateBelowPosition) {
+TEST(FlexiblePlateTraps, TheValidityMonitorRefusesAStateBelowModel) {
     // It used to answer "valid" for a State realized only to Topology.
     const auto model = squarePlate(4, 3);
     for (Fidelity f : {Fidelity::Rigid, Fidelity::Linear, Fidelity::Nonlinear}) {
@@ -99,7 +99,10 @@ TEST(FlexiblePlateTraps, TheValidityMonitorRefusesAStateBelowPosition) {
         FlexiblePlate p(h.forces, h.body, model, o);
         State s = h.sys.realizeTopology();
         const flexfold::PlateValidityMonitor monitor(p);
-        EXPECT_THAT(messageOf<std::logic_error>([&] { monitor.check(s); }),
+        State topologyOnly = s;
+        topologyOnly.invalidateAll(Stage::Model);
+        ASSERT_EQ(topologyOnly.getSystemStage(), Stage::Topology);
+        EXPECT_THAT(messageOf<std::logic_error>([&] { monitor.check(topologyOnly); }),
                     HasSubstr("realized only to Topology stage"))
             << toString(f);
         h.sys.realize(s, Stage::Velocity);

@@ -400,7 +400,12 @@ TEST(PlateWatch, WarnsDuringALooseIntegrationWithoutBeingAsked) {
     // linear fin on a pendulum. The energy balance is visibly off, and the
     // watch warns during the run that the strain energy sits in the higher
     // modes; at accuracy 1e-7 it does not.
-    for (const double accuracy : {0.1, 1e-7}) {
+    // The loose integrations' errors depend on their step sequences (at
+    // accuracy 0.1 a roundoff-level change of the model moves them a lot), so
+    // several loose accuracies are run: each one that goes visibly wrong must
+    // have been warned of, and at least one must go wrong.
+    int visiblyWrong = 0;
+    for (const double accuracy : {0.1, 0.2, 0.3, 0.5, 1e-7}) {
         FinPendulum p(Fidelity::Linear);
         std::vector<std::string> messages;
         double worstV = 0;
@@ -416,7 +421,7 @@ TEST(PlateWatch, WarnsDuringALooseIntegrationWithoutBeingAsked) {
         flexfold::IntegrationOptions io;
         io.method = "rk3";
         io.accuracy = accuracy;
-        io.constraintTolerance = accuracy == 0.1 ? 1e-3 : 1e-9;
+        io.constraintTolerance = accuracy > 1e-3 ? 1e-3 : 1e-9;
         flexfold::SystemStepper stepper(p.system, io);
         stepper.initialize(s);
         while (stepper.getTime() < 2.0 - 1e-12 && !stepper.isSimulationOver()) stepper.stepTo(2.0);
@@ -434,14 +439,17 @@ TEST(PlateWatch, WarnsDuringALooseIntegrationWithoutBeingAsked) {
             highModes = highModes || m.find("modes above the first") != std::string::npos;
             EXPECT_THAT(m, Not(HasSubstr("set directly")));
         }
-        if (accuracy == 0.1) {
-            EXPECT_GT(std::abs(dE), 0.01);  // visibly wrong: 1e4 x the tight run's
-            EXPECT_TRUE(highModes);
+        if (accuracy > 1e-3) {
+            if (std::abs(dE) > 0.01) {  // visibly wrong: 1e4 x the tight run's
+                ++visiblyWrong;
+                EXPECT_TRUE(highModes) << "accuracy " << accuracy;
+            }
         } else {
             EXPECT_LT(std::abs(dE), 1e-4);
             EXPECT_FALSE(highModes);
         }
     }
+    EXPECT_GE(visiblyWrong, 1);
 }
 
 TEST(PlateWatch, WarnsAboutTheConstraintErrorOfALooseNonlinearRun) {

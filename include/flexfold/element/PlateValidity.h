@@ -127,7 +127,7 @@ public:
      * `previous`, a check of the same plate at an earlier time, enables the
      * test for coordinates written between the checks (throws
      * std::invalid_argument if it holds another number of modes). */
-    /** Throws std::logic_error for a State realized below Position. */
+    /** Throws std::logic_error for a State realized below Model. */
     PlateValidity check(const SimTK::State& state, const PlateValidity* previous = nullptr) const;
 
     /** The verdict and message of measured values (a check's) against the

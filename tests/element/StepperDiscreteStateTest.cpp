@@ -59,18 +59,21 @@ void setHeld(const GeneralForceSubsystem& forces, DiscreteVariableIndex ix, Stat
     Value<double>::updDowncast(forces.updDiscreteVariable(s, ix)) = v;
 }
 
-struct HeldModel {
+// A mass kMass on a slider with a spring kSpring to Ground.
+struct SpringSlider {
     MultibodySystem sys;
     SimbodyMatterSubsystem matter{sys};
     GeneralForceSubsystem forces{sys};
-    MobilizedBody::Slider slider;
+    MobilizedBody::Slider slider{matter.Ground(), Transform(),
+                                 Body::Rigid(MassProperties(kMass, Vec3(0), Inertia(1))),
+                                 Transform()};
+    SpringSlider() { Force::MobilityLinearSpring(forces, slider, MobilizerQIndex(0), kSpring, 0); }
+};
+
+struct HeldModel : SpringSlider {
     DiscreteVariableIndex ix;
     HeldForce* held = nullptr;
     HeldModel(double gain, Stage invalidates, double initial) {
-        slider = MobilizedBody::Slider(matter.Ground(), Transform(),
-                                       Body::Rigid(MassProperties(kMass, Vec3(0), Inertia(1))),
-                                       Transform());
-        Force::MobilityLinearSpring(forces, slider, MobilizerQIndex(0), kSpring, 0);
         held = new HeldForce(slider, forces, ix, invalidates, initial);
         held->gain = gain;
         Force::Custom(forces, held);
@@ -238,13 +241,11 @@ TEST(StepperDiscreteState, AForceDisabledByAnEventHandlerStaysDisabled) {
     double ve = -x0 * e * (w0 * w0 / wd) * std::sin(wd * t1);
     oscillate(0, tEnd - t1, xe, ve);
     for (const IntegrationOptions& o : everyMethod(1e-8)) {
-        MultibodySystem sys;
-        SimbodyMatterSubsystem matter(sys);
-        GeneralForceSubsystem forces(sys);
-        MobilizedBody::Slider sl(matter.Ground(), Transform(),
-                                 Body::Rigid(MassProperties(kMass, Vec3(0), Inertia(1))),
-                                 Transform());
-        Force::MobilityLinearSpring(forces, sl, MobilizerQIndex(0), kSpring, 0);
+        SpringSlider model;
+        MultibodySystem& sys = model.sys;
+        SimbodyMatterSubsystem& matter = model.matter;
+        GeneralForceSubsystem& forces = model.forces;
+        const MobilizedBody::Slider& sl = model.slider;
         Force::MobilityLinearDamper damper(forces, sl, MobilizerUIndex(0), c);
         sys.addEventHandler(new Disable(damper));
         State s = sys.realizeTopology();
@@ -263,13 +264,11 @@ TEST(StepperDiscreteState, AutoUpdateMeasuresAreUpdatedEveryStep) {
     // x0 w, reached at the first quarter period.
     const double x0 = 0.1, tEnd = 1.0, w = std::sqrt(kSpring / kMass);
     for (IntegrationOptions o : everyMethod(1e-8)) {
-        MultibodySystem sys;
-        SimbodyMatterSubsystem matter(sys);
-        GeneralForceSubsystem forces(sys);
-        MobilizedBody::Slider sl(matter.Ground(), Transform(),
-                                 Body::Rigid(MassProperties(kMass, Vec3(0), Inertia(1))),
-                                 Transform());
-        Force::MobilityLinearSpring(forces, sl, MobilizerQIndex(0), kSpring, 0);
+        SpringSlider model;
+        MultibodySystem& sys = model.sys;
+        SimbodyMatterSubsystem& matter = model.matter;
+        GeneralForceSubsystem& forces = model.forces;
+        const MobilizedBody::Slider& sl = model.slider;
         const Measure speed = sliderMeasure(matter, sl, 1);
         Measure::MaxAbs peak(matter, speed);
         State s = sys.realizeTopology();
@@ -298,13 +297,11 @@ TEST(StepperDiscreteState, DelayedFeedbackAgreesWithRungeKuttaMerson) {
     // auto-update discrete variable. Reference: RK-Merson at 1e-10.
     const double gain = 30.0, tau = 0.05, x0 = 0.1, tEnd = 2.0;
     auto finalX = [&](IntegrationOptions o) {
-        MultibodySystem sys;
-        SimbodyMatterSubsystem matter(sys);
-        GeneralForceSubsystem forces(sys);
-        MobilizedBody::Slider sl(matter.Ground(), Transform(),
-                                 Body::Rigid(MassProperties(kMass, Vec3(0), Inertia(1))),
-                                 Transform());
-        Force::MobilityLinearSpring(forces, sl, MobilizerQIndex(0), kSpring, 0);
+        SpringSlider model;
+        MultibodySystem& sys = model.sys;
+        SimbodyMatterSubsystem& matter = model.matter;
+        GeneralForceSubsystem& forces = model.forces;
+        const MobilizedBody::Slider& sl = model.slider;
         const Measure x = sliderMeasure(matter, sl, 0);
         Measure::Delay delayed(matter, x, tau);
         Measure::Scale force(matter, -gain, delayed);

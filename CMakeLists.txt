@@ -32,7 +32,11 @@ option(FLEXFOLD_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(FLEXFOLD_BUILD_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
 
 if(FLEXFOLD_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # Every UBSan check halts, except the invalid-bool load: Simbody 3.7 copies an
+  # uninitialised Value<bool> cache entry of its own (tests/sanitizers/ubsan.supp
+  # says which), so that one check recovers and is suppressed for SimTK::Value<bool> only.
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined -fsanitize-recover=bool)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -51,7 +55,8 @@ set(FLEXFOLD_WARNINGS -Wall -Wextra -Wpedantic -Wshadow=local -Wnon-virtual-dtor
 # no source includes a header of a layer above its own.
 #
 #   util  <  element  <  io  <  wing  <  studies  <  references
-#                 \________ render (util, element only)
+#     \           \________ render (util, element only)
+#      \__ integration (util only; used from wing up)
 #   scenes: studies and render (the pictures of scenarios and studies)
 function(flexfold_add_layer layer)
   cmake_parse_arguments(L "" "" "PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
@@ -84,9 +89,12 @@ target_include_directories(flexfold_util SYSTEM PUBLIC ${Simbody_INCLUDE_DIR})
 target_compile_options(flexfold_util PUBLIC -UNDEBUG)
 target_link_libraries(flexfold_util PUBLIC ${Simbody_LIBRARIES})
 flexfold_add_layer(element PUBLIC_DEPS flexfold_util Eigen3::Eigen)
+# Time stepping of any Simbody System (SystemStepper, GeneralizedAlphaStepper):
+# Simbody only, beside element.
+flexfold_add_layer(integration PUBLIC_DEPS flexfold_util)
 flexfold_add_layer(io PUBLIC_DEPS flexfold_element
   PRIVATE_DEPS tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
-flexfold_add_layer(wing PUBLIC_DEPS flexfold_io
+flexfold_add_layer(wing PUBLIC_DEPS flexfold_io flexfold_integration
   PRIVATE_DEPS tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 flexfold_add_layer(studies PUBLIC_DEPS flexfold_wing
   PRIVATE_DEPS tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)

@@ -1,7 +1,7 @@
 // One evaluation of the constrained accelerations u̇ = f(t, q, u) as
 // GeneralizedAlphaStepper makes it: realize(Acceleration) (Simbody rebuilds
 // and factors G M⁻¹ Gᵀ every time) against the fast path
-// (src/element/internal/ConstrainedAccelerations.h: realize(Dynamics), the
+// (src/integration/internal/ConstrainedAccelerations.h: realize(Dynamics), the
 // accelerations ignoring constraints, the multipliers refined with a factor of
 // G M⁻¹ Gᵀ kept from call to call; docs/integration.md, section 7).
 //
@@ -14,7 +14,7 @@
 //   BM_Lift_*:  the closed-loop lift of src/element/internal/LiftLinkage.h
 //               (two loop equations, a Motion, a plate with 4 modes);
 //               argument fidelity
-#include "element/internal/ConstrainedAccelerations.h"
+#include "integration/internal/ConstrainedAccelerations.h"
 #include "element/internal/LiftLinkage.h"
 #include "flexfold/element/FlexiblePlate.h"
 

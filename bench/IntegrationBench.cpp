@@ -24,7 +24,7 @@
 #include "element/internal/LiftLinkage.h"
 #include "element/internal/SpinHub.h"
 #include "flexfold/element/FlexiblePlate.h"
-#include "flexfold/element/SystemStepper.h"
+#include "flexfold/integration/SystemStepper.h"
 #include "flexfold/references/KaneSpinup.h"
 #include "flexfold/wing/FoldingWing.h"
 #include "flexfold/wing/Scenario.h"

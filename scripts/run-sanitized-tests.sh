@@ -4,7 +4,8 @@
 # and runs the CTest suite under them, all but the tests labelled "slow".
 # Any sanitizer report fails the test that triggered it (abort_on_error /
 # halt_on_error), so a green run is a clean run. Leak false positives from the uninstrumented Debian Simbody are
-# suppressed by tests/sanitizers/lsan.supp (each entry justified there).
+# suppressed by tests/sanitizers/lsan.supp, and its one piece of undefined behaviour
+# by tests/sanitizers/ubsan.supp (each entry justified there).
 #   usage: scripts/run-sanitized-tests.sh      (after scripts/setup.sh)
 #   env:   FLEXFOLD_ASAN_BUILD_DIR (default build-asan), FLEXFOLD_JOBS,
 #          FLEXFOLD_CTEST_ARGS (extra ctest arguments, e.g. "-R PlateModel"),
@@ -40,7 +41,7 @@ supp="$here/tests/sanitizers"
 # the ASan runtime is not first in its library list; every other program
 # links the runtime first anyway.
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:verify_asan_link_order=0"
-export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:suppressions=$supp/ubsan.supp"
 export LSAN_OPTIONS="suppressions=$supp/lsan.supp:print_suppressions=0"
 # Tests labelled "slow" in tests/CMakeLists.txt (long physics runs, 8-10x
 # slower under ASan) are left out: they run in the normal build. Every other

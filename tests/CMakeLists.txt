@@ -23,7 +23,7 @@ function(flexfold_add_test src)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 endfunction()
 
-foreach(layer util element io wing studies references cli build)
+foreach(layer util element integration io wing studies references cli build)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*Test.cpp)
   foreach(src ${sources})
     flexfold_add_test(${src} flexfold_references)

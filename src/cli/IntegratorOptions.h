@@ -3,7 +3,7 @@
  * The --integrator and --spectral-radius options of the commands that run
  * Simbody models with a SystemStepper (`spinup`, `compare-references`).
  */
-#include "flexfold/element/SystemStepper.h"
+#include "flexfold/integration/SystemStepper.h"
 
 #include <CLI/CLI.hpp>
 

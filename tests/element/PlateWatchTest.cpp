@@ -8,7 +8,7 @@
 #include "flexfold/element/PlateModel.h"
 #include "flexfold/element/PlateValidity.h"
 #include "flexfold/element/PlateWatch.h"
-#include "flexfold/element/SystemStepper.h"
+#include "flexfold/integration/SystemStepper.h"
 
 #include "SimTKsimbody.h"
 

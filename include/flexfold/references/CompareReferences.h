@@ -64,7 +64,7 @@
  * Throws std::invalid_argument for bad options (naming the value and the
  * allowed range). Units: SI.
  */
-#include "flexfold/element/SystemStepper.h"
+#include "flexfold/integration/SystemStepper.h"
 #include "flexfold/references/KaneSpinup.h"
 #include "flexfold/studies/Campbell.h"
 #include "flexfold/util/RunControl.h"

@@ -21,7 +21,7 @@
  */
 #include "flexfold/element/FlexiblePlate.h"
 #include "flexfold/element/PlateModel.h"
-#include "flexfold/element/SystemStepper.h"
+#include "flexfold/integration/SystemStepper.h"
 #include "flexfold/util/Gnuplot.h"
 #include "flexfold/util/RunControl.h"
 

@@ -12,7 +12,7 @@
  * by π about X. With this placement a positive hinge angle folds the tip
  * UP (towards +Z), as for the right wing of an aircraft.
  */
-#include "flexfold/element/SystemStepper.h"
+#include "flexfold/integration/SystemStepper.h"
 #include "flexfold/wing/TimeSignal.h"
 #include "flexfold/wing/WingFile.h"
 

@@ -4,7 +4,7 @@
 // plate): the hub schedule θ(t) as a Simbody Motion, the report times, and
 // the loop that steps to each report, records the tip deflection and stops
 // on divergence. Internal to the library.
-#include "flexfold/element/SystemStepper.h"
+#include "flexfold/integration/SystemStepper.h"
 #include "flexfold/references/KaneSpinup.h"
 
 #include "SimTKsimbody.h"

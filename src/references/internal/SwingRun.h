@@ -5,7 +5,7 @@
 // reporter and the stepping of a sampled run. The FlexiblePlate swing is also
 // what IntegrationBench times. Internal to the library.
 #include "flexfold/element/FlexiblePlate.h"
-#include "flexfold/element/SystemStepper.h"
+#include "flexfold/integration/SystemStepper.h"
 #include "flexfold/references/DirectModel.h"
 #include "flexfold/references/KaneSpinup.h"
 #include "references/internal/CompareScenario.h"

@@ -1,7 +1,7 @@
 #pragma once
 // The [integrator] table of a scenario file, and of a study file (which
 // overrides its base scenario's): keys and ranges in docs/file-formats.md.
-#include "flexfold/element/SystemStepper.h"
+#include "flexfold/integration/SystemStepper.h"
 
 #include <toml++/toml.h>
 

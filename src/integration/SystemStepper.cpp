@@ -1,8 +1,8 @@
-#include "flexfold/element/SystemStepper.h"
+#include "flexfold/integration/SystemStepper.h"
 
-#include "flexfold/element/GeneralizedAlphaStepper.h"
+#include "flexfold/integration/GeneralizedAlphaStepper.h"
 
-#include "element/internal/DiscreteState.h"
+#include "integration/internal/DiscreteState.h"
 
 #include "SimTKsimbody.h"
 
@@ -138,7 +138,7 @@ void SystemStepper::initialize(const SimTK::State& initial) {
         // Simbody's CPodesIntegrator takes several internal steps per call
         // and swaps the auto-update variables only between calls, so their
         // values (a Measure::Delay's history, a Measure::Maximum) come out
-        // wrong without a word (tests/element/StepperDiscreteStateTest.cpp).
+        // wrong without a word (tests/integration/StepperDiscreteStateTest.cpp).
         SimTK::State s = initial;
         d.system.realizeModel(s);
         const int n = internal::countAutoUpdateDiscreteVariables(s);

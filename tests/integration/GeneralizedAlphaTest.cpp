@@ -2,7 +2,7 @@
 // laws (energy), the scheme's own spectral radius, the constraint tolerance
 // and the plate's Ritz frequency.
 #include "flexfold/element/FlexiblePlate.h"
-#include "flexfold/element/GeneralizedAlphaStepper.h"
+#include "flexfold/integration/GeneralizedAlphaStepper.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

@@ -1,6 +1,6 @@
 // SystemStepper: every integration method advances a closed-form oscillator
 // through scheduled reports to the same answer; bad options are refused.
-#include "flexfold/element/SystemStepper.h"
+#include "flexfold/integration/SystemStepper.h"
 
 #include "SimTKsimbody.h"
 

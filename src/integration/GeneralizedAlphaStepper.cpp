@@ -1,7 +1,7 @@
-#include "flexfold/element/GeneralizedAlphaStepper.h"
+#include "flexfold/integration/GeneralizedAlphaStepper.h"
 
-#include "element/internal/ConstrainedAccelerations.h"
-#include "element/internal/DiscreteState.h"
+#include "integration/internal/ConstrainedAccelerations.h"
+#include "integration/internal/DiscreteState.h"
 
 #include <Eigen/Dense>
 

@@ -1,4 +1,4 @@
-#include "element/internal/ConstrainedAccelerations.h"
+#include "integration/internal/ConstrainedAccelerations.h"
 
 #include <algorithm>
 #include <cmath>

@@ -5,8 +5,8 @@
 // Measures (Maximum, Delay). References: the exact piecewise solutions of the
 // sampled and switched oscillators, the closed-form maximum speed, and
 // RK-Merson at a tight accuracy for the delayed feedback.
-#include "flexfold/element/GeneralizedAlphaStepper.h"
-#include "flexfold/element/SystemStepper.h"
+#include "flexfold/integration/GeneralizedAlphaStepper.h"
+#include "flexfold/integration/SystemStepper.h"
 
 #include "SimTKsimbody.h"
 

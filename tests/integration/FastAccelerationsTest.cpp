@@ -1,13 +1,13 @@
 // The generalized-alpha stepper's fast constrained accelerations
-// (src/element/internal/ConstrainedAccelerations.h) against Simbody's
+// (src/integration/internal/ConstrainedAccelerations.h) against Simbody's
 // realize(Acceleration) on a closed loop with prescribed motion, a free body
 // with a nonlinear plate and the flagship; trajectories with and without the
 // fast path; and the error control on the closed-loop lift against a tight
 // RK-Merson reference (docs/integration.md, section 7).
-#include "element/internal/ConstrainedAccelerations.h"
+#include "integration/internal/ConstrainedAccelerations.h"
 #include "element/internal/LiftLinkage.h"
 #include "flexfold/element/FlexiblePlate.h"
-#include "flexfold/element/GeneralizedAlphaStepper.h"
+#include "flexfold/integration/GeneralizedAlphaStepper.h"
 #include "flexfold/wing/Scenario.h"
 #include "flexfold/wing/ScenarioRun.h"
 

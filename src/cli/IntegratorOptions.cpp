@@ -36,13 +36,14 @@ void addIntegratorOptions(CLI::App& sub, IntegratorArgs& args, const Integration
 void applyIntegratorArgs(const IntegratorArgs& args, IntegrationOptions& options,
                          const std::string& command) {
     if (args.spectralRadiusOption && args.spectralRadiusOption->count() > 0 &&
-        args.method != "generalized-alpha")
+        args.method != "generalized-alpha" && args.method != "auto")
         throw std::invalid_argument(command +
                                     ": --spectral-radius applies to --integrator "
-                                    "generalized-alpha only, not to '" +
+                                    "generalized-alpha or auto only, not to '" +
                                     args.method + "'");
     options.method = args.method;
-    if (args.method == "generalized-alpha") options.spectralRadius = args.spectralRadius;
+    if (args.method == "generalized-alpha" || args.method == "auto")
+        options.spectralRadius = args.spectralRadius;
 }
 
 }  // namespace cli

@@ -100,6 +100,7 @@ void runScenarioCommand(const ScenarioCommandArgs& a) {
     std::printf("flexfold run: %s  %s  %d steps  wall %.1f s\n",
                 res.complete ? "complete" : "PARTIAL", toString(spec.fidelity), res.steps,
                 res.wallTime_s);
+    std::printf("  integrator: %s\n", res.methodSummary.c_str());
     std::printf("  max |w_tip| = %.4g mm at t = %.3f s; final angles",
                 1000 * res.maxAbsTipDeflection_m, res.timeOfMaxTipDeflection_s);
     for (double q : res.finalAngles_deg) std::printf(" %.3f", q);

@@ -561,6 +561,14 @@ double GeneralizedAlphaStepper::getAccuracy() const {
 }
 
 void GeneralizedAlphaStepper::initialize(const State& initial) {
+    start(initial, true);
+}
+
+void GeneralizedAlphaStepper::resume(const State& state) {
+    start(state, false);
+}
+
+void GeneralizedAlphaStepper::start(const State& initial, bool fresh) {
     Impl& d = *impl_;
     d.initialized = false;
     d.over = false;
@@ -578,19 +586,24 @@ void GeneralizedAlphaStepper::initialize(const State& initial) {
         d.sys.realize(d.cur, Stage::Time);
         d.sys.prescribe(d.cur);
         d.sys.project(d.cur, d.constraintTolerance());
-        SimTK::HandleEventsOptions ho(d.constraintTolerance());
-        SimTK::HandleEventsResults hr;
-        Array_<EventId> none;
-        d.sys.handleEvents(d.cur, SimTK::Event::Cause::Initialization, none, ho, hr);
-        if (hr.getExitStatus() == SimTK::HandleEventsResults::Failed)
-            throw std::runtime_error("an initialization event handler failed: " + hr.getMessage());
-        if (hr.getExitStatus() == SimTK::HandleEventsResults::ShouldTerminate) d.over = true;
-        d.sys.realize(d.cur, Stage::Acceleration);
-        // As Simbody's integrators do: the auto-update discrete variables
-        // (Measure::Delay, Minimum, ...) take their first update values, which
-        // are then computed again from them.
-        d.cur.autoUpdateDiscreteVariables();
-        d.cur.invalidateAllCacheAtOrAbove(Stage::Instance);
+        if (fresh) {
+            SimTK::HandleEventsOptions ho(d.constraintTolerance());
+            SimTK::HandleEventsResults hr;
+            Array_<EventId> none;
+            d.sys.handleEvents(d.cur, SimTK::Event::Cause::Initialization, none, ho, hr);
+            if (hr.getExitStatus() == SimTK::HandleEventsResults::Failed)
+                throw std::runtime_error("an initialization event handler failed: " +
+                                         hr.getMessage());
+            if (hr.getExitStatus() == SimTK::HandleEventsResults::ShouldTerminate) d.over = true;
+            d.sys.realize(d.cur, Stage::Acceleration);
+            // As Simbody's integrators do: the auto-update discrete variables
+            // (Measure::Delay, Minimum, ...) take their first update values,
+            // which are then computed again from them.
+            d.cur.autoUpdateDiscreteVariables();
+            d.cur.invalidateAllCacheAtOrAbove(Stage::Instance);
+        }
+        // resume: the State is one a step of another method ended with; its
+        // auto-update values are swapped in at the start of the next step.
         d.sys.realize(d.cur, Stage::Acceleration);
     } catch (const std::invalid_argument&) {
         throw;
@@ -611,7 +624,7 @@ void GeneralizedAlphaStepper::initialize(const State& initial) {
     d.fast = d.wantFast && multibody && d.nz == 0 && d.numAutoUpdate == 0;
     d.matter = d.ca.getMatter();
     d.udotFast.resize(d.nu);
-    d.fastEvals = 0;
+    if (fresh) d.fastEvals = 0;
     const int m = d.m;
     for (Eigen::VectorXd* v : {&d.a, &d.aNew, &d.fN, &d.fPrev, &d.x, &d.r, &d.dx, &d.F})
         v->setZero(m);
@@ -627,17 +640,21 @@ void GeneralizedAlphaStepper::initialize(const State& initial) {
     d.hNewton = kInf;
     d.hFactored = -1;
     d.restartHistory();
-    d.steps = d.attempts = d.errFails = d.convFails = d.newtonIters = d.jacEvals =
-        d.factorizations = 0;
-    d.realizations = d.reportStates = d.projections = 0;
+    if (fresh) {
+        d.steps = d.attempts = d.errFails = d.convFails = d.newtonIters = d.jacEvals =
+            d.factorizations = 0;
+        d.realizations = d.reportStates = d.projections = 0;
+    }
     d.h = d.hFixed > 0 ? d.hFixed : d.hInit > 0 ? d.hInit : 1e-4;
     if (d.hMax > 0) d.h = std::min(d.h, d.hMax);
     d.initialized = true;
-    // Reports due at the initial time.
-    double t0r = kInf;
-    Array_<EventId> ids;
-    d.sys.calcTimeOfNextScheduledReport(d.cur, t0r, ids, true);
-    if (t0r <= d.cur.getTime()) d.sys.reportEvents(d.cur, SimTK::Event::Cause::Scheduled, ids);
+    if (fresh) {  // reports due at the initial time (resume: already given)
+        double t0r = kInf;
+        Array_<EventId> ids;
+        d.sys.calcTimeOfNextScheduledReport(d.cur, t0r, ids, true);
+        if (t0r <= d.cur.getTime())
+            d.sys.reportEvents(d.cur, SimTK::Event::Cause::Scheduled, ids);
+    }
     d.findNextScheduled();
 }
 

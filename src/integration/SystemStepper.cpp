@@ -23,8 +23,8 @@ std::string num(double v) {
 }  // namespace
 
 const std::vector<std::string>& integrationMethodNames() {
-    static const std::vector<std::string> names = {"rk-merson", "rk3",    "rk-feldberg",
-                                                   "cpodes",    "verlet", "generalized-alpha"};
+    static const std::vector<std::string> names = {
+        "auto", "rk-merson", "rk3", "rk-feldberg", "cpodes", "verlet", "generalized-alpha"};
     return names;
 }
 
@@ -54,6 +54,9 @@ void IntegrationOptions::validate() const {
 std::string IntegrationOptions::describe() const {
     return method +
            (method == "generalized-alpha" ? " (rho_inf " + num(spectralRadius) + ")" : "") +
+           (method == "auto" ? " (rk-merson or generalized-alpha, rho_inf " +
+                                   num(spectralRadius) + ", chosen by measured cost)"
+                             : "") +
            " at accuracy " + num(accuracy) +
            (interpolateReports ? "" : ", steps ended at the reports");
 }
@@ -65,6 +68,35 @@ IntegrationOptions IntegrationOptions::forMethod(const std::string& method) {
     return o;
 }
 
+namespace {
+
+// The automatic choice (method "auto"; docs/integration.md, "The automatic
+// choice"). Its cost unit is one evaluation of the accelerations:
+// a realize(Acceleration), a factorization of generalized-alpha's Newton
+// matrix, or 0.6 of a fast-path evaluation (its measured cost relative to a
+// realization, docs/integration.md section 7). Counting, not timing, keeps a
+// run's trajectory independent of the machine's load.
+constexpr int kWarmupSteps = 8;         // steps after a hand-over, not measured
+constexpr int kProbeSteps = 24;         // measured steps of a probe
+// A stay lasts until the method staying has spent kStayCost times what the
+// last probe of the other cost (so probes cost at most 1/kStayCost of a run),
+// doubled each time a probe confirms the choice, up to 2^kMaxStayDoublings.
+constexpr double kStayCost = 16;
+constexpr int kMaxStayDoublings = 4;
+constexpr double kSwitchRatio = 1.2;    // hysteresis: the other must be this much cheaper
+constexpr double kFastEvaluationCost = 0.6;
+// Generalized-alpha runs at accuracy / kGaAccuracyFactor: at equal accuracy
+// its error is 3-50x RK-Merson's on the models measured (its estimate is a
+// local position error of a second-order method; docs/integration.md), so
+// with the factor the two choices deliver errors within about an order of
+// magnitude of each other for the accuracy the user asked.
+constexpr double kGaAccuracyFactor = 100;
+
+enum Method { kRK = 0, kGA = 1 };
+const char* const kNames[2] = {"rk-merson", "generalized-alpha"};
+
+}  // namespace
+
 struct SystemStepper::Impl {
     explicit Impl(const SimTK::System& s) : system(s) {}
     const SimTK::System& system;
@@ -75,11 +107,202 @@ struct SystemStepper::Impl {
     int stepLimit = 0;
     bool initialized = false;
 
+    // ---- the automatic choice
+    bool isAuto = false;
+    bool gaUsable = true;     // false: the System has what generalized-alpha cannot take
+    std::string gaUnusable;   // why
+    Method active = kRK;
+    bool gaStarted = false;   // resumed at least once
+    double gaNextStep = 0;    // its predicted step when it was last handed over
+    enum class Phase { ProbeFirst, ProbeSecond, Stay, Reprobe } phase = Phase::ProbeFirst;
+    long windowSteps = 0;     // steps taken in this window (warm-up included)
+    double windowT0 = 0, windowCost0 = 0;
+    double windowStartCost = 0;  // cost at the window's start (warm-up included)
+    double probeCost[2] = {0, 0};  // what the last probe of each method cost
+    double rate[2] = {0, 0};  // cost per simulated second, last measured
+    int stayDoublings = 0;
+    std::vector<MethodSegment> segments;
+
     void check(const char* what) const {
         if (!initialized)
             throw std::logic_error(std::string("SystemStepper::") + what +
                                    ": call initialize() first");
     }
+    bool gaActive() const { return ga && (!isAuto || active == kGA); }
+
+    long stepsOf(Method m) const {
+        return m == kGA ? (gaStarted || !isAuto ? ga->getNumStepsTaken() : 0)
+                        : long(integ->getNumStepsTaken());
+    }
+    double costOf(Method m) const {
+        if (m == kGA)
+            return gaStarted ? double(ga->getNumRealizations() + ga->getNumFactorizations()) +
+                                   kFastEvaluationCost * double(ga->getNumFastEvaluations())
+                             : 0.0;
+        return double(integ->getNumRealizations());
+    }
+    double time() const { return gaActive() ? ga->getTime() : integ->getTime(); }
+    const SimTK::State& state() const { return gaActive() ? ga->getState() : integ->getState(); }
+
+    void startWindow(Phase p) {
+        phase = p;
+        windowSteps = 0;
+        windowT0 = time();
+        windowCost0 = windowStartCost = costOf(active);
+    }
+    // After the warm-up: the window's measured part starts here.
+    void restartMeasure() {
+        windowT0 = time();
+        windowCost0 = costOf(active);
+    }
+    // Steps still to take before the window can end (at least 1 once it
+    // may end: a stay is ended by its cost).
+    long windowStepsLeft() const {
+        const long left = long(kWarmupSteps + kProbeSteps) - windowSteps;
+        if (phase != Phase::Stay) return std::max(0L, left);
+        if (left > 0) return left;
+        const Method other = active == kRK ? kGA : kRK;
+        const double budget = kStayCost * double(1 << stayDoublings) * probeCost[other];
+        if (costOf(active) - windowStartCost >= budget) return 0;
+        return 16;  // look again after these
+    }
+    void openSegment(const std::string& role) {
+        MethodSegment g;
+        g.method = kNames[active];
+        g.role = role;
+        g.start_s = g.end_s = time();
+        g.steps0_ = stepsOf(active);
+        g.cost0_ = costOf(active);
+        segments.push_back(g);
+    }
+    void closeSegment() {
+        if (segments.empty()) return;
+        MethodSegment& g = segments.back();
+        g.end_s = time();
+        g.steps = stepsOf(active) - g.steps0_;
+        g.evaluations = costOf(active) - g.cost0_;
+    }
+
+    // Hands the run to `to` at the current State; false: not at a point where
+    // it can be handed over (an interpolated state, or a report or event due
+    // now, which the receiving method would repeat), so try after a step.
+    bool handOver(Method to, const std::string& role) {
+        if (to == active) return true;
+        if (active == kRK) {
+            if (integ->isStateInterpolated()) return false;
+        } else {
+            const SimTK::State& s = ga->getState();
+            double tr = SimTK::Infinity, te = SimTK::Infinity;
+            SimTK::Array_<SimTK::EventId> ids;
+            system.calcTimeOfNextScheduledReport(s, tr, ids, true);
+            system.calcTimeOfNextScheduledEvent(s, te, ids, true);
+            if (tr <= s.getTime() || te <= s.getTime()) return false;
+        }
+        closeSegment();
+        if (to == kGA) {
+            const SimTK::State s = integ->getState();
+            const double h = gaStarted && gaNextStep > 0 ? gaNextStep
+                                                         : integ->getPreviousStepSizeTaken();
+            if (h > 0) ga->setInitialStepSize(options.maxStep_s > 0 ? std::min(h, options.maxStep_s) : h);
+            ga->resume(s);
+            gaStarted = true;
+        } else {
+            gaNextStep = ga->getPredictedNextStepSize();
+            integ->updAdvancedState() = ga->getState();
+            integ->reinitialize(SimTK::Stage::Time, false);
+        }
+        active = to;
+        openSegment(role);
+        return true;
+    }
+
+    // The decision at the end of a window.
+    void endOfWindow() {
+        const double dt = time() - windowT0;
+        if (dt > 0) rate[active] = (costOf(active) - windowCost0) / dt;
+        if (phase != Phase::Stay) probeCost[active] = costOf(active) - windowStartCost;
+        const Method other = active == kRK ? kGA : kRK;
+        switch (phase) {
+        case Phase::ProbeFirst:  // RK measured; now generalized-alpha
+            if (handOver(kGA, "probe")) startWindow(Phase::ProbeSecond);
+            break;
+        case Phase::ProbeSecond: {  // both measured: the cheaper stays
+            const Method best = rate[kGA] < rate[kRK] ? kGA : kRK;
+            if (handOver(best, "chosen")) {
+                if (best == kGA && !segments.empty()) segments.back().role = "chosen";
+                stayDoublings = 0;
+                startWindow(Phase::Stay);
+            }
+            break;
+        }
+        case Phase::Stay:  // look at the other again
+            if (handOver(other, "probe")) startWindow(Phase::Reprobe);
+            break;
+        case Phase::Reprobe: {  // active is the probed one; `other` had stayed
+            const bool cheaper = rate[active] * kSwitchRatio < rate[other];
+            if (cheaper) {
+                if (!segments.empty()) segments.back().role = "chosen";
+                stayDoublings = 0;
+                startWindow(Phase::Stay);
+            } else if (handOver(other, "chosen")) {
+                stayDoublings = std::min(stayDoublings + 1, kMaxStayDoublings);
+                startWindow(Phase::Stay);
+            }
+            break;
+        }
+        }
+    }
+
+    // One chunk of the active method towards t, at most `maxSteps` steps.
+    void advanceActive(double t, int maxSteps) {
+        if (active == kGA) {
+            ga->setInternalStepLimit(maxSteps);
+            try {
+                ga->stepTo(t);
+            } catch (const std::runtime_error& e) {
+                // generalized-alpha failed (its step fell below the minimum):
+                // RK-Merson takes over from its last accepted State for good.
+                gaUsable = false;
+                gaUnusable = std::string("generalized-alpha failed at t = ") +
+                             num(ga->getTime()) + " s (" + e.what() + ")";
+                closeSegment();
+                gaNextStep = 0;
+                integ->updAdvancedState() = ga->getState();
+                integ->reinitialize(SimTK::Stage::Time, false);
+                active = kRK;
+                openSegment("fallback");
+            }
+        } else {
+            integ->setInternalStepLimit(maxSteps);
+            ts->stepTo(t);
+        }
+    }
+
+    void autoStepTo(double t) {
+        long stepsHere = 0;
+        while (time() < t && !over()) {
+            const long before = stepsOf(active);
+            int chunk = 1 << 20;
+            if (gaUsable) chunk = int(std::max(1L, windowStepsLeft()));
+            if (stepLimit > 0) chunk = int(std::min<long>(chunk, stepLimit - stepsHere));
+            const Method was = active;
+            advanceActive(t, chunk);
+            if (active != was) {  // a fallback
+                continue;
+            }
+            const long took = stepsOf(active) - before;
+            stepsHere += took;
+            if (gaUsable) {
+                const long w0 = windowSteps;
+                windowSteps += took;
+                if (w0 < kWarmupSteps && windowSteps >= kWarmupSteps) restartMeasure();
+                if (windowStepsLeft() == 0) endOfWindow();
+            }
+            if (stepLimit > 0 && stepsHere >= stepLimit) return;
+            if (took == 0 && !gaActive()) return;  // a report or event: let the caller see it
+        }
+    }
+    bool over() const { return gaActive() ? ga->isSimulationOver() : integ->isSimulationOver(); }
 };
 
 SystemStepper::SystemStepper(const SimTK::System& system, const IntegrationOptions& options)
@@ -89,18 +312,19 @@ SystemStepper::SystemStepper(const SimTK::System& system, const IntegrationOptio
     d.options = options;
     const double ctol =
         options.constraintTolerance > 0 ? options.constraintTolerance : options.accuracy;
-    if (options.method == "generalized-alpha") {
+    d.isAuto = options.method == "auto";
+    if (options.method == "generalized-alpha" || d.isAuto) {
         d.ga = std::make_unique<GeneralizedAlphaStepper>(system);
         d.ga->setSpectralRadius(options.spectralRadius);
-        d.ga->setAccuracy(options.accuracy);
+        d.ga->setAccuracy(d.isAuto ? options.accuracy / kGaAccuracyFactor : options.accuracy);
         d.ga->setConstraintTolerance(ctol);
         if (options.maxStep_s > 0) d.ga->setMaximumStepSize(options.maxStep_s);
         d.ga->setAllowInterpolation(options.interpolateReports);
         d.ga->setUseFastAccelerations(options.fastAccelerations);
-        return;
+        if (!d.isAuto) return;
     }
     using namespace SimTK;
-    if (options.method == "rk-merson")
+    if (options.method == "rk-merson" || d.isAuto)
         d.integ = std::make_unique<RungeKuttaMersonIntegrator>(system);
     else if (options.method == "rk3")
         d.integ = std::make_unique<RungeKutta3Integrator>(system);
@@ -125,6 +349,7 @@ void SystemStepper::setInternalStepLimit(int steps) {
         throw std::invalid_argument("internal step limit " + std::to_string(steps) +
                                     " must be >= 0");
     impl_->stepLimit = steps;
+    if (impl_->isAuto) return;  // autoStepTo counts them
     if (impl_->ga)
         impl_->ga->setInternalStepLimit(steps);
     else
@@ -150,16 +375,45 @@ void SystemStepper::initialize(const SimTK::State& initial) {
                 "...), which Simbody's CPodes integrator does not update at its internal "
                 "steps; use rk-merson, rk-feldberg, rk3, verlet or generalized-alpha");
     }
-    if (d.ga)
-        d.ga->initialize(initial);
-    else
+    d.segments.clear();
+    if (d.isAuto) {
+        // RK-Merson starts every run (Initialization events and the reports at
+        // the initial time are its); generalized-alpha joins by resume().
+        d.active = kRK;
+        d.gaStarted = false;
+        d.gaNextStep = 0;
+        d.rate[0] = d.rate[1] = 0;
+        d.stayDoublings = 0;
+        d.probeCost[0] = d.probeCost[1] = 0;
         d.ts->initialize(initial);
+        const int triggers = d.integ->getState().getNEventTriggers();
+        d.gaUsable = triggers == 0;
+        d.gaUnusable = d.gaUsable ? ""
+                                  : "the System has " + std::to_string(triggers) +
+                                        " event trigger(s) (witness functions), which "
+                                        "generalized-alpha does not localize";
+        d.openSegment(d.gaUsable ? "probe" : "only");
+        d.startWindow(Impl::Phase::ProbeFirst);
+    } else if (d.ga) {
+        d.ga->initialize(initial);
+    } else {
+        d.ts->initialize(initial);
+    }
     d.initialized = true;
+    if (!d.isAuto) {
+        MethodSegment g;
+        g.method = d.options.method;
+        g.role = "only";
+        g.start_s = g.end_s = getTime();
+        d.segments.push_back(g);
+    }
 }
 
 void SystemStepper::stepTo(double t_s) {
     impl_->check("stepTo");
-    if (impl_->ga)
+    if (impl_->isAuto)
+        impl_->autoStepTo(t_s);
+    else if (impl_->ga)
         impl_->ga->stepTo(t_s);
     else
         impl_->ts->stepTo(t_s);
@@ -167,43 +421,111 @@ void SystemStepper::stepTo(double t_s) {
 
 double SystemStepper::getTime() const {
     impl_->check("getTime");
-    return impl_->ga ? impl_->ga->getTime() : impl_->integ->getTime();
+    return impl_->time();
 }
 
 const SimTK::State& SystemStepper::getState() const {
     impl_->check("getState");
-    return impl_->ga ? impl_->ga->getState() : impl_->integ->getState();
+    return impl_->state();
 }
 
 bool SystemStepper::isSimulationOver() const {
     if (!impl_->initialized) return false;
-    return impl_->ga ? impl_->ga->isSimulationOver() : impl_->integ->isSimulationOver();
+    return impl_->over();
 }
 
 std::string SystemStepper::getTerminationReason() const {
     if (!isSimulationOver()) return "";
-    if (impl_->ga) return "an event handler asked to terminate";
+    if (impl_->gaActive()) return "an event handler asked to terminate";
     return SimTK::Integrator::getTerminationReasonString(impl_->integ->getTerminationReason());
 }
 
 long SystemStepper::getNumStepsTaken() const {
-    if (!impl_->initialized) return 0;
-    return impl_->ga ? impl_->ga->getNumStepsTaken() : long(impl_->integ->getNumStepsTaken());
+    const Impl& d = *impl_;
+    if (!d.initialized) return 0;
+    if (d.isAuto) return d.stepsOf(kRK) + d.stepsOf(kGA);
+    return d.ga ? d.ga->getNumStepsTaken() : long(d.integ->getNumStepsTaken());
 }
 
 long SystemStepper::getNumRealizations() const {
-    if (!impl_->initialized) return 0;
-    return impl_->ga ? impl_->ga->getNumRealizations() + impl_->ga->getNumFastEvaluations()
-                     : long(impl_->integ->getNumRealizations());
+    const Impl& d = *impl_;
+    if (!d.initialized) return 0;
+    long n = 0;
+    if (d.ga && (!d.isAuto || d.gaStarted))
+        n += d.ga->getNumRealizations() + d.ga->getNumFastEvaluations();
+    if (d.integ) n += long(d.integ->getNumRealizations());
+    return n;
 }
 
 long SystemStepper::getNumProjections() const {
-    if (!impl_->initialized) return 0;
-    return impl_->ga ? impl_->ga->getNumProjections() : long(impl_->integ->getNumProjections());
+    const Impl& d = *impl_;
+    if (!d.initialized) return 0;
+    long n = 0;
+    if (d.ga && (!d.isAuto || d.gaStarted)) n += d.ga->getNumProjections();
+    if (d.integ) n += long(d.integ->getNumProjections());
+    return n;
 }
 
 const IntegrationOptions& SystemStepper::getOptions() const {
     return impl_->options;
+}
+
+std::string SystemStepper::getMethodInUse() const {
+    const Impl& d = *impl_;
+    if (!d.isAuto) return d.options.method;
+    return kNames[d.active];
+}
+
+std::vector<SystemStepper::MethodSegment> SystemStepper::getMethodHistory() const {
+    const Impl& d = *impl_;
+    std::vector<MethodSegment> out = d.segments;
+    if (!d.initialized || out.empty()) return out;
+    MethodSegment& g = out.back();  // the open one, up to now
+    g.end_s = getTime();
+    if (d.isAuto) {
+        g.steps = d.stepsOf(d.active) - g.steps0_;
+        g.evaluations = d.costOf(d.active) - g.cost0_;
+    } else {
+        g.steps = getNumStepsTaken();
+        g.evaluations = double(getNumRealizations());
+    }
+    return out;
+}
+
+int SystemStepper::getNumMethodSwitches() const {
+    const std::vector<MethodSegment>& g = impl_->segments;
+    int n = 0;
+    for (size_t k = 1; k < g.size(); ++k) n += g[k].method != g[k - 1].method;
+    return n;
+}
+
+std::string SystemStepper::getAutomaticChoiceNote() const {
+    const Impl& d = *impl_;
+    if (!d.isAuto || d.gaUsable) return "";
+    return "auto: rk-merson only from here: " + d.gaUnusable;
+}
+
+std::string SystemStepper::describeMethodHistory() const {
+    const std::vector<MethodSegment> h = getMethodHistory();
+    if (!impl_->isAuto) return impl_->options.method;
+    // Time per method, and the chosen stretches (probes folded in).
+    double tGa = 0, tRk = 0;
+    for (const MethodSegment& g : h) (g.method == kNames[kGA] ? tGa : tRk) += g.end_s - g.start_s;
+    std::string out = "auto: rk-merson " + num(tRk) + " s, generalized-alpha " + num(tGa) +
+                      " s of simulated time; " + std::to_string(getNumMethodSwitches()) +
+                      " hand-over(s)";
+    std::string chosen;
+    std::string last;
+    for (const MethodSegment& g : h) {
+        if (g.role == "probe") continue;
+        if (g.method == last) continue;
+        chosen += (chosen.empty() ? "" : ", ") + g.method + " from " + num(g.start_s) + " s";
+        last = g.method;
+    }
+    if (!chosen.empty()) out += "; chosen: " + chosen;
+    const std::string note = getAutomaticChoiceNote();
+    if (!note.empty()) out += "; " + note;
+    return out;
 }
 
 }  // namespace flexfold

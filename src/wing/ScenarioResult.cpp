@@ -22,8 +22,21 @@ std::string ScenarioResult::toJson(const ScenarioSpec& spec) const {
     j["end_time_s"] = endTime_s;
     j["integrator"] = spec.integration.method;
     j["accuracy"] = spec.integration.accuracy;
-    if (spec.integration.method == "generalized-alpha")
+    if (spec.integration.method == "generalized-alpha" || spec.integration.method == "auto")
         j["spectral_radius"] = spec.integration.spectralRadius;
+    nlohmann::ordered_json hist = nlohmann::ordered_json::array();
+    for (const SystemStepper::MethodSegment& g : methodHistory) {
+        nlohmann::ordered_json h;
+        h["method"] = g.method;
+        h["role"] = g.role;
+        h["start_s"] = g.start_s;
+        h["end_s"] = g.end_s;
+        h["steps"] = g.steps;
+        hist.push_back(h);
+    }
+    j["method_history"] = hist;
+    j["method_switches"] = methodSwitches;
+    j["method_summary"] = methodSummary;
     j["interpolate_reports"] = spec.integration.interpolateReports;
     j["steps"] = steps;
     j["realizations"] = realizations;

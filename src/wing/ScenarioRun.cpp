@@ -219,6 +219,14 @@ ScenarioResult ScenarioRun::run(const ScenarioRunOptions& options) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
     res.steps = stepper ? int(stepper->getNumStepsTaken()) : 0;
     res.realizations = stepper ? stepper->getNumRealizations() : 0;
+    if (stepper) {
+        try {
+            res.methodHistory = stepper->getMethodHistory();
+            res.methodSwitches = stepper->getNumMethodSwitches();
+            res.methodSummary = stepper->describeMethodHistory();
+        } catch (const std::logic_error&) {  // never initialized
+        }
+    }
     res.rows = r.getRecorder().getNumRows();
     res.endTime_s = std::max(r.getLastTime(), 0.0);
     res.maxAbsTipDeflection_m = r.getMaxAbsTipDeflection();

@@ -176,7 +176,7 @@ ScenarioHinge readHinge(const toml::table& root, const std::string& file, const 
 }  // namespace
 
 IntegrationOptions defaultScenarioIntegration() {
-    IntegrationOptions o = IntegrationOptions::forMethod("generalized-alpha");
+    IntegrationOptions o = IntegrationOptions::forMethod("auto");
     o.interpolateReports = false;
     return o;
 }
@@ -205,9 +205,9 @@ void readIntegratorTable(const toml::table& root, const std::string& file, doubl
     if (o.maxStep_s > duration_s)
         r.fail("max_step_s", "longer than the run; allowed: 0 (unlimited) or <= duration_s = " +
                                  formatNumber(duration_s) + " s");
-    if (r.has("spectral_radius") && o.method != "generalized-alpha")
-        r.fail("spectral_radius",
-               "applies to method = \"generalized-alpha\" only (method is \"" + o.method + "\")");
+    if (r.has("spectral_radius") && o.method != "generalized-alpha" && o.method != "auto")
+        r.fail("spectral_radius", "applies to method = \"generalized-alpha\" or \"auto\" only (method is \"" +
+                                      o.method + "\")");
     o.spectralRadius =
         r.getDouble("spectral_radius", o.spectralRadius, Range::closed(0.0, 1.0), "");
     o.interpolateReports = r.getBool("interpolate_reports", o.interpolateReports);

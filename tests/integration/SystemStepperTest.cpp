@@ -73,7 +73,7 @@ TEST(SystemStepper, BadOptionsAreRefusedWithTheValue) {
     IntegrationOptions o;
     o.method = "euler";
     refuses(o,
-            "'euler' is not one of rk-merson, rk3, rk-feldberg, cpodes, verlet, generalized-alpha");
+            "'euler' is not one of auto, rk-merson, rk3, rk-feldberg, cpodes, verlet, generalized-alpha");
     o = IntegrationOptions();
     o.accuracy = std::nan("");
     refuses(o, "accuracy nan");

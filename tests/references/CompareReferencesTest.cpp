@@ -409,7 +409,7 @@ TEST(CompareReferencesCli, RefusesBadOptionsWithClearMessages) {
     r = runCli("compare-references --spectral-radius 0.5 --out " + dir + "/o");
     EXPECT_EQ(r.exitCode, 2);
     EXPECT_THAT(r.err, HasSubstr("compare-references: --spectral-radius applies to --integrator "
-                                 "generalized-alpha only, not to 'rk-merson'"));
+                                 "generalized-alpha or auto only, not to 'rk-merson'"));
     r = runCli("compare-references --integrator generalized-alpha --spectral-radius -0.1 --out " +
                dir + "/o");
     EXPECT_EQ(r.exitCode, 2);

@@ -580,7 +580,7 @@ TEST(SpinStudies, SpinupRefusesBadOptions) {
     refuses(o, "report interval 30");
     o = SpinupOptions();
     o.integration.method = "leapfrog";
-    refuses(o, "spin-up: integration method 'leapfrog' is not one of rk-merson");
+    refuses(o, "spin-up: integration method 'leapfrog' is not one of auto, rk-merson");
     o = SpinupOptions();
     o.integration.accuracy = 0.5;
     refuses(o, "spin-up: the integration accuracy 0.5 is outside the allowed range (0, 0.1]");
@@ -738,7 +738,7 @@ TEST(SpinStudiesCli, BadArgumentsExitWithCode2AndNameTheValue) {
         {"spinup --integrator generalized-alpha --spectral-radius 1.5 --out \"" + out + "\"",
          "--spectral-radius: rho_inf = 1.5 is outside the allowed range [0, 1]"},
         {"spinup --spectral-radius 0.5 --out \"" + out + "\"",
-         "--spectral-radius applies to --integrator generalized-alpha only, not to "
+         "--spectral-radius applies to --integrator generalized-alpha or auto only, not to "
          "'rk-merson'"},
         {"spinup --integrator generalized-alpha --accuracy 0.5 --out \"" + out + "\"",
          "integration accuracy 0.5"},

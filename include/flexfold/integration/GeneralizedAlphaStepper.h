@@ -135,6 +135,13 @@ public:
      * the statistics. Throws std::invalid_argument for a System with
      * triggered events or a State whose constraints cannot be satisfied. */
     void initialize(const SimTK::State& initial);
+    /** Continues a run from a State another method's step ended with (the
+     * automatic choice of SystemStepper hands a run over this way): as
+     * initialize(), but no Initialization events, no reports at its time
+     * (both were the other method's), no first swap of the auto-update
+     * discrete variables, and the statistics keep counting. The first step
+     * tries the size given to setInitialStepSize(). */
+    void resume(const SimTK::State& state);
 
     /** Advances to tFinal [s] (≥ getTime()), ending exactly there. Throws
      * std::runtime_error when a step fails at the minimum step size. */
@@ -172,6 +179,7 @@ public:
     bool isUsingFastAccelerations() const;
 
 private:
+    void start(const SimTK::State& state, bool fresh);
     struct Impl;
     std::unique_ptr<Impl> impl_;
 };

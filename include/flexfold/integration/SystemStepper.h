@@ -16,6 +16,29 @@
  * Maximum comes out wrong: initialize() refuses "cpodes" for a System that has
  * any (std::invalid_argument naming how many and the methods that can).
  *
+ * "auto", the default, chooses between RK-Merson (explicit, fourth order:
+ * cheap where the step is held by the accuracy of a large smooth motion) and
+ * generalized-alpha (implicit: cheap where the step of an explicit method is
+ * held by the stability of stiff, barely excited plate modes) by measuring
+ * both on the run itself: RK-Merson starts; after a short probe of each
+ * (8 steps' warm-up, 24 measured) the one with the lower cost per simulated
+ * second continues; once it has spent 16 times what the other's probe cost
+ * (32, 64, ... up to 256 times while the probes confirm it, so the probes
+ * cost at most 1/16 of a run) the other is probed again and takes over if it
+ * is 1.2x cheaper, so the choice follows the motion. Cost is counted, not timed: evaluations of
+ * the accelerations (realizations, Newton-matrix factorizations, 0.6 per
+ * fast-path evaluation), so a run is reproducible on any machine load.
+ * Generalized-alpha runs at accuracy / 100: at equal accuracy its error is
+ * 3-50x RK-Merson's on the models measured (docs/integration.md), so the
+ * accuracy keeps about the meaning it has for RK-Merson, Simbody's default. A hand-over
+ * continues from the last step's State (GeneralizedAlphaStepper::resume, or
+ * Simbody's Integrator::reinitialize), never at an interpolated state or at a
+ * report or event due at that instant, so no report or event is repeated or
+ * lost and the whole State (discrete variables, Measures) carries over. A
+ * System with event triggers runs RK-Merson only; if generalized-alpha fails,
+ * RK-Merson takes over for good (getAutomaticChoiceNote() says why).
+ * getMethodHistory() lists what ran when.
+ *
  * The accuracy means what each method means by it: Simbody's integrators
  * control a local error estimate of every state variable per step;
  * generalized-alpha controls the local position error
@@ -32,9 +55,11 @@
 namespace flexfold {
 
 struct IntegrationOptions {
-    /** "rk-merson", "rk3", "rk-feldberg", "cpodes", "verlet",
-     * "generalized-alpha". */
-    std::string method = "rk-merson";
+    /** "auto" (the default: RK-Merson or generalized-alpha, whichever the
+     * run's measured cost favours, switching as the motion changes; see
+     * SystemStepper), or a fixed method: "rk-merson", "rk3", "rk-feldberg",
+     * "cpodes", "verlet", "generalized-alpha". */
+    std::string method = "auto";
     double accuracy = 1e-6;          ///< (0, 1]
     double constraintTolerance = 0;  ///< [0, 1]; 0: = accuracy
     double maxStep_s = 0;            ///< largest step [s], ≥ 0; 0: unlimited
@@ -99,6 +124,35 @@ public:
     /** Constraint projections that changed the state. */
     long getNumProjections() const;
     const IntegrationOptions& getOptions() const;
+
+    /** A stretch of the run integrated by one method. */
+    struct MethodSegment {
+        std::string method;  ///< "rk-merson", "generalized-alpha", ...
+        /** "only" (a fixed method, or auto without generalized-alpha),
+         * "probe" (auto measuring a method's cost), "chosen" (auto running
+         * the cheaper one), "fallback" (after generalized-alpha failed). */
+        std::string role;
+        double start_s = 0, end_s = 0;
+        long steps = 0;
+        /** Cost in evaluations of the accelerations (auto's unit: a
+         * realization, a Newton-matrix factorization, or 0.6 of a fast-path
+         * evaluation; a fixed method: its realizations). */
+        double evaluations = 0;
+        long steps0_ = 0;       ///< internal: counters at the start
+        double cost0_ = 0;
+    };
+    /** The method that takes the next step ("auto" resolves to the one in use). */
+    std::string getMethodInUse() const;
+    /** Every stretch since initialize(), the last one up to getTime(). */
+    std::vector<MethodSegment> getMethodHistory() const;
+    /** Hand-overs from one method to another (auto only; 0 otherwise). */
+    int getNumMethodSwitches() const;
+    /** auto: "" or why generalized-alpha is not used (event triggers in the
+     * System, or it failed and RK-Merson took over). */
+    std::string getAutomaticChoiceNote() const;
+    /** One line for a run's output: the time each method integrated, the
+     * hand-overs and the chosen stretches; a fixed method: its name. */
+    std::string describeMethodHistory() const;
 
 private:
     struct Impl;

@@ -33,6 +33,11 @@ struct ScenarioResult {
     /** realize(Acceleration) calls of the integration (SystemStepper), not
      * counting the sampler's one per report. */
     long realizations = 0;
+    /** What integrated which stretch (one entry for a fixed method; the
+     * probes and chosen stretches of "auto"), and its one-line account. */
+    std::vector<SystemStepper::MethodSegment> methodHistory;
+    int methodSwitches = 0;
+    std::string methodSummary;
     int rows = 0;  ///< CSV rows
     double maxAbsTipDeflection_m = 0, timeOfMaxTipDeflection_s = 0;
     double finalTipDeflection_m = 0;

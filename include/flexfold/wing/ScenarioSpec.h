@@ -87,7 +87,8 @@ struct ScenarioSpec {
     double reportInterval_s = 0.01;
     /** The [integrator] table: method, accuracy, constraint tolerance,
      * largest step, spectral radius, interpolated reports (SystemStepper.h).
-     * Default: generalized-alpha, ρ∞ = 0.8, accuracy 1e-6, steps ended at
+     * Default: auto (RK-Merson or generalized-alpha by measured cost,
+     * SystemStepper.h), ρ∞ = 0.8, accuracy 1e-6, steps ended at
      * the report times (every CSV row a state the method computed, already
      * realized, so a sample costs no realization): the cheapest choice that
      * keeps the tip and hinge histories of the shipped scenarios within

@@ -6,6 +6,7 @@
 #include "flexfold/references/DirectModel.h"
 #include "flexfold/wing/FoldingWing.h"
 #include "references/internal/CompareScenario.h"
+#include "references/internal/FoldRun.h"
 #include "references/internal/SwingRun.h"
 #include "util/Require.h"
 #include "wing/internal/ScheduleMotion.h"
@@ -14,14 +15,6 @@ namespace flexfold {
 namespace internal {
 
 using namespace SimTK;
-
-namespace {
-
-struct FoldSetup {
-    SwingSetup run;      // the Kane beam, τ0, f, duration, report interval, integration
-    RigidPanel inner;    // beam-like inner panel
-    AngleSchedule root;  // θ1(t)
-};
 
 FoldSetup makeFoldSetup(const CompareReferencesOptions& o, const KaneBeam& beam) {
     FoldSetup f{{beam, o.foldTorque_N_m, o.foldFrequency_Hz, o.foldDuration_s, o.reportInterval_s,
@@ -63,6 +56,8 @@ Track foldWing(const FoldSetup& w, const std::shared_ptr<const PlateModel>& mode
     stepSystem(system, s, w.run, withPlateConstraintTolerance(w.run.integration), sample, h);
     return h;
 }
+
+namespace {
 
 Track foldSegments(const FoldSetup& w, int n, const IntegrationOptions& integration) {
     MultibodySystem system;

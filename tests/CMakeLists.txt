@@ -151,3 +151,14 @@ add_test(NAME ExampleLinkageFold.Runs
     -P ${CMAKE_CURRENT_SOURCE_DIR}/build/LinkageFoldExample.cmake)
 set_tests_properties(ExampleLinkageFold.Runs PROPERTIES TIMEOUT 600)
 add_dependencies(flexfold_tests ExampleLinkageFold)
+# The benchmark set of docs/integration.md, reduced (--quick, about a
+# minute): its CSV parses, every model and method ran, its errors are
+# measured against the references, its plot is written.
+if(FLEXFOLD_BUILD_BENCH)
+  add_test(NAME BenchmarkSet.QuickRunWritesItsTableAndPlot
+    COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:BenchmarkSetBench>
+      -DWORK_DIR=${PROJECT_BINARY_DIR}/benchmark-set-quick
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/build/BenchmarkSetQuick.cmake)
+  set_tests_properties(BenchmarkSet.QuickRunWritesItsTableAndPlot PROPERTIES TIMEOUT 600)
+  add_dependencies(flexfold_tests BenchmarkSetBench)
+endif()

@@ -32,6 +32,8 @@
 //
 //   build/bench/BenchmarkSetBench [--quick] [--models a,b] [--methods a,b] [--repeats N]
 //                                 [--max-wall S] [--csv FILE] [--plot FILE.png]
+//   build/bench/BenchmarkSetBench --from-csv FILE [--models a,b] [--plot FILE.png]
+// (--from-csv: no runs; the ratios and the plot of a CSV this program wrote.)
 //
 // Not a timed test: the figures are ratios measured in the same run.
 #include "element/internal/LiftLinkage.h"
@@ -55,6 +57,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <functional>
 #include <limits>
 #include <map>
@@ -575,6 +578,15 @@ flexfold::PlotOutcome makePlot(const std::vector<Entry>& rows,
             g << "EOD\n";
         }
     }
+    // One colour per method, the same in every panel (the order of first
+    // appearance in the rows, which is integrationMethodNames()'s).
+    std::vector<std::string> allMethods;
+    for (const Entry& r : rows)
+        if (std::find(allMethods.begin(), allMethods.end(), r.method) == allMethods.end())
+            allMethods.push_back(r.method);
+    auto colour = [&](const std::string& meth) {
+        return int(std::find(allMethods.begin(), allMethods.end(), meth) - allMethods.begin()) + 1;
+    };
     const int n = int(modelNames.size());
     const int cols = n <= 3 ? n : (n <= 4 ? 2 : (n <= 6 ? 3 : 4));
     const int lines = (n + cols - 1) / cols;
@@ -593,17 +605,65 @@ flexfold::PlotOutcome makePlot(const std::vector<Entry>& rows,
         g << "plot ";
         for (size_t i = 0; i < meths.size(); ++i)
             g << (i ? ", " : "") << blockName(m, meths[i])
-              << " using 1:2 with linespoints pt 7 ps 0.6 title " << flexfold::gnuplotQuote(meths[i]);
+              << " using 1:2 with linespoints lt " << colour(meths[i])
+              << " pt 7 ps 0.6 title " << flexfold::gnuplotQuote(meths[i]);
         g << "\n";
     }
     g << "unset multiplot\n";
     return flexfold::plotWithGnuplot(g.str(), png, 380 * cols, 330 * lines + 40);
 }
 
+// The rows of a CSV this program wrote (--from-csv); throws naming the file
+// and line of a malformed row.
+std::vector<Entry> readCsv(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw std::runtime_error("cannot read " + path);
+    std::string line;
+    std::getline(in, line);
+    std::vector<Entry> rows;
+    int n = 1;
+    auto number = [&](const std::string& v) {
+        if (v == "nan") return kNaN;
+        char* end = nullptr;
+        const double x = std::strtod(v.c_str(), &end);
+        if (end == v.c_str() || *end)
+            throw std::runtime_error(path + ":" + std::to_string(n) + ": '" + v +
+                                     "' is not a number");
+        return x;
+    };
+    while (std::getline(in, line)) {
+        ++n;
+        if (line.empty()) continue;
+        std::vector<std::string> f;
+        std::stringstream ss(line);
+        std::string e;
+        while (std::getline(ss, e, ',')) f.push_back(e);
+        if (line.back() == ',') f.push_back("");
+        if (f.size() != 12)
+            throw std::runtime_error(path + ":" + std::to_string(n) + ": " +
+                                     std::to_string(f.size()) + " fields, not 12");
+        Entry r;
+        r.model = f[0];
+        r.method = f[1];
+        r.accuracy = number(f[2]);
+        r.run.status = f[3];
+        r.run.wall = number(f[4]);
+        r.run.steps = long(number(f[5]));
+        r.run.realizations = long(number(f[6]));
+        r.run.rms = number(f[7]);
+        r.run.max = number(f[8]);
+        r.simulated = number(f[9]);
+        r.run.momentumDrift = number(f[10]);
+        r.run.why = f[11];
+        rows.push_back(r);
+    }
+    return rows;
+}
+
 [[noreturn]] void usage(const char* argv0, const std::string& why) {
     std::fprintf(stderr,
                  "error: %s\nusage: %s [--quick] [--models a,b] [--methods a,b] [--repeats N] "
-                 "[--max-wall S] [--csv FILE] [--plot FILE.png]\n",
+                 "[--max-wall S] [--csv FILE] [--plot FILE.png] [--from-csv FILE]\n",
                  why.c_str(), argv0);
     std::exit(2);
 }
@@ -632,7 +692,7 @@ double median(std::vector<double> v) {
 
 int main(int argc, char** argv) {
     int repeats = 3;
-    std::string csv, png, modelList, methodList;
+    std::string csv, png, modelList, methodList, fromCsv;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         auto value = [&]() -> std::string {
@@ -649,6 +709,8 @@ int main(int argc, char** argv) {
             csv = value();
         else if (a == "--plot")
             png = value();
+        else if (a == "--from-csv")
+            fromCsv = value();
         else if (a == "--repeats") {
             const std::string v = value();
             char* end = nullptr;
@@ -683,6 +745,30 @@ int main(int argc, char** argv) {
     if (gQuick) repeats = std::min(repeats, 1);
     if (gQuick && !gMaxWallGiven) gMaxWall = 5;
 
+    if (!fromCsv.empty()) {
+        // No runs: the ratios and the plot of an earlier run's CSV.
+        std::vector<Entry> rows;
+        try {
+            rows = readCsv(fromCsv);
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "error: %s\n", e.what());
+            return 1;
+        }
+        std::vector<std::string> present;
+        for (const std::string& m : modelNames)
+            for (const Entry& r : rows)
+                if (r.model == m) {
+                    present.push_back(m);
+                    break;
+                }
+        printRatios(rows, present);
+        if (!png.empty()) {
+            const flexfold::PlotOutcome p = makePlot(rows, present, png);
+            std::printf("plot: %s\n", p.message.c_str());
+            if (!p.written) return 1;
+        }
+        return 0;
+    }
     const int total = int(modelNames.size() * (1 + methods.size() * accuracies.size()));
     int done = 0;
     std::vector<Entry> rows;

@@ -4,7 +4,8 @@
 # the two quick accuracies; known statuses and numbers; for every model some
 # method at 1e-6 agreeing with the model's reference (a separate, tighter run)
 # to 0.1 % RMS of the peak; RK-Merson 1e-6 keeping the free spinning body's
-# angular momentum to 1e-4; the plot written. Then bad option values are
+# angular momentum to 1e-4; the plot written; the CSV read back by
+# --from-csv. Then bad option values are
 # refused with the value named.
 #   cmake -DBENCH=<program> -DWORK_DIR=<dir> -P BenchmarkSetQuick.cmake
 cmake_minimum_required(VERSION 3.16)
@@ -110,6 +111,18 @@ endforeach()
 foreach(need rk-merson@0.0001 rk-merson@1e-06 generalized-alpha@0.0001 generalized-alpha@1e-06)
   if(NOT need IN_LIST methods_${first})
     message(FATAL_ERROR "no row ${need}")
+  endif()
+endforeach()
+
+# The CSV read back (--from-csv): the same models' ratios, and the plot again.
+execute_process(COMMAND ${BENCH} --from-csv ${csv} --plot ${WORK_DIR}/again.png
+  RESULT_VARIABLE rc OUTPUT_VARIABLE again ERROR_VARIABLE err)
+if(NOT rc EQUAL 0 OR NOT EXISTS ${WORK_DIR}/again.png)
+  message(FATAL_ERROR "--from-csv failed (${rc}): ${err}")
+endif()
+foreach(m ${models})
+  if(NOT again MATCHES "\n${m}:\n")
+    message(FATAL_ERROR "--from-csv printed no ratios of ${m}")
   endif()
 endforeach()
 

@@ -200,6 +200,7 @@ Run runFlagship(const IntegrationOptions& io) {
     IntegrationOptions use = spec.integration;  // the file's settings ...
     use.method = io.method;                     // ... with the method and accuracy replaced
     use.accuracy = io.accuracy;
+    spec.integration = use;  // the runner's constraint check follows the accuracy
     return guarded([&](Run& r) {
         flexfold::ScenarioRun run(spec);
         const flexfold::FoldingWing* wing = &run.getWing();

@@ -477,10 +477,10 @@ void printRatios(const std::vector<Entry>& rows, const std::vector<std::string>&
                 }
             }
             if (!std::isfinite(tBest)) {
-                std::printf("  error %.0e: no fixed method reached it\n", E);
+                std::printf("  RMS error %.0e of the peak: no fixed method reached it\n", E);
                 continue;
             }
-            std::printf("  error %.0e: best fixed %s %.4g s;", E, best.c_str(), tBest);
+            std::printf("  RMS error %.0e of the peak: best fixed %s %.4g s;", E, best.c_str(), tBest);
             for (const std::string& meth : order) {
                 if (meth == best) continue;
                 const double t = timeAtError(curves[meth], E);

@@ -252,14 +252,19 @@ Run fromTrack(const fi::Track& h, Run& r) {
 }
 
 const std::shared_ptr<const flexfold::PlateModel>& kaneModel() {
-    static const std::shared_ptr<const flexfold::PlateModel> m = flexfold::KaneBeam().makePlateModel();
+    static const std::shared_ptr<const flexfold::PlateModel> m =
+        flexfold::KaneBeam().makePlateModel();
     return m;
 }
 
 Run runSwingModel(const IntegrationOptions& io) {
     const flexfold::CompareReferencesOptions c = compareOptions();
-    const fi::SwingSetup w{flexfold::KaneBeam(), c.swingTorque_N_m, c.swingFrequency_Hz,
-                           c.swingDuration_s,    c.reportInterval_s, c.accuracy,
+    const fi::SwingSetup w{flexfold::KaneBeam(),
+                           c.swingTorque_N_m,
+                           c.swingFrequency_Hz,
+                           c.swingDuration_s,
+                           c.reportInterval_s,
+                           c.accuracy,
                            io};
     return guarded([&](Run& r) {
         fromTrack(fi::swingFlexiblePlate(w, kaneModel(), flexfold::Fidelity::Nonlinear, 4), r);
@@ -306,14 +311,15 @@ Run runSpinning(const IntegrationOptions& io) {
         MultibodySystem system;
         SimbodyMatterSubsystem matter(system);
         GeneralForceSubsystem forces(system);
-        MobilizedBody::Free body(matter.Ground(), Transform(),
-                                 Body::Rigid(MassProperties(2.0, Vec3(0), Inertia(0.02, 0.01, 0.025))),
-                                 Transform());
+        MobilizedBody::Free body(
+            matter.Ground(), Transform(),
+            Body::Rigid(MassProperties(2.0, Vec3(0), Inertia(0.02, 0.01, 0.025))), Transform());
         const flexfold::Planform pf = flexfold::Planform::rectangle(0.4, 0.3);
         flexfold::PlateModelOptions pmo;
         pmo.spanwiseFunctions = 4;
         pmo.chordwiseFunctions = 3;
-        const auto model = std::make_shared<const flexfold::PlateModel>(pf, flexfold::Material(), pmo);
+        const auto model =
+            std::make_shared<const flexfold::PlateModel>(pf, flexfold::Material(), pmo);
         flexfold::FlexiblePlateOptions po;
         po.fidelity = flexfold::Fidelity::Nonlinear;
         po.numModes = 4;
@@ -434,7 +440,8 @@ double timeAtError(const std::vector<Point>& pts, double e) {
         const double lo = std::min(a.err, b.err), hi = std::max(a.err, b.err);
         if (!(lo < e && e < hi) || !(lo > 0)) continue;
         const double f = (std::log(e) - std::log(a.err)) / (std::log(b.err) - std::log(a.err));
-        best = std::min(best, std::exp(std::log(a.wall) + f * (std::log(b.wall) - std::log(a.wall))));
+        best =
+            std::min(best, std::exp(std::log(a.wall) + f * (std::log(b.wall) - std::log(a.wall))));
     }
     return best;
 }
@@ -480,7 +487,8 @@ void printRatios(const std::vector<Entry>& rows, const std::vector<std::string>&
                 std::printf("  RMS error %.0e of the peak: no fixed method reached it\n", E);
                 continue;
             }
-            std::printf("  RMS error %.0e of the peak: best fixed %s %.4g s;", E, best.c_str(), tBest);
+            std::printf("  RMS error %.0e of the peak: best fixed %s %.4g s;", E, best.c_str(),
+                        tBest);
             for (const std::string& meth : order) {
                 if (meth == best) continue;
                 const double t = timeAtError(curves[meth], E);
@@ -559,8 +567,7 @@ std::string blockName(const std::string& model, const std::string& method) {
 }
 
 flexfold::PlotOutcome makePlot(const std::vector<Entry>& rows,
-                               const std::vector<std::string>& modelNames,
-                               const std::string& png) {
+                               const std::vector<std::string>& modelNames, const std::string& png) {
     std::ostringstream g;
     // One data block per (model, method): wall time, RMS error [% of peak].
     std::map<std::string, std::vector<std::string>> methodsOf;
@@ -605,9 +612,8 @@ flexfold::PlotOutcome makePlot(const std::vector<Entry>& rows,
         }
         g << "plot ";
         for (size_t i = 0; i < meths.size(); ++i)
-            g << (i ? ", " : "") << blockName(m, meths[i])
-              << " using 1:2 with linespoints lt " << colour(meths[i])
-              << " pt 7 ps 0.6 title " << flexfold::gnuplotQuote(meths[i]);
+            g << (i ? ", " : "") << blockName(m, meths[i]) << " using 1:2 with linespoints lt "
+              << colour(meths[i]) << " pt 7 ps 0.6 title " << flexfold::gnuplotQuote(meths[i]);
         g << "\n";
     }
     g << "unset multiplot\n";
@@ -737,12 +743,14 @@ int main(int argc, char** argv) {
         if (std::find(allModels.begin(), allModels.end(), m) == allModels.end())
             usage(argv[0], "--models: '" + m + "' is not one of " + joined(allModels));
     const std::vector<std::string>& allMethods = flexfold::integrationMethodNames();
-    const std::vector<std::string> methods = methodList.empty() ? allMethods : splitList(methodList);
+    const std::vector<std::string> methods =
+        methodList.empty() ? allMethods : splitList(methodList);
     for (const std::string& m : methods)
         if (std::find(allMethods.begin(), allMethods.end(), m) == allMethods.end())
             usage(argv[0], "--methods: '" + m + "' is not one of " + joined(allMethods));
-    const std::vector<double> accuracies =
-        gQuick ? std::vector<double>{1e-4, 1e-6} : std::vector<double>{1e-4, 1e-5, 1e-6, 1e-7, 1e-8};
+    const std::vector<double> accuracies = gQuick
+                                               ? std::vector<double>{1e-4, 1e-6}
+                                               : std::vector<double>{1e-4, 1e-5, 1e-6, 1e-7, 1e-8};
     if (gQuick) repeats = std::min(repeats, 1);
     if (gQuick && !gMaxWallGiven) gMaxWall = 5;
 
@@ -777,9 +785,10 @@ int main(int argc, char** argv) {
     std::printf("benchmark set%s: models %s; methods %s; accuracies", gQuick ? " (--quick)" : "",
                 joined(modelNames).c_str(), joined(methods).c_str());
     for (double a : accuracies) std::printf(" %.0e", a);
-    std::printf("; wall time the median of %d run(s) (a run over 2 s is not repeated); "
-                "--max-wall %g s\n",
-                repeats, gMaxWall);
+    std::printf(
+        "; wall time the median of %d run(s) (a run over 2 s is not repeated); "
+        "--max-wall %g s\n",
+        repeats, gMaxWall);
     std::printf("%-9s %-18s %8s | %9s %8s %9s | %10s %10s | %s\n", "model", "method", "accuracy",
                 "wall_s", "steps", "realize", "rms/peak", "max/peak", "note");
     auto progress = [&](const std::string& what) {

@@ -158,12 +158,18 @@ struct SystemStepper::Impl {
     // Steps still to take before the window can end (at least 1 once it
     // may end: a stay is ended by its cost).
     long windowStepsLeft() const {
+        if (windowSteps < kWarmupSteps) return kWarmupSteps - windowSteps;  // then measure
         const long left = long(kWarmupSteps + kProbeSteps) - windowSteps;
         if (phase != Phase::Stay) return std::max(0L, left);
         if (left > 0) return left;
         const Method other = active == kRK ? kGA : kRK;
         const double budget = kStayCost * double(1 << stayDoublings) * probeCost[other];
         if (costOf(active) - windowStartCost >= budget) return 0;
+        // The method staying has become dearer than the other's last
+        // measured rate (the motion changed, or its probe was optimistic):
+        // look at the other now rather than at the end of the budget.
+        const double dt = time() - windowT0;
+        if (dt > 0 && (costOf(active) - windowCost0) / dt > kSwitchRatio * rate[other]) return 0;
         return 16;  // look again after these
     }
     void openSegment(const std::string& role) {

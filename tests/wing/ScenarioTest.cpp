@@ -299,11 +299,11 @@ TEST(Scenario, PlateLoadsDoTheWorkTheEnergyBalanceCounts) {
 }
 
 TEST(Scenario, IntegratorTableChoosesTheMethodAndItsDefaults) {
-    // No [integrator] keys: generalized-alpha at its default accuracy.
+    // No [integrator] keys: the automatic choice at the default accuracy.
     const std::string noTable = "description = \"t\"\nmodel = \"" + kModel +
                                 "\"\nduration_s = 0.2\n[frames]\nenabled = false\n";
     const ScenarioSpec d = parse(noTable);
-    EXPECT_EQ(d.integration.method, "generalized-alpha");
+    EXPECT_EQ(d.integration.method, "auto");
     EXPECT_EQ(d.integration.accuracy, 1e-6);
     EXPECT_EQ(d.integration.spectralRadius, 0.8);
     // A method without an accuracy takes the default accuracy.
@@ -314,6 +314,8 @@ TEST(Scenario, IntegratorTableChoosesTheMethodAndItsDefaults) {
         parse(noTable + "[integrator]\nmethod = \"generalized-alpha\"\nspectral_radius = 0.5\n");
     EXPECT_EQ(ga.integration.spectralRadius, 0.5);
     EXPECT_EQ(ga.integration.accuracy, 1e-6);
+    EXPECT_EQ(parse(noTable + "[integrator]\nspectral_radius = 0.6\n").integration.spectralRadius,
+              0.6);  // auto's generalized-alpha
     expectError(noTable + "[integrator]\nmethod = \"rk3\"\nspectral_radius = 0.5\n",
                 {"test.toml", "spectral_radius", "generalized-alpha", "rk3"});
     expectError(noTable + "[integrator]\nspectral_radius = 1.5\n",
@@ -434,15 +436,20 @@ TEST(Scenario, DefaultIntegrationAgreesWithAConvergedRun) {
     base.fidelity = Fidelity::Nonlinear;
     base.duration_s = 1.0;
     base.integration = ScenarioSpec().integration;  // the default
-    ASSERT_EQ(base.integration.method, "generalized-alpha");
-    std::vector<ScenarioSpec> specs(3, base);
+    ASSERT_EQ(base.integration.method, "auto");
+    // 0: the default, 1: RK-Merson at the same accuracy, 2: the reference,
+    // 3: generalized-alpha at the accuracy auto gives it (1e-6 / 100).
+    std::vector<ScenarioSpec> specs(4, base);
     specs[1].integration = IntegrationOptions::forMethod("rk-merson");
     specs[2].integration = IntegrationOptions::forMethod("rk-merson");
     specs[2].integration.accuracy = 1e-9;
+    specs[3].integration = IntegrationOptions::forMethod("generalized-alpha");
+    specs[3].integration.accuracy = 1e-8;
+    for (ScenarioSpec& sp : specs) sp.integration.interpolateReports = false;
     const std::vector<std::string> cols = {"theta2_deg", "tip_z_m", "w_tip_m"};
-    std::vector<std::vector<std::vector<double>>> h(3, std::vector<std::vector<double>>(3));
-    long realizations[3] = {0, 0, 0};
-    for (int k = 0; k < 3; ++k) {
+    std::vector<std::vector<std::vector<double>>> h(4, std::vector<std::vector<double>>(3));
+    long realizations[4] = {0, 0, 0, 0};
+    for (int k = 0; k < 4; ++k) {
         ScenarioRun run(specs[size_t(k)]);
         const std::string out = scratch() + "/default-integration-" + std::to_string(k);
         ScenarioRunOptions o;
@@ -450,7 +457,27 @@ TEST(Scenario, DefaultIntegrationAgreesWithAConvergedRun) {
         const ScenarioResult r = run.run(o);
         ASSERT_TRUE(r.complete) << r.failure;
         realizations[k] = r.realizations;
-        EXPECT_LT(std::abs(r.energyResidual_J), (k == 0 ? 1e-5 : 1e-7) * r.energyScale_J) << k;
+        EXPECT_LT(std::abs(r.energyResidual_J), (k == 0 || k == 3 ? 1e-5 : 1e-7) * r.energyScale_J)
+            << k;
+        if (k == 0) {  // summary.json says which method integrated which stretch
+            const nlohmann::json j = nlohmann::json::parse(readFile(out + "/summary.json"));
+            EXPECT_EQ(j["integrator"], "auto");
+            const nlohmann::json& hist = j["method_history"];
+            ASSERT_TRUE(hist.is_array());
+            ASSERT_GE(hist.size(), 2u);  // at least the two probes
+            EXPECT_EQ(hist[0]["method"], "rk-merson");
+            EXPECT_EQ(hist[0]["start_s"].get<double>(), 0.0);
+            EXPECT_NEAR(hist.back()["end_s"].get<double>(), 1.0, 1e-12);
+            long steps = 0;
+            for (size_t g = 0; g < hist.size(); ++g) {
+                if (g > 0) EXPECT_EQ(hist[g]["start_s"], hist[g - 1]["end_s"]) << g;
+                steps += hist[g]["steps"].get<long>();
+            }
+            EXPECT_EQ(steps, r.steps);
+            EXPECT_EQ(j["method_switches"].get<int>(), r.methodSwitches);
+            EXPECT_NE(j["method_summary"].get<std::string>().find("auto: rk-merson"),
+                      std::string::npos);
+        }
         std::istringstream csv(readFile(out + "/timeseries.csv"));
         std::string line;
         std::getline(csv, line);  // comment
@@ -471,7 +498,7 @@ TEST(Scenario, DefaultIntegrationAgreesWithAConvergedRun) {
         }
     }
     auto rmsError = [&](int k, size_t c) {
-        const std::vector<double>&a = h[size_t(k)][c], &ref = h[2][c];
+        const std::vector<double>&a = h[size_t(k)][c], &ref = h[2][c];  // 2: the reference
         EXPECT_EQ(a.size(), 101u);
         EXPECT_EQ(ref.size(), a.size());
         double peak = 0, sum = 0;
@@ -483,15 +510,18 @@ TEST(Scenario, DefaultIntegrationAgreesWithAConvergedRun) {
         return std::sqrt(sum / double(a.size())) / peak;
     };
     for (size_t c = 0; c < 2; ++c) EXPECT_LT(rmsError(0, c), 1e-3) << cols[c];
-    const double wGa = rmsError(0, 2), wRk = rmsError(1, 2);
-    EXPECT_LT(wGa, 2 * wRk);
+    // auto's error lies between its two methods' (it runs one or the other),
+    // and its cost is within 1.3x of the cheaper one.
+    const double wAuto = rmsError(0, 2), wRk = rmsError(1, 2), wGa = rmsError(3, 2);
+    EXPECT_LT(wAuto, 1.2 * std::max(wRk, wGa));
+    EXPECT_LT(wAuto, 1e-3);
     std::printf(
-        "[ integration ] default (generalized-alpha): theta2 %.2g %%, tip height %.2g %%, "
-        "w_tip %.2g %% RMS of the peak, %ld realizations; RK-Merson 1e-6: w_tip %.2g %%, "
-        "%ld realizations\n",
-        100 * rmsError(0, 0), 100 * rmsError(0, 1), 100 * wGa, realizations[0], 100 * wRk,
-        realizations[1]);
-    EXPECT_LT(realizations[0], realizations[1]);
+        "[ integration ] default (auto): theta2 %.2g %%, tip height %.2g %%, w_tip %.2g %% RMS "
+        "of the peak, %ld realizations; RK-Merson 1e-6: w_tip %.2g %%, %ld realizations; "
+        "generalized-alpha 1e-8: w_tip %.2g %%, %ld realizations\n",
+        100 * rmsError(0, 0), 100 * rmsError(0, 1), 100 * wAuto, realizations[0], 100 * wRk,
+        realizations[1], 100 * wGa, realizations[3]);
+    EXPECT_LT(double(realizations[0]), 1.3 * double(std::min(realizations[1], realizations[3])));
 }
 
 TEST(Scenario, InterruptedRunIsMarkedPartial) {

@@ -76,7 +76,8 @@ namespace {
 // matrix, or 0.6 of a fast-path evaluation (its measured cost relative to a
 // realization, docs/integration.md section 7). Counting, not timing, keeps a
 // run's trajectory independent of the machine's load.
-constexpr int kWarmupSteps = 8;         // steps after a hand-over, not measured
+constexpr int kWarmupSteps = 24;        // steps after a hand-over, not measured (generalized-alpha
+                                        // restarts with short steps for about 20)
 constexpr int kProbeSteps = 24;         // measured steps of a probe
 // A stay lasts until the method staying has spent kStayCost times what the
 // last probe of the other cost (so probes cost at most 1/kStayCost of a run),

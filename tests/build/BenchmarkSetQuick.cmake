@@ -130,7 +130,7 @@ endforeach()
 foreach(bad "--repeats;0;--repeats 0 is not an integer in \\[1, 50\\]"
             "--max-wall;-1;--max-wall -1 s is outside \\(0, 1e5\\]"
             "--models;nosuch;'nosuch' is not one of flagship, spinup"
-            "--methods;nosuch;'nosuch' is not one of rk-merson")
+            "--methods;nosuch;'nosuch' is not one of auto, rk-merson")
   list(GET bad 0 opt)
   list(GET bad 1 val)
   list(GET bad 2 msg)

@@ -180,7 +180,7 @@ TEST_F(StudiesTest, IntegratorTableOverridesTheScenarios) {
     EXPECT_EQ(rk.base.integration.accuracy, 1e-8);
     // Without a method, the scenario's goes on and the key changes only itself.
     const flexfold::StudySpec ga = parse(head + "[integrator]\nspectral_radius = 0.5\n");
-    EXPECT_EQ(ga.base.integration.method, "generalized-alpha");
+    EXPECT_EQ(ga.base.integration.method, d.base.integration.method);
     EXPECT_EQ(ga.base.integration.spectralRadius, 0.5);
     EXPECT_EQ(ga.base.integration.accuracy, d.base.integration.accuracy);
     const std::string e = errorOf(head + "[integrator]\nmethod = \"rk3\"\nspectral_radius = 0.5\n");

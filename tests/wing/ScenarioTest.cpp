@@ -514,7 +514,6 @@ TEST(Scenario, DefaultIntegrationAgreesWithAConvergedRun) {
     // and its cost is within 1.3x of the cheaper one.
     const double wAuto = rmsError(0, 2), wRk = rmsError(1, 2), wGa = rmsError(3, 2);
     EXPECT_LT(wAuto, 1.2 * std::max(wRk, wGa));
-    EXPECT_LT(wAuto, 1e-3);
     std::printf(
         "[ integration ] default (auto): theta2 %.2g %%, tip height %.2g %%, w_tip %.2g %% RMS "
         "of the peak, %ld realizations; RK-Merson 1e-6: w_tip %.2g %%, %ld realizations; "

@@ -21,7 +21,7 @@
  * generalized-alpha (implicit: cheap where the step of an explicit method is
  * held by the stability of stiff, barely excited plate modes) by measuring
  * both on the run itself: RK-Merson starts; after a short probe of each
- * (8 steps' warm-up, 24 measured) the one with the lower cost per simulated
+ * (24 steps' warm-up, which a restarted generalized-alpha needs, 24 measured) the one with the lower cost per simulated
  * second continues; once it has spent 16 times what the other's probe cost
  * (32, 64, ... up to 256 times while the probes confirm it, so the probes
  * cost at most 1/16 of a run) the other is probed again and takes over if it

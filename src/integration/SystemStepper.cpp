@@ -87,10 +87,10 @@ constexpr int kMaxStayDoublings = 4;
 constexpr double kSwitchRatio = 1.2;    // hysteresis: the other must be this much cheaper
 constexpr double kFastEvaluationCost = 0.6;
 // Generalized-alpha runs at accuracy / kGaAccuracyFactor: at equal accuracy
-// its error is 3-50x RK-Merson's on the models measured (its estimate is a
-// local position error of a second-order method; docs/integration.md), so
-// with the factor the two choices deliver errors within about an order of
-// magnitude of each other for the accuracy the user asked.
+// its error is 13-2000x RK-Merson's on the models measured (its estimate is
+// a local position error of a second-order method), at accuracy / 100 3-21x
+// (docs/integration.md section 9): with the factor the two choices deliver
+// errors within about an order of magnitude of each other.
 constexpr double kGaAccuracyFactor = 100;
 
 enum Method { kRK = 0, kGA = 1 };
@@ -196,7 +196,12 @@ struct SystemStepper::Impl {
     bool handOver(Method to, const std::string& role) {
         if (to == active) return true;
         if (active == kRK) {
-            if (integ->isStateInterpolated()) return false;
+            // An interpolated state is not a step end: the steps end at the
+            // report times until one does (then interpolation resumes).
+            if (integ->isStateInterpolated()) {
+                integ->setAllowInterpolation(false);
+                return false;
+            }
         } else {
             const SimTK::State& s = ga->getState();
             double tr = SimTK::Infinity, te = SimTK::Infinity;
@@ -213,6 +218,7 @@ struct SystemStepper::Impl {
             if (h > 0) ga->setInitialStepSize(options.maxStep_s > 0 ? std::min(h, options.maxStep_s) : h);
             ga->resume(s);
             gaStarted = true;
+            integ->setAllowInterpolation(options.interpolateReports);
         } else {
             gaNextStep = ga->getPredictedNextStepSize();
             integ->updAdvancedState() = ga->getState();

@@ -29,8 +29,9 @@
  * the accelerations (realizations, Newton-matrix factorizations, 0.6 per
  * fast-path evaluation), so a run is reproducible on any machine load.
  * Generalized-alpha runs at accuracy / 100: at equal accuracy its error is
- * 3-50x RK-Merson's on the models measured (docs/integration.md), so the
- * accuracy keeps about the meaning it has for RK-Merson, Simbody's default. A hand-over
+ * 13-2000x RK-Merson's on the models measured, at accuracy / 100 3-21x
+ * (docs/integration.md section 9), so the accuracy keeps about the meaning
+ * it has for RK-Merson, Simbody's default. A hand-over
  * continues from the last step's State (GeneralizedAlphaStepper::resume, or
  * Simbody's Integrator::reinitialize), never at an interpolated state or at a
  * report or event due at that instant, so no report or event is repeated or

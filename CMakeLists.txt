@@ -91,7 +91,7 @@ target_link_libraries(flexfold_util PUBLIC ${Simbody_LIBRARIES})
 flexfold_add_layer(element PUBLIC_DEPS flexfold_util Eigen3::Eigen)
 # Time stepping of any Simbody System (SystemStepper, GeneralizedAlphaStepper):
 # Simbody only, beside element.
-flexfold_add_layer(integration PUBLIC_DEPS flexfold_util)
+flexfold_add_layer(integration PUBLIC_DEPS flexfold_util PRIVATE_DEPS Eigen3::Eigen)
 flexfold_add_layer(io PUBLIC_DEPS flexfold_element
   PRIVATE_DEPS tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 flexfold_add_layer(wing PUBLIC_DEPS flexfold_io flexfold_integration

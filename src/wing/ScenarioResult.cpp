@@ -4,7 +4,103 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
+
 namespace flexfold {
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+Json vec3(const SimTK::Vec3& v) {
+    return Json::array({v[0], v[1], v[2]});
+}
+
+// A signal with the scenario file's keys (phase in degrees; end_s left out
+// when the signal never ends).
+Json signal(const TimeSignal& s, const char* amplitudeKey) {
+    Json j;
+    j["kind"] = s.kind == TimeSignal::Kind::None       ? "none"
+                : s.kind == TimeSignal::Kind::Constant ? "constant"
+                                                       : "sine";
+    j[amplitudeKey] = s.amplitude;
+    if (s.kind == TimeSignal::Kind::Sine) {
+        j["frequency_Hz"] = s.frequency_Hz;
+        j["phase_deg"] = s.phase_rad * (180 / SimTK::Pi);
+    }
+    j["start_s"] = s.start_s;
+    if (std::isfinite(s.end_s)) j["end_s"] = s.end_s;
+    return j;
+}
+
+// Every attachment of the run at outer-plate points, with the file's keys
+// and, for the supports, what the run measured of them.
+Json attachments(const ScenarioSpec& spec, const std::vector<ScenarioSupportRecord>& records) {
+    Json masses = Json::array();
+    for (const CarriedMass& m : spec.wing.outerPlate.options.carriedMasses) {
+        Json j;
+        j["x_m"] = m.x_m;
+        j["y_m"] = m.y_m;
+        j["mass_kg"] = m.mass_kg;
+        j["offset_m"] = m.centreOffset_m;
+        j["inertia_kg_m2"] = m.inertia_kg_m2;
+        masses.push_back(j);
+    }
+    Json loads = Json::array();
+    if (spec.hasPointLoad && !spec.pointLoad.isNone()) {
+        Json j;
+        j["x_m"] = spec.pointLoadPoint_m[0];
+        j["y_m"] = spec.pointLoadPoint_m[1];
+        j["direction"] = vec3(spec.pointLoadDirection / spec.pointLoadDirection.norm());
+        j["frame"] = spec.pointLoadInGround ? "ground" : "plate";
+        j["signal"] = signal(spec.pointLoad, "amplitude_N");
+        loads.push_back(j);
+    }
+    Json supports = Json::array();
+    for (size_t k = 0; k < spec.supports.size(); ++k) {
+        const ScenarioSupport& s = spec.supports[k];
+        Json j;
+        j["x_m"] = s.x_m;
+        j["y_m"] = s.y_m;
+        j["kind"] = s.ball ? "ball" : "point-in-plane";
+        j["on"] = toString(s.on);
+        if (s.ball) {
+            j["station_m"] = vec3(s.station_m);
+        } else {
+            j["normal"] = vec3(s.normal);
+            j["height_m"] = s.height_m;
+        }
+        j["equations"] = s.ball ? 3 : 1;
+        if (k < records.size()) {
+            const ScenarioSupportRecord& r = records[k];
+            j["max_position_error_m"] = r.maxPositionError_m;
+            j["max_reaction_N"] = r.maxReaction_N;
+            j["time_of_max_reaction_s"] = r.timeOfMaxReaction_s;
+            j["final_reaction_N"] = vec3(r.finalReaction_N);
+        }
+        supports.push_back(j);
+    }
+    Json springs = Json::array();
+    for (const ScenarioSpring& s : spec.springs) {
+        Json j;
+        j["x_m"] = s.x_m;
+        j["y_m"] = s.y_m;
+        j["to"] = toString(s.to);
+        j["station_m"] = vec3(s.station_m);
+        j["stiffness_N_m"] = s.stiffness_N_m;
+        j["rest_length_m"] = s.restLength_m;
+        j["damping_N_s_m"] = s.damping_N_s_m;
+        springs.push_back(j);
+    }
+    Json a;
+    a["carried_masses"] = masses;
+    a["point_loads"] = loads;
+    a["supports"] = supports;
+    a["springs"] = springs;
+    return a;
+}
+
+}  // namespace
 
 std::string ScenarioResult::toJson(const ScenarioSpec& spec) const {
     // ordered_json keeps the keys in the order a reader expects; non-finite
@@ -57,6 +153,7 @@ std::string ScenarioResult::toJson(const ScenarioSpec& spec) const {
     pv["constraint_error_ratio"] = v.constraintErrorRatio;
     pv["estimated_peak_error"] = v.estimatedPeakError;
     j["plate_validity"] = pv;
+    j["attachments"] = attachments(spec, supports);
     const auto put = [&j](const char* key, const auto& value) {
         if (value) j[key] = *value;
     };

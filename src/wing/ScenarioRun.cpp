@@ -109,7 +109,8 @@ ScenarioRun::ScenarioRun(const ScenarioSpec& spec) : impl_(std::make_unique<Impl
     const double ctol = io.constraintTolerance > 0 ? io.constraintTolerance : io.accuracy;
     const double maxConstraintError =
         spec.maxConstraintErrorFactor * ctol * spec.wing.outerPlate.planform.span_m;
-    d.sampler = std::make_shared<RunSampler>(d.spec, d.system, *d.wing, d.work, maxConstraintError);
+    d.sampler = std::make_shared<RunSampler>(d.spec, d.system, *d.wing, d.work, maxConstraintError,
+                                             d.supports);
     d.system.addEventReporter(new SampleReporter(d.sampler, spec.reportInterval_s));
 }
 
@@ -235,6 +236,7 @@ ScenarioResult ScenarioRun::run(const ScenarioRunOptions& options) {
     res.energyScale_J = e.scale();
     res.plateValidity = r.getWorstValidity();
     res.timeOfWorstValidity_s = r.getTimeOfWorstValidity();
+    res.supports = r.getSupportRecords();
 
     if (!options.outDir.empty()) {
         std::filesystem::create_directories(options.outDir);

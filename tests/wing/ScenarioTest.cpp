@@ -554,6 +554,120 @@ TEST(Scenario, SummaryCarriesTheRenderOutputsWhenSet) {
     for (auto it = plain.begin(); it != plain.end(); ++it) EXPECT_EQ(full[it.key()], it.value());
 }
 
+// summary.json names every attachment of the run with the file's values: a
+// carried mass (wing file), a point load, a support and a spring (scenario
+// file). The outer plate (fold hinge free, root locked, gravity, modal
+// damping ratio 1) settles on a roller at its tip, so the support's final
+// reaction is the static one of the moment balance about the fold axis:
+// R x_S = g (m_plate x_c + m x_m) + P x_P (the damper-only spring exerts
+// nothing at rest; lever arms from the fold axis, x in F).
+TEST(Scenario, SummaryListsTheAttachmentsWithTheirParametersAndTheSupportsRecords) {
+    const std::string wing = scratch() + "/attachments-wing.toml";
+    std::ofstream(wing) << readFile(kModel)
+                        << "\n[[outer.masses]]\nx_m = 0.15\ny_m = 0.1\nmass_kg = 0.05\n"
+                           "offset_m = [0.01, 0.02, 0.0]\n"
+                           "inertia_kg_m2 = [1e-5, 2e-5, 3e-5, 0, 0, 0]\n";
+    const std::string file = scratch() + "/attachments.toml";
+    std::ofstream(file)
+        << "model = \"" << wing
+        << "\"\nfidelity = \"linear\"\nmodes = 4\ndamping_ratio = 1.0\nduration_s = 0.3\n"
+           "report_interval_s = 0.01\n"
+           "[integrator]\nmethod = \"rk-merson\"\naccuracy = 1e-8\n"
+           "[gravity]\nenabled = true\n"
+           "[hinges.root]\nmode = \"locked\"\n[hinges.fold]\nmode = \"free\"\n"
+           "[loads.point]\nx_m = 0.1\ny_m = 0.3\ndirection = [0, 0, 2]\nframe = \"plate\"\n"
+           "kind = \"constant\"\namplitude_N = 0.2\nstart_s = 0.0\n"
+           "[[supports]]\nx_m = 0.2\ny_m = 0.2\nkind = \"point-in-plane\"\non = \"ground\"\n"
+           "normal = [0, 0, 1]\nheight_m = 0.0\n"
+           "[[springs]]\nx_m = 0.2\ny_m = 0.35\nto = \"inner\"\nstation_m = [0.3, 0.35, 0.05]\n"
+           "stiffness_N_m = 0.0\nrest_length_m = 0.0\ndamping_N_s_m = 0.2\n"
+           "[frames]\nenabled = false\n";
+    const ScenarioSpec sp = loadScenarioFile(file);
+    ScenarioRun run(sp);
+    ScenarioRunOptions o;
+    o.outDir = scratch() + "/attachments";
+    const ScenarioResult r = run.run(o);
+    ASSERT_TRUE(r.complete) << r.failure;
+    const nlohmann::json j = nlohmann::json::parse(readFile(o.outDir + "/summary.json"));
+    ASSERT_TRUE(j.contains("attachments"));
+    const nlohmann::json& a = j["attachments"];
+    auto expectVec = [](const nlohmann::json& v, std::vector<double> want, const char* what) {
+        ASSERT_EQ(v.size(), want.size()) << what;
+        for (size_t i = 0; i < want.size(); ++i)
+            EXPECT_DOUBLE_EQ(v[i].get<double>(), want[i]) << what;
+    };
+
+    ASSERT_EQ(a["carried_masses"].size(), 1u);
+    const nlohmann::json& m = a["carried_masses"][0];
+    EXPECT_DOUBLE_EQ(m["x_m"].get<double>(), 0.15);
+    EXPECT_DOUBLE_EQ(m["y_m"].get<double>(), 0.1);
+    EXPECT_DOUBLE_EQ(m["mass_kg"].get<double>(), 0.05);
+    expectVec(m["offset_m"], {0.01, 0.02, 0.0}, "offset_m");
+    expectVec(m["inertia_kg_m2"], {1e-5, 2e-5, 3e-5, 0, 0, 0}, "inertia_kg_m2");
+
+    ASSERT_EQ(a["point_loads"].size(), 1u);
+    const nlohmann::json& p = a["point_loads"][0];
+    EXPECT_DOUBLE_EQ(p["x_m"].get<double>(), 0.1);
+    EXPECT_DOUBLE_EQ(p["y_m"].get<double>(), 0.3);
+    expectVec(p["direction"], {0, 0, 1}, "direction");  // the file's [0, 0, 2], as applied
+    EXPECT_EQ(p["frame"].get<std::string>(), "plate");
+    EXPECT_EQ(p["signal"]["kind"].get<std::string>(), "constant");
+    EXPECT_DOUBLE_EQ(p["signal"]["amplitude_N"].get<double>(), 0.2);
+    EXPECT_DOUBLE_EQ(p["signal"]["start_s"].get<double>(), 0.0);
+    EXPECT_FALSE(p["signal"].contains("end_s"));  // never ends
+
+    ASSERT_EQ(a["springs"].size(), 1u);
+    const nlohmann::json& k = a["springs"][0];
+    EXPECT_DOUBLE_EQ(k["x_m"].get<double>(), 0.2);
+    EXPECT_DOUBLE_EQ(k["y_m"].get<double>(), 0.35);
+    EXPECT_EQ(k["to"].get<std::string>(), "inner");
+    expectVec(k["station_m"], {0.3, 0.35, 0.05}, "station_m");
+    EXPECT_DOUBLE_EQ(k["stiffness_N_m"].get<double>(), 0.0);
+    EXPECT_DOUBLE_EQ(k["rest_length_m"].get<double>(), 0.0);
+    EXPECT_DOUBLE_EQ(k["damping_N_s_m"].get<double>(), 0.2);
+
+    ASSERT_EQ(a["supports"].size(), 1u);
+    const nlohmann::json& su = a["supports"][0];
+    EXPECT_DOUBLE_EQ(su["x_m"].get<double>(), 0.2);
+    EXPECT_DOUBLE_EQ(su["y_m"].get<double>(), 0.2);
+    EXPECT_EQ(su["kind"].get<std::string>(), "point-in-plane");
+    EXPECT_EQ(su["on"].get<std::string>(), "ground");
+    expectVec(su["normal"], {0, 0, 1}, "normal");
+    EXPECT_DOUBLE_EQ(su["height_m"].get<double>(), 0.0);
+    EXPECT_FALSE(su.contains("station_m"));  // a ball's key
+    EXPECT_EQ(su["equations"].get<int>(), 1);
+    // What the run measured: the error stays at the constraint tolerance
+    // (= the accuracy), and the settled reaction is the static one.
+    const double maxError = su["max_position_error_m"].get<double>();
+    EXPECT_GE(maxError, 0.0);
+    EXPECT_LT(maxError, 1e-8);
+    const double g = 9.81, mPlate = 0.2 * 0.4 * 0.002 * 1600;
+    const double R = (g * (mPlate * 0.1 + 0.05 * 0.16) + 0.2 * 0.1) / 0.2;
+    const nlohmann::json& fin = su["final_reaction_N"];
+    ASSERT_EQ(fin.size(), 3u);
+    EXPECT_NEAR(fin[2].get<double>() / R, 1.0, 1e-4) << fin.dump();
+    EXPECT_NEAR(fin[0].get<double>(), 0.0, 1e-6 * R);  // the plane holds along Z only
+    EXPECT_NEAR(fin[1].get<double>(), 0.0, 1e-6 * R);
+    const double maxReaction = su["max_reaction_N"].get<double>();
+    EXPECT_GE(maxReaction, std::abs(fin[2].get<double>()) * (1 - 1e-12));
+    const double tMax = su["time_of_max_reaction_s"].get<double>();
+    EXPECT_GE(tMax, 0.0);
+    EXPECT_LE(tMax, 0.3 + 1e-12);
+    ASSERT_EQ(r.supports.size(), 1u);
+    EXPECT_EQ(maxReaction, r.supports[0].maxReaction_N);
+    std::printf(
+        "[ attachments ] support: max error %.3g m, max reaction %.5g N at %.3f s, final "
+        "%.6g N (static %.6g N)\n",
+        maxError, maxReaction, tMax, fin[2].get<double>(), R);
+
+    // A run without attachments lists empty arrays.
+    ScenarioRun bare(parse(scenarioText()));
+    const ScenarioResult rb = bare.run({});
+    const nlohmann::json jb = nlohmann::json::parse(rb.toJson(bare.getSpec()));
+    for (const char* key : {"carried_masses", "point_loads", "supports", "springs"})
+        EXPECT_TRUE(jb["attachments"][key].empty()) << key;
+}
+
 TEST(Scenario, NonFiniteStateStopsTheRunMarkedPartial) {
     ScenarioSpec sp = parse(scenarioText());
     // A torque that becomes infinite at t = 0.05 s (not writable in a file:

@@ -24,6 +24,15 @@ struct ScenarioRenderOutputs {
     std::optional<std::string> contactSheet;  ///< "contact_sheet": the contact sheet (PNG)
 };
 
+/** What a run measured of one of its supports ([[supports]], in file order;
+ * ScenarioRun::getSupports()), over the samples. */
+struct ScenarioSupportRecord {
+    double maxPositionError_m = 0;  ///< largest PlatePointSupport::calcPositionError
+    double maxReaction_N = 0;       ///< largest |force on the plate| (findForceOnPlateInGround)
+    double timeOfMaxReaction_s = 0;
+    SimTK::Vec3 finalReaction_N{0};  ///< force on the plate at the last sample, in Ground
+};
+
 struct ScenarioResult {
     bool complete = false;
     std::string failure;   ///< why it stopped early ("" if complete)
@@ -50,6 +59,10 @@ struct ScenarioResult {
     /** The outer plate's worst validity over the samples (PlateValidity.h). */
     PlateValidity plateValidity;
     double timeOfWorstValidity_s = 0;
+    /** One per [[supports]] entry, in file order. summary.json lists every
+     * attachment of the run ("attachments": carried masses, point loads,
+     * supports with these records, springs) with its file parameters. */
+    std::vector<ScenarioSupportRecord> supports;
     /** Set by the caller that rendered the run (ScenarioRun::run leaves it
      * empty). */
     ScenarioRenderOutputs render;

@@ -126,17 +126,21 @@ void TimeSeriesRecorder::clear() {
 
 RunSampler::RunSampler(const ScenarioSpec& spec, const MultibodySystem& system,
                        const FoldingWing& wing, const Measure_<Vec3>& work,
-                       double maxConstraintError_m)
+                       double maxConstraintError_m, const std::vector<PlatePointSupport>& supports)
     : spec_(spec),
       system_(system),
       wing_(wing),
       work_(work),
       health_(maxConstraintError_m, spec.maxConstraintErrorFactor, spec.maxEnergyGrowth),
-      validity_(wing.getOuterPlate(), PlateValidityLimits()) {
+      validity_(wing.getOuterPlate(), PlateValidityLimits()),
+      supports_(supports),
+      supportRecords_(supports.size()) {
     // Energies need Dynamics; a prescribed hinge's torque is the motion's
     // generalized force, known at Acceleration only (FoldingWing::calcHingeTorque).
     for (const ScenarioHinge& h : spec.hinges)
         if (h.actuation.mode == HingeActuation::Mode::Prescribed) stage_ = Stage::Acceleration;
+    // A support's reaction is a constraint multiplier, known at Acceleration.
+    if (!supports.empty()) stage_ = Stage::Acceleration;
     const int nh = wing.getNumHinges();
     std::vector<std::string> c{"t_s"};
     for (int k = 0; k < nh; ++k) c.push_back("theta" + std::to_string(k + 1) + "_deg");
@@ -161,6 +165,7 @@ void RunSampler::begin(const RunControl& control) {
     lastAngles_.clear();
     nextProgress_ = 1;
     validity_.reset();
+    supportRecords_.assign(supports_.size(), ScenarioSupportRecord());
 }
 
 void RunSampler::checkStop(double t) const {
@@ -186,6 +191,16 @@ void RunSampler::sample(const State& s) {
     health_.checkConstraintError(constraintError, t);
     health_.checkEnergyBalance(ledger_, samples_, t);
     validity_.update(s);
+    for (size_t k = 0; k < supports_.size(); ++k) {
+        ScenarioSupportRecord& rec = supportRecords_[k];
+        rec.maxPositionError_m =
+            std::max(rec.maxPositionError_m, supports_[k].calcPositionError(s));
+        rec.finalReaction_N = supports_[k].findForceOnPlateInGround(s);
+        if (rec.finalReaction_N.norm() > rec.maxReaction_N) {
+            rec.maxReaction_N = rec.finalReaction_N.norm();
+            rec.timeOfMaxReaction_s = t;
+        }
+    }
     lastW_ = w;
     if (std::abs(w) > maxW_) {
         maxW_ = std::abs(w);

@@ -4,10 +4,12 @@
 // E - E0 - W_act - W_load + D, with the work integrals of RunPowers.h) and TimeSeriesRecorder
 // (the CSV rows), driven by RunSampler, which a PeriodicEventReporter calls
 // at every report time. Progress goes through the run's RunControl.
+#include "flexfold/element/PlatePointSupport.h"
 #include "flexfold/element/PlateValidity.h"
 #include "flexfold/element/PlateWatch.h"
 #include "flexfold/util/RunControl.h"
 #include "flexfold/wing/FoldingWing.h"
+#include "flexfold/wing/ScenarioResult.h"
 #include "flexfold/wing/ScenarioSpec.h"
 
 #include "SimTKsimbody.h"
@@ -97,10 +99,13 @@ private:
 class RunSampler {
 public:
     /** `work` integrates (P_act, P_load, D) of RunPowers.h; every sample is
-     * a CSV row. */
+     * a CSV row. `supports` (the run's, kept alive by the caller) are
+     * recorded at every sample: their errors and reactions (the latter
+     * need Acceleration, so a run with supports realizes its samples
+     * there). */
     RunSampler(const ScenarioSpec& spec, const SimTK::MultibodySystem& system,
                const FoldingWing& wing, const SimTK::Measure_<SimTK::Vec3>& work,
-               double maxConstraintError_m);
+               double maxConstraintError_m, const std::vector<PlatePointSupport>& supports);
     /** Starts a new run (clears everything sampled before). */
     void begin(const RunControl& control);
     /** One sample (and CSV row) of `s`. */
@@ -119,6 +124,8 @@ public:
      * (PlateWatch's tracker: the same checks as a PlateWatch). */
     const PlateValidity& getWorstValidity() const { return validity_.getWorst(); }
     double getTimeOfWorstValidity() const { return validity_.getTimeOfWorst(); }
+    /** One record per support, in the order given. */
+    const std::vector<ScenarioSupportRecord>& getSupportRecords() const { return supportRecords_; }
 
 private:
     const ScenarioSpec& spec_;
@@ -136,6 +143,8 @@ private:
     std::vector<double> lastAngles_;
     int nextProgress_ = 1;
     PlateValidityTracker validity_;
+    const std::vector<PlatePointSupport>& supports_;
+    std::vector<ScenarioSupportRecord> supportRecords_;
 };
 
 }  // namespace internal

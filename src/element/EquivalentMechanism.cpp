@@ -56,7 +56,11 @@ EquivalentMechanism EquivalentMechanism::build(const ModalData& data,
                 " kg^1/2 along z): a carried body's centre is off the plate's plane or it has "
                 "inertia products Ixz, Iyz, and the carriers move along the plate normal only; "
                 "allowed here: carried masses with centreOffset_m[2] = 0 and Ixz = Iyz = 0 (the "
-                "Ritz model and Fidelity::Rigid take any)");
+                "Ritz model and Fidelity::Rigid take any). To carry such a body in the linear or "
+                "nonlinear fidelity, leave it out of carriedMasses and weld it to a "
+                "PlatePointFrame at its plate point (MobilizedBody::Weld on the frame's "
+                "updBody(), with the body's mass properties about the frame's origin; 6 "
+                "constraint equations; docs/composing.md, \"Masses carried by the plate\")");
     }
 
     EquivalentMechanism m;

@@ -1063,6 +1063,222 @@ TEST(PlatePointFrame, TipBodyOnAFollowerGivesTheFrequenciesOfTheCarriedMass) {
     EXPECT_LT(previous, 2e-2);
 }
 
+// Issue 22, a body off the plate's plane (a store below it: centre offset
+// h along z, rotary inertia): the flexible fidelities refuse it as a carried
+// mass and name the follower; welded to a PlatePointFrame it gives the Ritz
+// model's frequencies with the same CarriedMass (PlateModel takes it in its
+// modes). With the follower on the bare plate's n modes the two agree
+// within the truncation error and, with every mode of the basis retained
+// (the same function space), to the linearisation's accuracy. References:
+// on the strip the beam with tip mass of the characteristic equation, whose
+// tip body now has the rotary inertia J_yy + m h² (the centre swings along
+// x by −h w'(L)); the in-plane point mass (the linear fidelity takes it as
+// a carried mass: a flat body) is the control.
+struct CarriedBody {
+    double m;
+    Vec3 d;     // P to the centre, in F [m]
+    Mat33 I_C;  // about the centre, in F's axes [kg m²]
+    flexfold::CarriedMass carried(double x, double y) const {
+        flexfold::CarriedMass c;
+        c.x_m = x;
+        c.y_m = y;
+        c.mass_kg = m;
+        c.centreOffset_m = {d[0], d[1], d[2]};
+        c.inertia_kg_m2 = {I_C(0, 0), I_C(1, 1), I_C(2, 2), I_C(0, 1), I_C(0, 2), I_C(1, 2)};
+        return c;
+    }
+    // Welded to the follower: M's frame is the surface frame at P (F's axes
+    // when undeformed), so the body's mass properties about M's origin.
+    MassProperties onFollower() const {
+        const Inertia I(I_C);
+        return MassProperties(m, d, I.shiftFromMassCenter(d, m));
+    }
+};
+
+// Linearised frequencies [rad/s] of `model` clamped on Ground with `body`
+// welded to a follower at (x, y), n modes, linear fidelity.
+std::vector<double> followerFrequencies(std::shared_ptr<const PlateModel> model, int n, double x,
+                                        double y, const CarriedBody& body, double floor,
+                                        size_t count) {
+    ClampedStrip cs(Strip(), model, options(Fidelity::Linear, n));
+    PlatePointFrame frame(*cs.plate, x, y, kMassless);
+    MobilizedBody::Weld store(frame.updBody(), Transform(), Body::Rigid(body.onFollower()),
+                              Transform());
+    State s = cs.system.realizeTopology();
+    cs.system.realize(s, Stage::Velocity);
+    return elasticFrequencies(flexfold::linearize(cs.system, s, {cs.plate.get()}), floor, count);
+}
+
+std::shared_ptr<const PlateModel> withBody(const PlateModel& bare, const flexfold::CarriedMass& c) {
+    flexfold::PlateModelOptions o = bare.getOptions();
+    o.carriedMasses = {c};
+    return std::make_shared<PlateModel>(bare.getPlanform(), bare.getMaterial(), o);
+}
+
+TEST(PlatePointFrame, OffPlaneBodyOnAFollowerGivesTheRitzFrequenciesOfTheCarriedMass) {
+    Strip strip;
+    strip.functions = 12;
+    const auto bare = strip.model();
+    const double L = strip.L, yP = 0.5 * strip.chord, mu = 0.3;
+    const double mt = mu * strip.m * L, h = -0.1 * L, Jyy = 0.004 * strip.m * std::pow(L, 3);
+    // A store 0.1 L below the tip: I_C = diag(Jyy, Jyy, Jyy / 2) (any
+    // physical inertia; only Jyy enters a strip's bending).
+    const CarriedBody store{mt, Vec3(0, 0, h), Mat33(Jyy, 0, 0, 0, Jyy, 0, 0, 0, 0.5 * Jyy)};
+    // The control: a flat body in the plane (Izz = Ixx + Iyy; the follower
+    // needs some rotary inertia, or Simbody's mass matrix is singular).
+    const double Jc = 1e-4 * strip.m * std::pow(L, 3);
+    const CarriedBody flat{mt, Vec3(0), Mat33(Jc, 0, 0, 0, Jc, 0, 0, 0, 2 * Jc)};
+    const double floor = 0.1 * strip.omega(1.8751, L);
+    struct Case {
+        const char* name;
+        const CarriedBody& body;
+        double j;  // J/(m L³) of the beam's tip body
+    };
+    const Case cases[2] = {{"store below the tip", store, (Jyy + mt * h * h) / (strip.m * L * L * L)},
+                           {"flat body in the plane (control)", flat, Jc / (strip.m * L * L * L)}};
+    double ritzOf[2][3];
+    for (int k = 0; k < 2; ++k) {
+        const Case& c = cases[k];
+        const auto ritz = withBody(*bare, c.body.carried(L, yP));
+        std::printf("[ off-plane body ] %s:\n", c.name);
+        for (int i = 0; i < 3; ++i) {
+            ritzOf[k][i] = ritz->getNaturalFrequency_rad_s(i);
+            const double beam = strip.omega(tipMassRoot(i + 1, mu, c.j), L);
+            // The Ritz model with the body against the beam with tip mass.
+            EXPECT_NEAR(ritzOf[k][i] / beam, 1.0, 2e-6) << c.name << ", frequency " << i;
+            std::printf("[ off-plane body ]   Ritz w%d = %.6f rad/s, beam with tip body %.6f\n",
+                        i + 1, ritzOf[k][i], beam);
+        }
+        double previous = 1;
+        for (int n : {4, 8, 12}) {
+            const std::vector<double> w = followerFrequencies(bare, n, L, yP, c.body, floor, 3);
+            ASSERT_EQ(w.size(), 3u);
+            double e[3], worst = 0;
+            for (int i = 0; i < 3; ++i) {
+                e[i] = w[size_t(i)] / ritzOf[k][i] - 1;
+                EXPECT_GT(e[i], -2e-6) << c.name << ", " << n << " modes";  // Ritz: from above
+                worst = std::max(worst, e[i]);
+            }
+            std::printf("[ off-plane body ]   follower, %2d modes: / Ritz - 1 = %+.3e %+.3e %+.3e\n",
+                        n, e[0], e[1], e[2]);
+            EXPECT_LT(worst, previous + 1e-9) << c.name << ", " << n << " modes";
+            previous = worst;
+        }
+        // 12 modes = the whole basis: the follower spans the same space.
+        EXPECT_LT(previous, 2e-6) << c.name;
+    }
+    // The offset matters: the store's frequencies are far from the flat
+    // body's, beyond the truncation error above.
+    EXPECT_LT(ritzOf[0][0], (1 - 5e-3) * ritzOf[1][0]);
+    EXPECT_LT(ritzOf[0][1], (1 - 5e-2) * ritzOf[1][1]);
+
+    // The same strip on a free hinge about F's y axis (the fold hinge): the
+    // modes now exchange angular momentum with the hinge, and the store's
+    // share of it is the in-plane momentum −m h w'(L) at lever arm h that
+    // the carriers cannot carry. Reference: the Ritz model's modal data with
+    // the store, the hinge's inertia I_yy and the coupling −b (the angular
+    // momentum about y per unit η̇): M = [[I_yy, −bᵀ], [−b, M_ff]],
+    // K = diag(0, K); the follower: the bare strip's 12 modes and the pin.
+    // The flat body again as the control.
+    for (int k = 0; k < 2; ++k) {
+        const CarriedBody& hb = cases[k].body;
+        const auto hingedModel = withBody(*bare, hb.carried(L, yP));
+        const flexfold::ModalData md = hingedModel->calcModalData(12);
+        Eigen::MatrixXd M = Eigen::MatrixXd::Zero(13, 13), K = Eigen::MatrixXd::Zero(13, 13);
+        M(0, 0) = md.secondMoment(0, 0) + md.carriedSecondMoment(0, 0) +
+                  md.carriedSecondMoment(2, 2);
+        M.block(1, 0, 12, 1) = -md.b;
+        M.block(0, 1, 1, 12) = -md.b.transpose();
+        M.block(1, 1, 12, 12) = md.Mff;
+        K.block(1, 1, 12, 12) = md.K;
+        Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(K, M);
+        std::vector<double> ref;
+        for (int i = 0; i < 13; ++i)
+            if (es.eigenvalues()[i] > floor * floor) ref.push_back(std::sqrt(es.eigenvalues()[i]));
+        ASSERT_GE(ref.size(), 3u);
+
+        MultibodySystem system;
+        SimbodyMatterSubsystem matter(system);
+        GeneralForceSubsystem forces(system);
+        MobilizedBody::Pin hinge(matter.Ground(), Transform(), Body::Rigid(kMassless), Transform());
+        // F's y along the pin's z: the strip swings about its root line.
+        FlexiblePlate plate(forces, hinge, Transform(Rotation(Pi / 2, XAxis)), bare,
+                            options(Fidelity::Linear, 12));
+        PlatePointFrame frame(plate, L, yP, kMassless);
+        MobilizedBody::Weld body(frame.updBody(), Transform(), Body::Rigid(hb.onFollower()),
+                                 Transform());
+        State st = system.realizeTopology();
+        system.realize(st, Stage::Velocity);
+        // linearize() does not move the follower with the perturbed η (its
+        // perturbed states violate the attachment by O(step)): with the hinge
+        // free that costs a relative error of about 20 times the relative
+        // step (2e-5 at the default 1e-6, 2e-7 at 1e-7, measured), hence 1e-8.
+        const std::vector<double> w = elasticFrequencies(
+            flexfold::linearize(system, st, {&plate}, {{hinge.getMobilizedBodyIndex(), 0}}, 1e-8),
+            floor, 3);
+        ASSERT_EQ(w.size(), 3u);
+        std::printf("[ off-plane body ] %s, hinge free: follower %.6f %.6f %.6f rad/s, "
+                    "Ritz modal data %.6f %.6f %.6f (clamped %.6f %.6f %.6f)\n",
+                    cases[k].name, w[0], w[1], w[2], ref[0], ref[1], ref[2], ritzOf[k][0],
+                    ritzOf[k][1], ritzOf[k][2]);
+        for (int i = 0; i < 3; ++i)
+            EXPECT_NEAR(w[size_t(i)] / ref[size_t(i)], 1.0, 1e-6)
+                << cases[k].name << ", hinged, frequency " << i;
+        EXPECT_GT(ref[0], 1.5 * ritzOf[k][0]);  // the hinge changes the modes
+    }
+
+    // The flexible fidelities refuse the store as a carried mass, naming the
+    // follower as the way that works.
+    const auto stripWithStore = withBody(*bare, store.carried(L, yP));
+    for (Fidelity f : {Fidelity::Linear, Fidelity::Nonlinear}) {
+        try {
+            ClampedStrip cs(strip, stripWithStore, options(f, 4));
+            ADD_FAILURE() << "not refused";
+        } catch (const std::invalid_argument& e) {
+            EXPECT_THAT(e.what(), HasSubstr("the modes move mass in the plate's plane"));
+            EXPECT_THAT(e.what(), HasSubstr("PlatePointFrame"));
+            EXPECT_THAT(e.what(), HasSubstr("MobilizedBody::Weld"));
+        }
+    }
+}
+
+// The same on a swept plate: a store off the plane, beside the tip's
+// mid-chord and with products of inertia Ixz, Iyz, at a point of the tip
+// edge. Its first four frequencies, follower on the bare plate's modes
+// against the Ritz model with the CarriedMass (15 functions).
+TEST(PlatePointFrame, OffPlaneBodyOnASweptPlateFollowerGivesTheRitzFrequencies) {
+    const auto bare = genuinePlate();
+    const flexfold::Planform& pf = bare->getPlanform();
+    const double x = pf.span_m, y = pf.leadingEdgeY(x) + 0.3 * pf.chordAt(x);
+    const double mPlate = bare->getMass_kg();
+    const CarriedBody store{0.3 * mPlate, Vec3(0.01, 0.02, -0.03),
+                            Mat33(4e-5, 1e-6, 3e-6, 1e-6, 5e-5, -2e-6, 3e-6, -2e-6, 3e-5)};
+    const auto ritz = withBody(*bare, store.carried(x, y));
+    const int all = bare->getNumModes();
+    ASSERT_EQ(all, 15);
+    const double floor = 0.1 * bare->getNaturalFrequency_rad_s(0);
+    std::printf("[ off-plane body, swept plate ] Ritz: %.3f %.3f %.3f %.3f rad/s\n",
+                ritz->getNaturalFrequency_rad_s(0), ritz->getNaturalFrequency_rad_s(1),
+                ritz->getNaturalFrequency_rad_s(2), ritz->getNaturalFrequency_rad_s(3));
+    double previous = 1;
+    for (int n : {6, 10, all}) {
+        const std::vector<double> w = followerFrequencies(bare, n, x, y, store, floor, 4);
+        ASSERT_EQ(w.size(), 4u);
+        double worst = 0;
+        std::printf("[ off-plane body, swept plate ] follower, %2d modes: / Ritz - 1 =", n);
+        for (int i = 0; i < 4; ++i) {
+            const double e = w[size_t(i)] / ritz->getNaturalFrequency_rad_s(i) - 1;
+            EXPECT_GT(e, -2e-6) << n << " modes, frequency " << i;
+            worst = std::max(worst, e);
+            std::printf(" %+.3e", e);
+        }
+        std::printf("\n");
+        EXPECT_LT(worst, previous + 1e-9) << n << " modes";
+        previous = worst;
+    }
+    EXPECT_LT(previous, 2e-6);  // every mode of the basis: the same space
+}
+
 }  // namespace flexfold_test
 
 namespace flexfold_test {

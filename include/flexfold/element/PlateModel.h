@@ -151,7 +151,9 @@ struct CarriedMass {
      * z offset (a store below the plate) or inertia products Ixz, Iyz give
      * the modes in-plane momentum, which the equivalent mechanism of the
      * linear and nonlinear fidelities cannot represent (refused there; the
-     * Ritz model and the rigid fidelity take it). */
+     * Ritz model and the rigid fidelity take it). In those fidelities weld
+     * such a body to a PlatePointFrame at P instead (docs/composing.md,
+     * "Masses carried by the plate"). */
     std::array<double, 3> centreOffset_m = {0, 0, 0};
     /** Inertia about the body's centre of mass, in F's axes [kg m²]:
      * Ixx, Iyy, Izz, Ixy, Ixz, Iyz (the order of SimTK::Inertia(moments,

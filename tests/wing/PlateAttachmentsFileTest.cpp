@@ -204,9 +204,9 @@ TEST(PlateAttachmentsFile, SupportsAreReadAndHoldThePointToTheConstraintToleranc
         EXPECT_LT(std::abs(res.finalAngles_deg.at(1)), 0.05 * freeAngle) << extra;
         // The supports are workless, and the held wing barely moves: its
         // balance is measured against the free run's energy scale (the ball's
-        // residual, 4e-7 J = 9e-5 of it, is of the order of the little work the torque
-        // does on the held fold, which the projections onto the stiff
-        // constrained motion absorb).
+        // residual, 4e-7 J = 9e-5 of it, is the little work the torque does
+        // on the held fold, which the ball's second-order spanwise row
+        // absorbs: next test).
         EXPECT_LT(res.maxAbsEnergyResidual_J, 2e-4 * freeRes.energyScale_J) << extra;
         std::printf(
             "  energy: max |residual| %.3g J, scale %.3g J (free run %.3g J), actuator "
@@ -221,6 +221,74 @@ TEST(PlateAttachmentsFile, SupportsAreReadAndHoldThePointToTheConstraintToleranc
     EXPECT_EQ(s.supports[0].on, ScenarioBody::Inner);
     EXPECT_FALSE(s.supports[0].ball);
     EXPECT_NEAR(s.supports[0].normal[2], 1.0, 1e-15);  // normalised
+}
+
+// Where the ball's energy residual above comes from. With the fold hinge
+// free, a turn θ about the fold line moves the plate point P = (x, y) along
+// the plate normal by x θ (which the plate's bending at P can undo: a point
+// in plane alone lets the fold turn) and along the span by −x θ²/2 only: the
+// ball's spanwise row is second order in θ, its Jacobian row ∝ θ vanishes
+// at θ = 0. The linear plate has no second-order in-plane motion (no
+// foreshortening) to meet it, so that row holds the fold, through the
+// acceleration-level equation θ θ̈ + θ̇² = 0 with a multiplier ∝ 1/θ, while
+// its position error x θ²/2 (3e-11 m here) stays below the constraint
+// tolerance and is never projected. Its force works through the velocity
+// error the integrator leaves, and absorbs the torque's work on the fold:
+// the residual is about −W_act at every accuracy. The spanwise plane alone
+// (with the normal one) reproduces it; the chordwise one does not.
+TEST(PlateAttachmentsFile, BallOffTheFoldLineHoldsTheFoldThroughASecondOrderRow) {
+    const std::string at = "x_m = 0.15\ny_m = 0.3\non = \"ground\"\n";
+    const std::string ball =
+        "[[supports]]\n" + at + "kind = \"ball\"\nstation_m = [0.55, -0.3, 0.0]\n";
+    const std::string normal =
+        "[[supports]]\n" + at + "kind = \"point-in-plane\"\nnormal = [0, 0, 1]\n";
+    const std::string spanwise = "[[supports]]\n" + at +
+                                 "kind = \"point-in-plane\"\nnormal = [1, 0, 0]\nheight_m = 0.55\n";
+    const std::string chordwise = "[[supports]]\n" + at +
+                                  "kind = \"point-in-plane\"\nnormal = [0, 1, 0]\nheight_m = -0.3\n";
+    auto run = [](const std::string& supports, double accuracy, double tolerance) {
+        std::string text = scenarioText(supports);
+        const std::string from = "accuracy = 1e-7\n";
+        char b[96];
+        std::snprintf(b, sizeof b, "accuracy = %g\nconstraint_tolerance = %g\n", accuracy, tolerance);
+        text.replace(text.find(from), from.size(), b);
+        ScenarioRun r(parseScenarioText(text, "test.toml", "."));
+        const ScenarioResult res = r.run({});
+        EXPECT_TRUE(res.complete) << res.failure;
+        std::printf("  accuracy %g, tolerance %g: fold %.3g deg, W_act %.4g J, residual %.4g J\n",
+                    accuracy, tolerance, res.finalAngles_deg.at(1), res.actuatorWork_J,
+                    res.energyResidual_J);
+        return res;
+    };
+    std::printf("ball:\n");
+    for (double accuracy : {1e-5, 1e-7, 1e-9}) {
+        const ScenarioResult r = run(ball, accuracy, 0);
+        // Not the integrator's error: the same at every accuracy.
+        EXPECT_NEAR(r.energyResidual_J / -r.actuatorWork_J, 1.0, 0.05) << accuracy;
+        EXPECT_NEAR(r.energyResidual_J, -4.3e-7, 0.2e-7) << accuracy;
+    }
+    std::printf("normal and spanwise planes:\n");
+    const ScenarioResult zx = run(normal + spanwise, 1e-7, 0);
+    EXPECT_NEAR(zx.energyResidual_J / -zx.actuatorWork_J, 1.0, 0.05);
+    std::printf("normal and chordwise planes:\n");
+    const ScenarioResult zy = run(normal + chordwise, 1e-7, 0);
+    // The fold turns with the plate's bending at P, and the balance closes.
+    EXPECT_GT(std::abs(zy.finalAngles_deg.at(1)), 10 * std::abs(zx.finalAngles_deg.at(1)));
+    EXPECT_LT(std::abs(zy.energyResidual_J), 1e-6 * std::abs(zy.actuatorWork_J));
+    // Tolerances below the position error make the projection hold the
+    // fold tighter and absorb less, but a projection along a row ∝ θ is
+    // ill-conditioned: at 1e-12 it already adds energy (and at 1e-13 the
+    // run stops for energy growth, at 1e-14 the integrator cannot advance:
+    // docs/folding-wing.md), so this is no cure.
+    std::printf("ball, tolerances below x theta^2/2 = 3e-11 m:\n");
+    double previousAngle = 2e-3, previousResidual = 4.3e-7;
+    for (double tolerance : {1e-11, 1e-12}) {
+        const ScenarioResult r = run(ball, 1e-7, tolerance);
+        EXPECT_LT(std::abs(r.finalAngles_deg.at(1)), 0.5 * previousAngle) << tolerance;
+        EXPECT_LT(std::abs(r.energyResidual_J), 0.5 * previousResidual) << tolerance;
+        previousAngle = std::abs(r.finalAngles_deg.at(1));
+        previousResidual = std::abs(r.energyResidual_J);
+    }
 }
 
 TEST(PlateAttachmentsFile, BadSupportsAreRefusedWithTheValueAndTheReason) {

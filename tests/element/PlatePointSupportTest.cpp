@@ -8,11 +8,13 @@
 // formulation (the plate's modal K and M projected onto the constraint's
 // null space); two strips in series against one strip of twice the length;
 // a tip body against the beam-with-tip-mass characteristic equation;
-// constraint errors and energy during an undamped run.
+// constraint errors and energy during an undamped run; Simbody contact on a
+// follower against Hertz, the plate's statics and the beam.
 #include "flexfold/element/FlexiblePlate.h"
 #include "flexfold/element/Linearization.h"
 #include "flexfold/element/PlatePointFrame.h"
 #include "flexfold/element/PlatePointSupport.h"
+#include "flexfold/element/StaticEquilibrium.h"
 #include "flexfold/references/CalculixDriver.h"
 
 #include <gmock/gmock.h>
@@ -106,6 +108,19 @@ struct ClampedStrip {
         (void)strip;
     }
 };
+
+// The state after integrating `system` from its default state to time t
+// (RK-Merson, accuracy 1e-8, constraint tolerance 1e-10): a damped settle.
+State settle(const MultibodySystem& system, double t) {
+    State s0 = system.realizeTopology();
+    RungeKuttaMersonIntegrator integ(system);
+    integ.setAccuracy(1e-8);
+    integ.setConstraintTolerance(1e-10);
+    TimeStepper ts(system, integ);
+    ts.initialize(s0);
+    ts.stepTo(t);
+    return integ.getState();
+}
 
 // The first `count` frequencies [rad/s] of a linearisation, leaving out the
 // near-zero roots of the directions the constraints remove.
@@ -475,14 +490,7 @@ TEST(PlatePointSupport, ProppedCantileverSagAndReactionUnderGravity) {
             Force::UniformGravity(cs.forces, cs.matter, Vec3(0, 0, -g));
             const PlatePointSupport sup = PlatePointSupport::pointInPlane(
                 *cs.plate, L, tipY, cs.matter.Ground(), Vec3(0, 0, 1), 0);
-            State s0 = cs.system.realizeTopology();
-            RungeKuttaMersonIntegrator integ(cs.system);
-            integ.setAccuracy(1e-8);
-            integ.setConstraintTolerance(1e-10);
-            TimeStepper ts(cs.system, integ);
-            ts.initialize(s0);
-            ts.stepTo(12.0);
-            State s = integ.getState();
+            State s = settle(cs.system, 12.0);
             cs.system.realize(s, Stage::Acceleration);
             const double wSim =
                 largest([&](double x) { return cs.plate->calcDeflection(s, x, tipY); }, at);
@@ -492,8 +500,8 @@ TEST(PlatePointSupport, ProppedCantileverSagAndReactionUnderGravity) {
             EXPECT_LT(std::abs(cs.plate->calcDeflection(s, L, tipY)), 1e-10);
             std::printf(
                 "[ propped sag ] %2d    | Simbody settle: w_max error %+.3e, reaction "
-                "error %+.3e, %d steps\n",
-                n, wSim / wRef - 1, rSim / reactionRef - 1, integ.getNumStepsTaken());
+                "error %+.3e\n",
+                n, wSim / wRef - 1, rSim / reactionRef - 1);
         }
     }
     // 12 modes, measured: the sag to 1.7e-4, the reaction to 2.3e-5.
@@ -1279,6 +1287,99 @@ TEST(PlatePointFrame, OffPlaneBodyOnASweptPlateFollowerGivesTheRitzFrequencies) 
     EXPECT_LT(previous, 2e-6);  // every mode of the basis: the same space
 }
 
+
+// Simbody contact on a body that follows a plate point: a sphere on a
+// follower at the tip of a clamped strip (L = 1 m, EI = 100 N m², 1 kg/m,
+// 8 modes, modal damping ratio 1) and a half-space on Ground
+// (CompliantContactSubsystem, Hertz contact). The strip settles under
+// gravity with its tip resting on the half-space; checked against what does
+// not come from the contact code: Hertz's law for the penetration the
+// follower's deformed location gives, the plate's own statics with a point
+// support at the point and height where the contact holds the tip
+// (solveStaticEquilibrium), and the clamped beam whose tip is held there.
+TEST(PlatePointFrame, ContactOnAFollowerCarriesTheStaticReaction) {
+    Strip strip;
+    strip.EI = 100;
+    strip.functions = 12;
+    const auto model = strip.model();
+    const double g = 9.81, L = strip.L, yTip = 0.5 * strip.chord;
+    const double r = 0.01;          // sphere radius [m]
+    const double E = 2e7, c = 2.0;  // contact stiffness [Pa], dissipation [s/m]
+    const MassProperties fitting(0.01, Vec3(0), Inertia(1e-7));  // the follower's 10 g
+    ClampedStrip cs(strip, model, options(Fidelity::Linear, 8, 1.0));
+    Force::UniformGravity(cs.forces, cs.matter, Vec3(0, 0, -g));
+    // The sphere centred on the plate point, the half-space's surface at
+    // z = −r: they touch with the plate undeformed. No friction (Hertz).
+    PlatePointFrame tip(*cs.plate, L, yTip, fitting);
+    ContactTrackerSubsystem tracker(cs.system);
+    CompliantContactSubsystem contact(cs.system, tracker);
+    const ContactMaterial material(E, c, 0, 0, 0);
+    tip.updBody().updBody().addContactSurface(
+        Transform(), ContactSurface(ContactGeometry::Sphere(r), material));
+    // The half-space's outward normal is its frame's −x: turned to +z.
+    cs.matter.Ground().updBody().addContactSurface(
+        Transform(Rotation(Pi / 2, YAxis), Vec3(0, 0, -r)),
+        ContactSurface(ContactGeometry::HalfSpace(), material));
+
+    State s = settle(cs.system, 1.5);
+    cs.system.realize(s, Stage::Dynamics);
+    ASSERT_EQ(contact.getNumContactForces(s), 1);
+    // The force on Simbody's surface 2, in Ground (sphere or half-space:
+    // the same magnitude).
+    const Vec3 force = contact.getContactForce(s, 0).getForceOnSurface2()[1];
+    const double R = std::abs(force[2]);
+    const double zTip = cs.plate->findPointLocationInGround(s, L, yTip)[2];
+    const double depth = -zTip;  // the sphere's bottom at zTip − r, the plane at −r
+    const double speed = cs.plate->findPointVelocityInGround(s, L, yTip).norm();
+    std::printf("[ contact ] settled: tip at z = %.6e m, contact force %.6f N, speed %.2e m/s\n",
+                zTip, R, speed);
+    ASSERT_GT(depth, 0);
+    EXPECT_LT(speed, 1e-7);  // at rest
+    EXPECT_LT(tip.calcPositionError(s), 1e-9);
+    EXPECT_NEAR(force[0], 0, 1e-9 * R);  // along the plane's normal only
+    EXPECT_NEAR(force[1], 0, 1e-9 * R);
+
+    // (1) Hertz: f = 4/3 √r k^{3/2} δ^{3/2}, the materials combined as
+    // k = k1 k2/(k1 + k2) with k_i = E_i^{2/3} (Simbody's compliant contact).
+    const double k23 = 0.5 * std::pow(E, 2.0 / 3.0);
+    const double hertz = 4.0 / 3.0 * std::sqrt(r) * std::pow(k23, 1.5) * std::pow(depth, 1.5);
+    EXPECT_NEAR(R / hertz, 1.0, 1e-6);
+
+    // (2) The plate's own statics with a point support at the tip at the
+    // height where the contact holds it, the fitting's weight included.
+    double reactionStatic = 0;
+    {
+        ClampedStrip ps(strip, model, options(Fidelity::Linear, 8));
+        Force::UniformGravity(ps.forces, ps.matter, Vec3(0, 0, -g));
+        PlatePointFrame fittingOnly(*ps.plate, L, yTip, fitting);
+        const PlatePointSupport roller = PlatePointSupport::pointInPlane(
+            *ps.plate, L, yTip, ps.matter.Ground(), Vec3(0, 0, 1), zTip);
+        State st = ps.system.realizeTopology();
+        ps.system.realize(st, Stage::Position);
+        ps.system.projectQ(st, 1e-12);
+        flexfold::solveStaticEquilibrium(ps.system, st);
+        ps.system.realize(st, Stage::Acceleration);
+        reactionStatic = roller.findForceOnPlateInGround(st)[2];
+        EXPECT_NEAR(ps.plate->findPointLocationInGround(st, L, yTip)[2], zTip, 1e-12);
+    }
+    EXPECT_NEAR(R / reactionStatic, 1.0, 1e-6) << R << " vs " << reactionStatic;
+
+    // (3) The Euler-Bernoulli beam clamped at x = 0 with its tip held at
+    // z_tip, under q = m g and the fitting's weight m_f g at the tip:
+    // z_tip = −qL⁴/(8EI) + (R − m_f g) L³/(3EI), so
+    // R = 3qL/8 + 3 EI z_tip/L³ + m_f g. Within the truncation error of the
+    // cantilever modes (a support's reaction: 8e-5 at 8 modes).
+    const double q = strip.m * g, mf = fitting.getMass();
+    const double beam = 3 * q * L / 8 + 3 * strip.EI * zTip / (L * L * L) + mf * g;
+    EXPECT_NEAR(R / beam, 1.0, 5e-4) << R << " vs beam " << beam;
+    // The contact's compliance shows: the reaction is below a rigid
+    // support's 3qL/8 + m_f g by 3 EI δ/L³.
+    const double rigid = 3 * q * L / 8 + mf * g;
+    EXPECT_LT(R, rigid * (1 - 5e-3));
+    std::printf("[ contact ] penetration %.4e m; reaction %.6f N: Hertz %.6f, plate statics "
+                "with a support at that height %.6f, beam %.6f (rigid support %.6f)\n",
+                depth, R, hertz, reactionStatic, beam, rigid);
+}
 }  // namespace flexfold_test
 
 namespace flexfold_test {

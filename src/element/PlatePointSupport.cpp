@@ -4,6 +4,7 @@
 #include "util/Require.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -59,8 +60,9 @@ PlatePointSupport PlatePointSupport::ball(FlexiblePlate& plate, double x, double
     checkOtherBody(*d, body, what);
     checkFinite(p_BS, what, "p_BS");
     SimbodyMatterSubsystem& matter = internal::updMatterOf(*d);
-    Constraint::Custom c(
-        new internal::PlateBallConstraint(matter, d, PlatePointData::make(*d, x, y), body, p_BS));
+    Constraint::Custom c(new internal::PlatePointLocationConstraint(
+        matter, d, PlatePointData::make(*d, x, y), body, 3,
+        std::array<Vec3, 3>{Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)}, p_BS));
     return PlatePointSupport(matter, c.getConstraintIndex(), Kind::Ball, x, y, Vec3(0));
 }
 
@@ -80,8 +82,9 @@ PlatePointSupport PlatePointSupport::pointInPlane(FlexiblePlate& plate, double x
         throw std::invalid_argument(what + ": height_m = " + num(height) + " is not finite");
     SimbodyMatterSubsystem& matter = internal::updMatterOf(*d);
     const UnitVec3 n(normal_B / len);
-    Constraint::Custom c(new internal::PlatePointInPlaneConstraint(
-        matter, d, PlatePointData::make(*d, x, y), body, n, height));
+    Constraint::Custom c(new internal::PlatePointLocationConstraint(
+        matter, d, PlatePointData::make(*d, x, y), body, 1,
+        std::array<Vec3, 3>{n.asVec3(), Vec3(0), Vec3(0)}, Vec3(height, 0, 0)));
     return PlatePointSupport(matter, c.getConstraintIndex(), Kind::PointInPlane, x, y, n.asVec3());
 }
 

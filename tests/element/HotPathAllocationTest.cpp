@@ -480,9 +480,9 @@ TEST(HotPathAllocation, PlatePointConstraintsDoNotAllocate) {
     plate.setModalAmplitudes(s, eta);
     plate.setModalRates(s, etaDot);
     system.realize(s, Stage::Acceleration);
-    expectPointConstraintDoesNotAllocate<flexfold::internal::PlateBallConstraint>(
+    expectPointConstraintDoesNotAllocate<flexfold::internal::PlatePointLocationConstraint>(
         &ball.getConstraint(), s);
-    expectPointConstraintDoesNotAllocate<flexfold::internal::PlatePointInPlaneConstraint>(
+    expectPointConstraintDoesNotAllocate<flexfold::internal::PlatePointLocationConstraint>(
         &roller.getConstraint(), s);
     expectPointConstraintDoesNotAllocate<flexfold::internal::PlateFrameConstraint>(
         &follower.getConstraint(), s);

@@ -394,102 +394,59 @@ void PlatePointConstraintBase::applyRelative(const State& s, const Buf& z, const
     if (frame_) addInBodyTorque(s, otherBody(), -t_A, F_A);
 }
 
-// ------------------------------------------------------------------ ball ----
+// ------------------------------------------- location: ball, point in plane ----
 
-PlateBallConstraint::PlateBallConstraint(SimbodyMatterSubsystem& matter,
-                                         std::shared_ptr<const PlateData> d,
-                                         std::shared_ptr<const PlatePointData> point,
-                                         const MobilizedBody& body, const Vec3& p_BS)
-    : PlatePointConstraintBase(matter, 3, std::move(d), std::move(point), body, false),
-      p_BS_(p_BS) {}
-
-void PlateBallConstraint::calcPositionErrors(const State&,
-                                             const Array_<Transform, ConstrainedBodyIndex>& X_AB,
-                                             const Array_<Real, ConstrainedQIndex>&,
-                                             Array_<Real>& perr) const {
-    PointInAncestor P;
-    PointRelative r;
-    pointPosition(X_AB, P, r);
-    const Vec3 e = relativePosition(X_AB, P) - p_BS_;
-    for (int i = 0; i < 3; ++i) perr[i] = e[i];
-}
-
-void PlateBallConstraint::calcPositionDotErrors(
-    const State& s, const Array_<SpatialVec, ConstrainedBodyIndex>& V_AB,
-    const Array_<Real, ConstrainedQIndex>&, Array_<Real>& pverr) const {
-    PointInAncestor P;
-    PointRelative r;
-    pointVelocity(s, V_AB, P, r);
-    const Vec3 e = relativeVelocity(s, V_AB, P);
-    for (int i = 0; i < 3; ++i) pverr[i] = e[i];
-}
-
-void PlateBallConstraint::calcPositionDotDotErrors(
-    const State& s, const Array_<SpatialVec, ConstrainedBodyIndex>& A_AB,
-    const Array_<Real, ConstrainedQIndex>&, Array_<Real>& paerr) const {
-    PointInAncestor P;
-    PointRelative r;
-    pointAcceleration(s, A_AB, P, r);
-    const Vec3 e = relativeAcceleration(s, A_AB, P);
-    for (int i = 0; i < 3; ++i) paerr[i] = e[i];
-}
-
-void PlateBallConstraint::addInPositionConstraintForces(
-    const State& s, const Array_<Real>& lambda, Array_<SpatialVec, ConstrainedBodyIndex>& F_A,
-    Array_<Real, ConstrainedQIndex>&) const {
-    const Vec3 l(lambda[0], lambda[1], lambda[2]);
-    if (l == Vec3(0)) return;
-    Buf z;
-    PointRelative r;
-    positionFromState(s, z, r);
-    applyRelative(s, z, r, l, Vec3(0), F_A);
-}
-
-// -------------------------------------------------------- point in plane ----
-
-PlatePointInPlaneConstraint::PlatePointInPlaneConstraint(
+PlatePointLocationConstraint::PlatePointLocationConstraint(
     SimbodyMatterSubsystem& matter, std::shared_ptr<const PlateData> d,
-    std::shared_ptr<const PlatePointData> point, const MobilizedBody& body,
-    const UnitVec3& normal_B, double height)
-    : PlatePointConstraintBase(matter, 1, std::move(d), std::move(point), body, false),
-      n_B_(normal_B),
-      h_(height) {}
+    std::shared_ptr<const PlatePointData> point, const MobilizedBody& body, int m,
+    const std::array<Vec3, 3>& rows_B, const Vec3& offsets)
+    : PlatePointConstraintBase(matter, m, std::move(d), std::move(point), body, false),
+      m_(m),
+      C_(rows_B),
+      c_(offsets) {}
 
-void PlatePointInPlaneConstraint::calcPositionErrors(
+void PlatePointLocationConstraint::project(const Vec3& e, double offset,
+                                           Array_<Real>& err) const {
+    for (int k = 0; k < m_; ++k) err[k] = dot(C_[size_t(k)], e) - offset * c_[k];
+}
+
+void PlatePointLocationConstraint::calcPositionErrors(
     const State&, const Array_<Transform, ConstrainedBodyIndex>& X_AB,
     const Array_<Real, ConstrainedQIndex>&, Array_<Real>& perr) const {
     PointInAncestor P;
     PointRelative r;
     pointPosition(X_AB, P, r);
-    perr[0] = dot(n_B_.asVec3(), relativePosition(X_AB, P)) - h_;
+    project(relativePosition(X_AB, P), 1, perr);
 }
 
-void PlatePointInPlaneConstraint::calcPositionDotErrors(
+void PlatePointLocationConstraint::calcPositionDotErrors(
     const State& s, const Array_<SpatialVec, ConstrainedBodyIndex>& V_AB,
     const Array_<Real, ConstrainedQIndex>&, Array_<Real>& pverr) const {
     PointInAncestor P;
     PointRelative r;
     pointVelocity(s, V_AB, P, r);
-    pverr[0] = dot(n_B_.asVec3(), relativeVelocity(s, V_AB, P));
+    project(relativeVelocity(s, V_AB, P), 0, pverr);
 }
 
-void PlatePointInPlaneConstraint::calcPositionDotDotErrors(
+void PlatePointLocationConstraint::calcPositionDotDotErrors(
     const State& s, const Array_<SpatialVec, ConstrainedBodyIndex>& A_AB,
     const Array_<Real, ConstrainedQIndex>&, Array_<Real>& paerr) const {
     PointInAncestor P;
     PointRelative r;
     pointAcceleration(s, A_AB, P, r);
-    paerr[0] = dot(n_B_.asVec3(), relativeAcceleration(s, A_AB, P));
+    project(relativeAcceleration(s, A_AB, P), 0, paerr);
 }
 
-void PlatePointInPlaneConstraint::addInPositionConstraintForces(
+void PlatePointLocationConstraint::addInPositionConstraintForces(
     const State& s, const Array_<Real>& lambda, Array_<SpatialVec, ConstrainedBodyIndex>& F_A,
     Array_<Real, ConstrainedQIndex>&) const {
-    if (lambda[0] == 0) return;
+    Vec3 lambda_B(0);  // Cᵀ λ: the multipliers on e = p_BP, in B
+    for (int k = 0; k < m_; ++k) lambda_B += lambda[k] * C_[size_t(k)];
+    if (lambda_B == Vec3(0)) return;
     Buf z;
     PointRelative r;
     positionFromState(s, z, r);
-    applyRelative(s, z, r, lambda[0] * n_B_.asVec3(), Vec3(0), F_A);
+    applyRelative(s, z, r, lambda_B, Vec3(0), F_A);
 }
 
 // ----------------------------------------------------------------- frame ----

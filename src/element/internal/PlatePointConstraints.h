@@ -8,6 +8,7 @@
 // plate point") derives the formulas.
 #include "element/internal/PlateElements.h"
 
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
@@ -115,14 +116,21 @@ protected:
     bool frame_;
 };
 
-/** P coincides with station p_BS of body B: 3 equations, p_BP − p_BS = 0
- * (in B's frame). */
-class PlateBallConstraint : public PlatePointConstraintBase {
+/** P's location relative to body B held by m linear equations (1 ≤ m ≤ 3),
+ * C_k · p_BP − c_k = 0 with the rows C_k in B's frame: a ball (the rows B's
+ * axes and c = p_BS: P at station p_BS, 3 equations) or a point in plane
+ * (the plane's unit normal n_B and its height h: n_B · p_BP − h = 0,
+ * 1 equation). */
+class PlatePointLocationConstraint : public PlatePointConstraintBase {
 public:
-    PlateBallConstraint(SimTK::SimbodyMatterSubsystem& matter, std::shared_ptr<const PlateData> d,
-                        std::shared_ptr<const PlatePointData> point,
-                        const SimTK::MobilizedBody& body, const SimTK::Vec3& p_BS);
-    Implementation* clone() const override { return new PlateBallConstraint(*this); }
+    /** The first m of `rows_B` and of `offsets`. */
+    PlatePointLocationConstraint(SimTK::SimbodyMatterSubsystem& matter,
+                                 std::shared_ptr<const PlateData> d,
+                                 std::shared_ptr<const PlatePointData> point,
+                                 const SimTK::MobilizedBody& body, int m,
+                                 const std::array<SimTK::Vec3, 3>& rows_B,
+                                 const SimTK::Vec3& offsets);
+    Implementation* clone() const override { return new PlatePointLocationConstraint(*this); }
     void calcPositionErrors(
         const SimTK::State& s,
         const SimTK::Array_<SimTK::Transform, SimTK::ConstrainedBodyIndex>& X_AB,
@@ -144,42 +152,11 @@ public:
         SimTK::Array_<SimTK::Real, SimTK::ConstrainedQIndex>& qForces) const override;
 
 private:
-    SimTK::Vec3 p_BS_;
-};
-
-/** P stays on the plane {p : n·p = h} fixed on body B: 1 equation,
- * n_B · p_BP − h = 0. */
-class PlatePointInPlaneConstraint : public PlatePointConstraintBase {
-public:
-    PlatePointInPlaneConstraint(SimTK::SimbodyMatterSubsystem& matter,
-                                std::shared_ptr<const PlateData> d,
-                                std::shared_ptr<const PlatePointData> point,
-                                const SimTK::MobilizedBody& body, const SimTK::UnitVec3& normal_B,
-                                double height);
-    Implementation* clone() const override { return new PlatePointInPlaneConstraint(*this); }
-    void calcPositionErrors(
-        const SimTK::State& s,
-        const SimTK::Array_<SimTK::Transform, SimTK::ConstrainedBodyIndex>& X_AB,
-        const SimTK::Array_<SimTK::Real, SimTK::ConstrainedQIndex>& q,
-        SimTK::Array_<SimTK::Real>& perr) const override;
-    void calcPositionDotErrors(
-        const SimTK::State& s,
-        const SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>& V_AB,
-        const SimTK::Array_<SimTK::Real, SimTK::ConstrainedQIndex>& qdot,
-        SimTK::Array_<SimTK::Real>& pverr) const override;
-    void calcPositionDotDotErrors(
-        const SimTK::State& s,
-        const SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>& A_AB,
-        const SimTK::Array_<SimTK::Real, SimTK::ConstrainedQIndex>& qdotdot,
-        SimTK::Array_<SimTK::Real>& paerr) const override;
-    void addInPositionConstraintForces(
-        const SimTK::State& s, const SimTK::Array_<SimTK::Real>& lambda,
-        SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>& F,
-        SimTK::Array_<SimTK::Real, SimTK::ConstrainedQIndex>& qForces) const override;
-
-private:
-    SimTK::UnitVec3 n_B_;
-    double h_;
+    /** err_k = C_k · e − offset · c_k, k < m. */
+    void project(const SimTK::Vec3& e, double offset, SimTK::Array_<SimTK::Real>& err) const;
+    int m_;
+    std::array<SimTK::Vec3, 3> C_;  // the rows C_k, in B
+    SimTK::Vec3 c_;
 };
 
 /** The frame of body M on the surface frame at P: 6 equations, Simbody's

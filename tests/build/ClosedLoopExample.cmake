@@ -5,28 +5,13 @@
 # speed only when locked; the static solve and projectU give consistent
 # velocities; the energy balance of the run closes.
 #   cmake -DEXAMPLE=<program> -P ClosedLoopExample.cmake
+include(${CMAKE_CURRENT_LIST_DIR}/ExampleOutput.cmake)
 execute_process(COMMAND ${EXAMPLE} 0.5
   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-message(STATUS "${out}${err}")
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "ExampleClosedLoopDeck failed: ${rc}")
-endif()
-function(expect_number regex what bound relation)
-  if(NOT out MATCHES "${regex}")
-    message(FATAL_ERROR "no line for ${what} (${regex})")
-  endif()
-  set(x ${CMAKE_MATCH_1})
-  if(relation STREQUAL "below" AND NOT x LESS ${bound})
-    message(FATAL_ERROR "${what} = ${x}, expected below ${bound}")
-  elseif(relation STREQUAL "above" AND NOT x GREATER ${bound})
-    message(FATAL_ERROR "${what} = ${x}, expected above ${bound}")
-  endif()
-  message(STATUS "${what} = ${x} (${relation} ${bound})")
-endfunction()
+check_example_ran(ExampleClosedLoopDeck)
 if(NOT out MATCHES "assembly, deck locked: refused \\(Ipopt: Not enough degrees of freedom")
   message(FATAL_ERROR "locking the deck in the Assembler was not refused as documented")
 endif()
-set(num "([0-9.e+-]+)")
 expect_number("default tolerance 0.0001: loop error ${num} m" "loop error, default tolerance" 1e-8 above)
 expect_number("default tolerance 0.0001: loop error [^\n]* deck deflection changed by ${num}"
   "deflection change, default tolerance" 1e-12 below)

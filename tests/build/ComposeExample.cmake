@@ -5,12 +5,10 @@
 # renderer) it wrote its images.
 #   cmake -DEXAMPLE=<program> -DWORK_DIR=<dir> -DHAVE_RENDER=ON|OFF -P ComposeExample.cmake
 file(REMOVE_RECURSE ${WORK_DIR})
+include(${CMAKE_CURRENT_LIST_DIR}/ExampleOutput.cmake)
 execute_process(COMMAND ${EXAMPLE} 0.5 ${WORK_DIR}
   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-message(STATUS "${out}${err}")
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "ExampleComposePendulum failed: ${rc}")
-endif()
+check_example_ran(ExampleComposePendulum)
 if(NOT out MATCHES "plate coordinates after the randomisation: max \\|eta\\| = 0 \\(untouched\\)")
   message(FATAL_ERROR "the randomisation loop changed the plate's coordinates")
 endif()

@@ -4,25 +4,10 @@
 # the free fold hinge, the rod and the plate-point frame hold to the
 # integrator's constraint tolerance, and the energy balance closes.
 #   cmake -DEXAMPLE=<program> -P LinkageFoldExample.cmake
+include(${CMAKE_CURRENT_LIST_DIR}/ExampleOutput.cmake)
 execute_process(COMMAND ${EXAMPLE} 0.6 ""
   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-message(STATUS "${out}${err}")
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "ExampleLinkageFold failed: ${rc}")
-endif()
-set(num "([0-9.e+-]+)")
-function(expect_number regex what bound relation)
-  if(NOT out MATCHES "${regex}")
-    message(FATAL_ERROR "no line for ${what} (${regex})")
-  endif()
-  set(x ${CMAKE_MATCH_1})
-  if(relation STREQUAL "below" AND NOT x LESS ${bound})
-    message(FATAL_ERROR "${what} = ${x}, expected below ${bound}")
-  elseif(relation STREQUAL "above" AND NOT x GREATER ${bound})
-    message(FATAL_ERROR "${what} = ${x}, expected above ${bound}")
-  endif()
-  message(STATUS "${what} = ${x} (${relation} ${bound})")
-endfunction()
+check_example_ran(ExampleLinkageFold)
 # By t = 0.5 s the crank is at 70 deg and the fold near 42 deg.
 expect_number("fold angle from [^ ]+ to ${num} deg" "largest fold angle" 30 above)
 expect_number("constraint errors: rod max ${num} m" "rod error" 1e-7 below)

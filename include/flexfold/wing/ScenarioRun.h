@@ -2,7 +2,8 @@
 /** @file
  * The scenario run: a Simbody System with a FoldingWing on Ground, gravity,
  * loads, advanced by a SystemStepper (the scenario's [integrator]:
- * generalized-alpha by default, or one of Simbody's integrators), and a
+ * "auto" by default: RK-Merson or generalized-alpha by measured cost; or a
+ * fixed method), and a
  * sampler that records the time series at the report times, keeps the
  * energy balance (its work integrals are z states integrated with the
  * motion), checks the state's health and reports progress

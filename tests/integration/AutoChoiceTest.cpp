@@ -41,12 +41,10 @@ struct Outcome {
     std::string summary;
 };
 
-// Runs `make`'s model to tEnd with reports every dt (the tip deflection).
-Outcome runLift(const LiftLinkageOptions& lo, const IntegrationOptions& o, double tEnd,
-                double dt, double damping = 0) {
-    LiftLinkage m(lo);
-    if (damping > 0) Force::MobilityLinearDamper(m.forces, m.barA, MobilizerUIndex(0), damping);
-    State s = m.initial();
+// Integrates model m (its system, plate and tip point) from s to tEnd with
+// reports every dt: the tip deflection at each, and the stepper's counts.
+template <class Model>
+Outcome record(Model& m, const State& s, const IntegrationOptions& o, double tEnd, double dt) {
     SystemStepper st(m.system, o);
     st.initialize(s);
     Outcome out;
@@ -62,6 +60,15 @@ Outcome runLift(const LiftLinkageOptions& lo, const IntegrationOptions& o, doubl
     out.history = st.getMethodHistory();
     out.summary = st.describeMethodHistory();
     return out;
+}
+
+// The lift of LiftLinkage.h (optionally damped at its driven bar) to tEnd.
+Outcome runLift(const LiftLinkageOptions& lo, const IntegrationOptions& o, double tEnd,
+                double dt, double damping = 0) {
+    LiftLinkage m(lo);
+    if (damping > 0) Force::MobilityLinearDamper(m.forces, m.barA, MobilizerUIndex(0), damping);
+    State s = m.initial();
+    return record(m, s, o, tEnd, dt);
 }
 
 double rmsRel(const std::vector<double>& a, const std::vector<double>& ref) {
@@ -138,21 +145,7 @@ Outcome runPitched(const IntegrationOptions& o, double T, double tEnd, double dt
                    double A = 1.0) {
     PitchedPlate m(T, A);
     State s = m.system.realizeTopology();
-    SystemStepper st(m.system, o);
-    st.initialize(s);
-    Outcome out;
-    for (int k = 1; double(k) * dt <= tEnd * (1 + 1e-12); ++k) {
-        const double t = k * dt;
-        while (st.getTime() < t * (1 - 1e-14) && !st.isSimulationOver()) st.stepTo(t);
-        const State& c = st.getState();
-        m.system.realize(c, Stage::Position);
-        out.tip.push_back(m.plate->calcDeflection(c, m.tipX, m.tipY));
-    }
-    out.evaluations = double(st.getNumRealizations());
-    out.steps = st.getNumStepsTaken();
-    out.history = st.getMethodHistory();
-    out.summary = st.describeMethodHistory();
-    return out;
+    return record(m, s, o, tEnd, dt);
 }
 
 // Simulated time the stretches of method `m` cover.

@@ -14,7 +14,7 @@ set(FLEXFOLD_FUZZ_FLAGS -fno-omit-frame-pointer -fno-sanitize-recover=all -g)
 
 # The readers live in the io and wing layers; they need the layers below them
 # (docs/architecture.md), and nothing above.
-set(FLEXFOLD_FUZZ_LAYERS util element io wing)
+set(FLEXFOLD_FUZZ_LAYERS util element integration io wing)
 set(FLEXFOLD_FUZZ_CORE_SOURCES)
 foreach(layer ${FLEXFOLD_FUZZ_LAYERS})
   file(GLOB layer_sources CONFIGURE_DEPENDS

@@ -1,6 +1,6 @@
 // The benchmark set of issue 24 (docs/integration.md, "The benchmark set"):
 // every integration method of flexfold::integrationMethodNames() at
-// accuracies 1e-4 ... 1e-8 on seven models, in one process, one run:
+// accuracies 1e-2 ... 1e-8 (--accuracies) on seven models, in one process, one run:
 //   flagship  examples/scenarios/fold-0-40-0.toml through the scenario runner
 //             (frames off), the file's [integrator] settings with the method
 //             and accuracy replaced; reference RK-Merson 1e-9 (the target's)
@@ -23,14 +23,14 @@
 // model's reference (RK-Merson 1e-10 unless said), relative to the
 // reference's peak |w|. Then the ratios of the issue's targets, computed from
 // this run (see printRatios). A method that refuses a model is printed with
-// its reason; one that fails or runs over --max-wall is printed as such and
-// not run at tighter accuracies.
+// its reason; one that fails (at 1e-4 or tighter) or runs over --max-wall is
+// printed as such and not run at tighter accuracies.
 //
 // --quick: accuracies 1e-4 and 1e-6, the runs shortened (flagship 1 s,
 // spin-up 2 s, swing and fold 1 s, the rest 0.25 s), one repeat, --max-wall 5 s
 // unless given (about a minute).
 //
-//   build/bench/BenchmarkSetBench [--quick] [--models a,b] [--methods a,b] [--repeats N]
+//   build/bench/BenchmarkSetBench [--quick] [--models a,b] [--methods a,b] [--accuracies a,b] [--repeats N]
 //                                 [--max-wall S] [--csv FILE] [--plot FILE.png]
 //   build/bench/BenchmarkSetBench --from-csv FILE [--models a,b] [--plot FILE.png]
 // (--from-csv: no runs; the ratios and the plot of a CSV this program wrote.)
@@ -669,7 +669,7 @@ std::vector<Entry> readCsv(const std::string& path) {
 
 [[noreturn]] void usage(const char* argv0, const std::string& why) {
     std::fprintf(stderr,
-                 "error: %s\nusage: %s [--quick] [--models a,b] [--methods a,b] [--repeats N] "
+                 "error: %s\nusage: %s [--quick] [--models a,b] [--methods a,b] [--accuracies a,b] [--repeats N] "
                  "[--max-wall S] [--csv FILE] [--plot FILE.png] [--from-csv FILE]\n",
                  why.c_str(), argv0);
     std::exit(2);
@@ -699,7 +699,7 @@ double median(std::vector<double> v) {
 
 int main(int argc, char** argv) {
     int repeats = 3;
-    std::string csv, png, modelList, methodList, fromCsv;
+    std::string csv, png, modelList, methodList, fromCsv, accuracyList;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         auto value = [&]() -> std::string {
@@ -712,6 +712,8 @@ int main(int argc, char** argv) {
             modelList = value();
         else if (a == "--methods")
             methodList = value();
+        else if (a == "--accuracies")
+            accuracyList = value();
         else if (a == "--csv")
             csv = value();
         else if (a == "--plot")
@@ -748,9 +750,20 @@ int main(int argc, char** argv) {
     for (const std::string& m : methods)
         if (std::find(allMethods.begin(), allMethods.end(), m) == allMethods.end())
             usage(argv[0], "--methods: '" + m + "' is not one of " + joined(allMethods));
-    const std::vector<double> accuracies = gQuick
-                                               ? std::vector<double>{1e-4, 1e-6}
-                                               : std::vector<double>{1e-4, 1e-5, 1e-6, 1e-7, 1e-8};
+    std::vector<double> accuracies =
+        gQuick ? std::vector<double>{1e-4, 1e-6}
+               : std::vector<double>{1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8};
+    if (!accuracyList.empty()) {
+        accuracies.clear();
+        for (const std::string& v : splitList(accuracyList)) {
+            char* end = nullptr;
+            const double x = std::strtod(v.c_str(), &end);
+            if (end == v.c_str() || *end || !(x >= 1e-14 && x <= 1))
+                usage(argv[0], "--accuracies: '" + v + "' is not a number in [1e-14, 1]");
+            accuracies.push_back(x);
+        }
+        std::sort(accuracies.begin(), accuracies.end(), std::greater<double>());
+    }
     if (gQuick) repeats = std::min(repeats, 1);
     if (gQuick && !gMaxWallGiven) gMaxWall = 5;
 
@@ -842,7 +855,9 @@ int main(int argc, char** argv) {
                     char b[160];
                     if (o.status == "refused")
                         stop = "refused at " + num(acc);
-                    else if (o.status != "ok") {
+                    else if (o.status != "ok" && acc <= 1e-4) {
+                        // (a failure at a looser accuracy, 1e-2 or 1e-3, is
+                        // the method's limit there, not a reason to skip 1e-4)
                         std::snprintf(b, sizeof b, "%s at %.0e", o.status.c_str(), acc);
                         stop = b;
                     } else if (o.wall > gMaxWall) {

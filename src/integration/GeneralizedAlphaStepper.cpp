@@ -4,6 +4,7 @@
 #include "integration/internal/DiscreteState.h"
 
 #include <Eigen/Dense>
+#include <Eigen/Eigenvalues>
 
 #include <algorithm>
 #include <cmath>
@@ -828,6 +829,56 @@ long GeneralizedAlphaStepper::getNumConstraintFactorizations() const {
 }
 bool GeneralizedAlphaStepper::isUsingFastAccelerations() const {
     return impl_->fast;
+}
+
+double GeneralizedAlphaStepper::measureStiffness() {
+    Impl& d = *impl_;
+    d.checkInitialized("measureStiffness");
+    if (!d.haveJacobian) {
+        d.startStepFromCur();
+        d.computeJacobian();
+    }
+    return estimateLargestEigenvalueMagnitude();
+}
+
+double GeneralizedAlphaStepper::estimateLargestEigenvalueMagnitude() const {
+    const Impl& d = *impl_;
+    if (!d.initialized || !d.haveJacobian) return 0;
+    // The linearized first-order dynamics about the Jacobian's state, in
+    // (δq̂, δu, δz) with δq = N δq̂: d/dt δq̂ = δu, d/dt (δu, δz) = FqN δq̂ +
+    // Fw (δu, δz).
+    const int nu = d.nu, m = d.m, n = nu + m;
+    if (n == 0) return 0;
+    if (!d.Fw.allFinite() || !d.FqN.allFinite()) return kInf;
+    constexpr int kDenseLimit = 400;
+    if (n <= kDenseLimit) {  // every eigenvalue (a few ms at the limit)
+        Eigen::MatrixXd J = Eigen::MatrixXd::Zero(n, n);
+        J.block(0, nu, nu, nu).setIdentity();
+        J.block(nu, 0, m, nu) = d.FqN;
+        J.block(nu, nu, m, m) = d.Fw;
+        const Eigen::EigenSolver<Eigen::MatrixXd> es(J, false);
+        if (es.info() == Eigen::Success) return es.eigenvalues().cwiseAbs().maxCoeff();
+    }
+    // Power iteration: the geometric mean of the growth per application over
+    // an even window gives |λ|max also for a complex pair (an oscillating
+    // mode), whose norms alternate from one application to the next; it
+    // converges as the ratio of the two largest |λ| and so may come out
+    // somewhat low.
+    Eigen::VectorXd x(n), y(n);
+    for (int i = 0; i < n; ++i) x[i] = 1.0 + 0.37 * std::sin(1.7 * i + 0.3);  // no special direction
+    x /= x.norm();
+    constexpr int kIterations = 200, kWindow = 100;
+    double logGrowth = 0;
+    for (int k = 0; k < kIterations; ++k) {
+        y.head(nu) = x.segment(nu, nu);
+        y.tail(m).noalias() = d.FqN * x.head(nu);
+        y.tail(m).noalias() += d.Fw * x.tail(m);
+        const double g = y.norm();
+        if (!(g > 0)) return 0;
+        if (k >= kIterations - kWindow) logGrowth += std::log(g);
+        x = y / g;
+    }
+    return std::exp(logGrowth / kWindow);
 }
 
 }  // namespace flexfold

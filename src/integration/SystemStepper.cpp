@@ -92,6 +92,14 @@ constexpr double kFastEvaluationCost = 0.6;
 // (docs/integration.md section 9): with the factor the two choices deliver
 // errors within about an order of magnitude of each other.
 constexpr double kGaAccuracyFactor = 100;
+// RK-Merson's propagated fourth-order solution (5 stages) is stable for
+// h |λ| up to 3.46 on the imaginary axis (3.55 on the negative real axis):
+// once generalized-alpha's Jacobian has measured the stiffest |λ|, RK-Merson's
+// step is capped at this fraction of that limit, so a loose accuracy cannot
+// take it past stability (its error estimate, an RMS over every state, lets a
+// few stiff plate states grow unseen: docs/integration.md section 9).
+constexpr double kMersonStabilityLimit = 3.46;
+constexpr double kStabilitySafety = 0.8;
 
 enum Method { kRK = 0, kGA = 1 };
 const char* const kNames[2] = {"rk-merson", "generalized-alpha"};
@@ -190,6 +198,20 @@ struct SystemStepper::Impl {
         g.evaluations = costOf(active) - g.cost0_;
     }
 
+    // RK-Merson's largest step: the user's maximum, and its stability limit
+    // for the stiffest |λ| generalized-alpha's last Jacobian measured.
+    double mersonStepCap = 0;  // 0: none yet
+    double stiffestEigenvalue = 0;
+    void capMersonStep() { capMersonStep(ga->estimateLargestEigenvalueMagnitude()); }
+    void capMersonStep(double lam) {
+        if (!(lam > 0) || !std::isfinite(lam)) return;
+        stiffestEigenvalue = lam;
+        mersonStepCap = kStabilitySafety * kMersonStabilityLimit / lam;
+        const double cap =
+            options.maxStep_s > 0 ? std::min(options.maxStep_s, mersonStepCap) : mersonStepCap;
+        integ->setMaximumStepSize(cap);
+    }
+
     // Hands the run to `to` at the current State; false: not at a point where
     // it can be handed over (an interpolated state, or a report or event due
     // now, which the receiving method would repeat), so try after a step.
@@ -221,6 +243,7 @@ struct SystemStepper::Impl {
             integ->setAllowInterpolation(options.interpolateReports);
         } else {
             gaNextStep = ga->getPredictedNextStepSize();
+            capMersonStep();
             integ->updAdvancedState() = ga->getState();
             integ->reinitialize(SimTK::Stage::Time, false);
         }
@@ -280,6 +303,7 @@ struct SystemStepper::Impl {
                              num(ga->getTime()) + " s (" + e.what() + ")";
                 closeSegment();
                 gaNextStep = 0;
+                capMersonStep();
                 integ->updAdvancedState() = ga->getState();
                 integ->reinitialize(SimTK::Stage::Time, false);
                 active = kRK;
@@ -405,6 +429,15 @@ void SystemStepper::initialize(const SimTK::State& initial) {
                                   : "the System has " + std::to_string(triggers) +
                                         " event trigger(s) (witness functions), which "
                                         "generalized-alpha does not localize";
+        if (d.gaUsable) {
+            // The stiffest |λ| at the start, from generalized-alpha's Jacobian
+            // there (its evaluations count as auto's), so that RK-Merson's
+            // first probe is capped at its stability limit too.
+            d.ga->resume(d.integ->getState());
+            d.gaStarted = true;
+            d.capMersonStep(d.ga->measureStiffness());
+            d.integ->reinitialize(SimTK::Stage::Time, false);
+        }
         d.openSegment(d.gaUsable ? "probe" : "only");
         d.startWindow(Impl::Phase::ProbeFirst);
     } else if (d.ga) {

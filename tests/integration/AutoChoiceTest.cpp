@@ -11,6 +11,7 @@
 #include "element/internal/LiftLinkage.h"
 #include "flexfold/element/FlexiblePlate.h"
 #include "flexfold/element/PlateModel.h"
+#include "flexfold/integration/GeneralizedAlphaStepper.h"
 #include "flexfold/integration/SystemStepper.h"
 
 #include "SimTKsimbody.h"
@@ -118,6 +119,7 @@ struct PitchedPlate {
     GeneralForceSubsystem forces{system};
     MobilizedBody::Pin hub;
     std::unique_ptr<flexfold::FlexiblePlate> plate;
+    std::shared_ptr<flexfold::PlateModel> model;
     double tipX = 0.4, tipY = 0.1;
     explicit PitchedPlate(double T, double A = 1.0) {
         const Rotation R(Pi / 2, XAxis);  // the Pin's z along Ground's y: the plate pitches
@@ -130,7 +132,7 @@ struct PitchedPlate {
         pmo.chordwiseFunctions = 3;
         flexfold::Material mat;
         mat.thickness_m = 0.004;  // first mode about 12 Hz
-        auto model = std::make_shared<flexfold::PlateModel>(
+        model = std::make_shared<flexfold::PlateModel>(
             flexfold::Planform::rectangle(0.4, 0.2), mat, pmo);
         flexfold::FlexiblePlateOptions po;
         po.fidelity = flexfold::Fidelity::Nonlinear;
@@ -316,6 +318,28 @@ TEST(AutoChoice, AnEventTriggerKeepsRungeKuttaMersonAndSaysSo) {
     EXPECT_NE(st.getAutomaticChoiceNote().find("1 event trigger"), std::string::npos)
         << st.getAutomaticChoiceNote();
     EXPECT_EQ(st.getNumMethodSwitches(), 0);
+}
+
+// generalized-alpha's estimate of the stiffest |λ| (the eigenvalues of the
+// linearization its Newton Jacobian gives, which cap auto's RK-Merson steps;
+// the flagship at a loose accuracy is ScenarioTest's) against the plate's
+// own top natural frequency, from the Ritz model's eigenproblem: the hub held
+// still, the plate at rest, so the linearization is the modal one and the
+// damped pair's |λ| is ω exactly.
+TEST(AutoChoice, TheStiffnessEstimateIsThePlatesTopNaturalFrequency) {
+    PitchedPlate m(1.0, 0.0);  // a pitch of 0 rad: the hub held at 0
+    State s = m.system.realizeTopology();
+    flexfold::GeneralizedAlphaStepper ga(m.system);
+    ga.initialize(s);
+    EXPECT_EQ(ga.estimateLargestEigenvalueMagnitude(), 0.0);  // no Jacobian yet
+    const double lam = ga.measureStiffness();
+    const int n = m.plate->getNumModes();
+    const double wTop = m.model->getNaturalFrequency_rad_s(n - 1);
+    std::printf("[ auto ] stiffest |lambda| %.6g 1/s, the plate's mode %d %.6g rad/s (%.2e)\n",
+                lam, n, wTop, lam / wTop - 1);
+    EXPECT_NEAR(lam / wTop, 1.0, 1e-6);
+    EXPECT_GT(ga.getNumJacobianEvaluations(), 0);
+    EXPECT_EQ(ga.estimateLargestEigenvalueMagnitude(), lam);  // the same Jacobian
 }
 
 }  // namespace flexfold_test

@@ -523,6 +523,70 @@ TEST(Scenario, DefaultIntegrationAgreesWithAConvergedRun) {
     EXPECT_LT(double(realizations[0]), 1.3 * double(std::min(realizations[1], realizations[3])));
 }
 
+// The flagship (examples/scenarios/fold-0-40-0.toml) at a loose accuracy,
+// 1e-3: fixed RK-Merson lets the outer plate's stiff top modes grow past
+// their stability limit (its error estimate, an RMS over every state, does
+// not see a few states grow) and the runner stops it on the energy balance;
+// auto caps its RK-Merson steps at that limit (the stiffest |lambda| from
+// generalized-alpha's Jacobian) and stays near the file's own converged run
+// (generalized-alpha 1e-7, 0.02 % of the peak from RK-Merson 1e-9). Before the
+// cap auto's answer here was 7.3 % RMS and 136 % at worst.
+TEST(Scenario, AutoAtALooseAccuracyKeepsTheFlagshipsPlateStable) {
+    const ScenarioSpec file = loadScenarioFile(kSource + "/examples/scenarios/fold-0-40-0.toml");
+    auto tipHistory = [](const std::string& out) {
+        std::istringstream csv(readFile(out + "/timeseries.csv"));
+        std::string line;
+        std::getline(csv, line);  // comment
+        std::getline(csv, line);  // header
+        int col = 0;
+        for (size_t p = 0; p < line.find("w_tip_m,"); ++p) col += line[p] == ',';
+        std::vector<double> w;
+        while (std::getline(csv, line)) {
+            std::istringstream in(line);
+            std::string cell;
+            for (int c = 0; c <= col; ++c) std::getline(in, cell, ',');
+            w.push_back(std::stod(cell));
+        }
+        return w;
+    };
+    auto run = [&](const std::string& method, double accuracy, ScenarioResult& r) {
+        ScenarioSpec sp = file;
+        if (!method.empty()) {
+            sp.integration = IntegrationOptions::forMethod(method);
+            sp.integration.accuracy = accuracy;
+            sp.integration.interpolateReports = file.integration.interpolateReports;
+        }
+        const std::string out = scratch() + "/loose-" + (method.empty() ? "file" : method);
+        ScenarioRunOptions o;
+        o.outDir = out;
+        r = ScenarioRun(sp).run(o);
+        return out;
+    };
+    ScenarioResult ref, rk, au;
+    const std::vector<double> wRef = tipHistory(run("", 0, ref));
+    ASSERT_TRUE(ref.complete) << ref.failure;
+    run("rk-merson", 1e-3, rk);
+    EXPECT_FALSE(rk.complete) << "fixed RK-Merson 1e-3 no longer fails here: the test shows nothing";
+    EXPECT_NE(rk.failure.find("energy growing without bound"), std::string::npos) << rk.failure;
+    const std::vector<double> w = tipHistory(run("auto", 1e-3, au));
+    ASSERT_TRUE(au.complete) << au.failure;
+    ASSERT_EQ(w.size(), wRef.size());
+    double peak = 0, sum = 0, worst = 0;
+    for (size_t i = 0; i < w.size(); ++i) {
+        peak = std::max(peak, std::abs(wRef[i]));
+        sum += (w[i] - wRef[i]) * (w[i] - wRef[i]);
+        worst = std::max(worst, std::abs(w[i] - wRef[i]));
+    }
+    const double rms = std::sqrt(sum / double(w.size())) / peak;
+    std::printf("[ integration ] flagship, auto 1e-3: w_tip %.3g %% RMS, %.3g %% at worst of the "
+                "peak; RK-Merson 1e-3: %s\n         %s\n",
+                100 * rms, 100 * worst / peak, rk.failure.substr(0, 60).c_str(),
+                au.methodSummary.c_str());
+    EXPECT_LT(rms, 1e-3);
+    EXPECT_LT(worst / peak, 5e-3);
+    EXPECT_LT(std::abs(au.energyResidual_J), 1e-3 * au.energyScale_J);
+}
+
 TEST(Scenario, InterruptedRunIsMarkedPartial) {
     const ScenarioSpec sp = parse(scenarioText());
     ScenarioRun run(sp);

@@ -177,6 +177,17 @@ public:
      * initialize() (it needs a MultibodySystem, no z, no auto-update
      * discrete variables, and a G M⁻¹ Gᵀ of full rank). */
     bool isUsingFastAccelerations() const;
+    /** The largest |λ| [1/s] of the linearized dynamics at the state of the
+     * last Jacobian (the eigenvalues of ∂(q̇, u̇, ż)/∂(q, u, z) built from the
+     * Jacobian Newton uses, up to 400 states; power iteration beyond): the
+     * stiffness that bounds an explicit method's stable step. A mode of
+     * natural circular frequency ω, damped or not, gives ω. 0 before the
+     * first Jacobian. */
+    double estimateLargestEigenvalueMagnitude() const;
+    /** estimateLargestEigenvalueMagnitude() at the current State: computes
+     * the Jacobian there first if the stepper has none since initialize() or
+     * resume() (m + nu evaluations, counted; the step that follows uses it). */
+    double measureStiffness();
 
 private:
     void start(const SimTK::State& state, bool fresh);

@@ -76,14 +76,24 @@ namespace {
 // matrix, or 0.6 of a fast-path evaluation (its measured cost relative to a
 // realization, docs/integration.md section 7). Counting, not timing, keeps a
 // run's trajectory independent of the machine's load.
-constexpr int kWarmupSteps = 24;        // steps after a hand-over, not measured (generalized-alpha
-                                        // restarts with short steps for about 20)
-constexpr int kProbeSteps = 24;         // measured steps of a probe
+// Steps after a hand-over, not measured: generalized-alpha restarts with
+// short steps for about 20; RK-Merson reaches its step in a few.
+constexpr int kWarmupSteps[2] = {8, 24};  // [RK-Merson, generalized-alpha]
+// Measured steps of a probe: RK-Merson's cost per step is fixed (six
+// realizations, plus its rejected attempts), generalized-alpha's varies with
+// Newton's iterations and Jacobians.
+constexpr int kProbeSteps[2] = {16, 24};  // [RK-Merson, generalized-alpha]
 // A stay lasts until the method staying has spent kStayCost times what the
 // last probe of the other cost (so probes cost at most 1/kStayCost of a run),
 // doubled each time a probe confirms the choice, up to 2^kMaxStayDoublings.
 constexpr double kStayCost = 16;
 constexpr int kMaxStayDoublings = 4;
+// A stay also ends once it has covered kStayTime times the simulated time of
+// the other's last probe and spent kStayCostMin times that probe's cost: what
+// makes the other method the cheaper is the motion, which changes with
+// simulated time (a fold that ends, a plate ringing down).
+constexpr double kStayTime = 8;
+constexpr double kStayCostMin = 8;
 constexpr double kSwitchRatio = 1.2;    // hysteresis: the other must be this much cheaper
 constexpr double kFastEvaluationCost = 0.6;
 // Generalized-alpha runs at accuracy / kGaAccuracyFactor: at equal accuracy
@@ -99,7 +109,7 @@ constexpr double kGaAccuracyFactor = 100;
 // take it past stability (its error estimate, an RMS over every state, lets a
 // few stiff plate states grow unseen: docs/integration.md section 9).
 constexpr double kMersonStabilityLimit = 3.46;
-constexpr double kStabilitySafety = 0.8;
+constexpr double kStabilitySafety = 0.9;
 
 enum Method { kRK = 0, kGA = 1 };
 const char* const kNames[2] = {"rk-merson", "generalized-alpha"};
@@ -128,6 +138,8 @@ struct SystemStepper::Impl {
     double windowT0 = 0, windowCost0 = 0;
     double windowStartCost = 0;  // cost at the window's start (warm-up included)
     double probeCost[2] = {0, 0};  // what the last probe of each method cost
+    double probeTime[2] = {0, 0};  // the simulated time it covered (warm-up included)
+    double windowStartT = 0;
     double rate[2] = {0, 0};  // cost per simulated second, last measured
     int stayDoublings = 0;
     std::vector<MethodSegment> segments;
@@ -156,7 +168,7 @@ struct SystemStepper::Impl {
     void startWindow(Phase p) {
         phase = p;
         windowSteps = 0;
-        windowT0 = time();
+        windowT0 = windowStartT = time();
         windowCost0 = windowStartCost = costOf(active);
     }
     // After the warm-up: the window's measured part starts here.
@@ -167,13 +179,18 @@ struct SystemStepper::Impl {
     // Steps still to take before the window can end (at least 1 once it
     // may end: a stay is ended by its cost).
     long windowStepsLeft() const {
-        if (windowSteps < kWarmupSteps) return kWarmupSteps - windowSteps;  // then measure
-        const long left = long(kWarmupSteps + kProbeSteps) - windowSteps;
+        const int warmup = kWarmupSteps[active];
+        if (windowSteps < warmup) return warmup - windowSteps;  // then measure
+        const long left = long(warmup + kProbeSteps[active]) - windowSteps;
         if (phase != Phase::Stay) return std::max(0L, left);
         if (left > 0) return left;
         const Method other = active == kRK ? kGA : kRK;
         const double budget = kStayCost * double(1 << stayDoublings) * probeCost[other];
-        if (costOf(active) - windowStartCost >= budget) return 0;
+        const double spent = costOf(active) - windowStartCost;
+        if (spent >= budget) return 0;
+        if (time() - windowStartT >= kStayTime * probeTime[other] &&
+            spent >= kStayCostMin * probeCost[other])
+            return 0;
         // The method staying has become dearer than the other's last
         // measured rate (the motion changed, or its probe was optimistic):
         // look at the other now rather than at the end of the budget.
@@ -200,6 +217,9 @@ struct SystemStepper::Impl {
 
     // RK-Merson's largest step: the user's maximum, and its stability limit
     // for the stiffest |λ| generalized-alpha's last Jacobian measured.
+    // What RK-Merson's TimeStepper last returned (handOver reads it).
+    SimTK::Integrator::SuccessfulStepStatus lastRkStatus =
+        SimTK::Integrator::InvalidSuccessfulStepStatus;
     double mersonStepCap = 0;  // 0: none yet
     double stiffestEigenvalue = 0;
     void capMersonStep() { capMersonStep(ga->estimateLargestEigenvalueMagnitude()); }
@@ -217,20 +237,33 @@ struct SystemStepper::Impl {
     // now, which the receiving method would repeat), so try after a step.
     bool handOver(Method to, const std::string& role) {
         if (to == active) return true;
-        if (active == kRK) {
-            // An interpolated state is not a step end: the steps end at the
-            // report times until one does (then interpolation resumes).
-            if (integ->isStateInterpolated()) {
-                integ->setAllowInterpolation(false);
-                return false;
-            }
-        } else {
-            const SimTK::State& s = ga->getState();
+        // An interpolated state is not a step end: the steps end at the
+        // report times until one does (then interpolation resumes).
+        if (active == kRK && integ->isStateInterpolated()) {
+            integ->setAllowInterpolation(false);
+            return false;
+        }
+        // Nor a State with a report or event due at its time that the method
+        // holding it has not given yet: the receiving method takes what is
+        // due at its start as given.
+        {
+            const SimTK::State& s = state();
+            system.realize(s, SimTK::Stage::Time);  // (an event handler may have lowered it)
             double tr = SimTK::Infinity, te = SimTK::Infinity;
             SimTK::Array_<SimTK::EventId> ids;
-            system.calcTimeOfNextScheduledReport(s, tr, ids, true);
             system.calcTimeOfNextScheduledEvent(s, te, ids, true);
-            if (tr <= s.getTime() || te <= s.getTime()) return false;
+            if (active == kRK) {
+                // Simbody's TimeStepper gives a report at a step's end first
+                // (ReachedReportTime) and returns; an event due at the same
+                // time is handled by its next call, which returns
+                // ReachedScheduledEvent without advancing. So an event due now
+                // has been handled only if that was the last return.
+                if (te <= s.getTime() && lastRkStatus != SimTK::Integrator::ReachedScheduledEvent)
+                    return false;
+            } else {
+                system.calcTimeOfNextScheduledReport(s, tr, ids, true);
+                if (tr <= s.getTime() || te <= s.getTime()) return false;
+            }
         }
         closeSegment();
         if (to == kGA) {
@@ -256,7 +289,10 @@ struct SystemStepper::Impl {
     void endOfWindow() {
         const double dt = time() - windowT0;
         if (dt > 0) rate[active] = (costOf(active) - windowCost0) / dt;
-        if (phase != Phase::Stay) probeCost[active] = costOf(active) - windowStartCost;
+        if (phase != Phase::Stay) {
+            probeCost[active] = costOf(active) - windowStartCost;
+            probeTime[active] = time() - windowStartT;
+        }
         const Method other = active == kRK ? kGA : kRK;
         switch (phase) {
         case Phase::ProbeFirst:  // RK measured; now generalized-alpha
@@ -311,7 +347,7 @@ struct SystemStepper::Impl {
             }
         } else {
             integ->setInternalStepLimit(maxSteps);
-            ts->stepTo(t);
+            lastRkStatus = ts->stepTo(t);
         }
     }
 
@@ -332,7 +368,8 @@ struct SystemStepper::Impl {
             if (gaUsable) {
                 const long w0 = windowSteps;
                 windowSteps += took;
-                if (w0 < kWarmupSteps && windowSteps >= kWarmupSteps) restartMeasure();
+                const int warmup = kWarmupSteps[active];
+                if (w0 < warmup && windowSteps >= warmup) restartMeasure();
                 if (windowStepsLeft() == 0) endOfWindow();
             }
             if (stepLimit > 0 && stepsHere >= stepLimit) return;
@@ -422,6 +459,7 @@ void SystemStepper::initialize(const SimTK::State& initial) {
         d.rate[0] = d.rate[1] = 0;
         d.stayDoublings = 0;
         d.probeCost[0] = d.probeCost[1] = 0;
+        d.probeTime[0] = d.probeTime[1] = 0;
         d.ts->initialize(initial);
         const int triggers = d.integ->getState().getNEventTriggers();
         d.gaUsable = triggers == 0;

@@ -247,36 +247,45 @@ private:
 }  // namespace
 
 TEST(AutoChoice, HandOversLoseAndRepeatNoReportOrEvent) {
-    // The fast pitch at 1e-6 hands over 3 times or more; the reports come every
-    // 0.01 s and the events every 0.05 s, so hand-overs fall between, next to
-    // and (deferred) at them.
-    std::vector<double> eventsRk;
-    for (const char* name : {"rk-merson", "auto"}) {
-        PitchedPlate m(0.25, 1.0);
-        std::vector<double> times, events;
-        m.system.addEventReporter(new Times(0.01, times));
-        m.system.addEventHandler(new Counter(0.05, events));
-        State s = m.system.realizeTopology();
-        SystemStepper st(m.system, method(name, 1e-6));
-        st.initialize(s);
-        while (st.getTime() < 3.0 * (1 - 1e-14)) st.stepTo(3.0);
-        if (std::string(name) == "auto") EXPECT_GE(st.getNumMethodSwitches(), 3);
-        ASSERT_EQ(times.size(), 301u) << name;  // t = 0, 0.01, ..., 3
-        for (size_t k = 0; k < times.size(); ++k)
-            ASSERT_NEAR(times[k], 0.01 * double(k), 1e-12) << name << " report " << k;
-        // Events at 0.05, 0.10, ..., 3.0, each once (and at 0 if Simbody's
-        // handler fires there: the fixed method is the reference).
-        ASSERT_GE(events.size(), 60u) << name;
-        for (size_t k = 1; k < events.size(); ++k)
-            EXPECT_NEAR(events[k] - events[k - 1], 0.05, 1e-12) << name << " event " << k;
-        // One at the final time is the method's to handle or leave (Simbody's
-        // TimeStepper returns there first, generalized-alpha handles it);
-        // before it the two lists are the same.
-        if (!events.empty() && events.back() > 3.0 - 1e-9) events.pop_back();
-        if (std::string(name) == "rk-merson")
-            eventsRk = events;
-        else
-            EXPECT_EQ(events, eventsRk);
+    // The fast pitch hands over 3 times or more; the reports come every
+    // 0.01 s and the events every 0.05, 0.02 or 0.01 s, so hand-overs fall
+    // between, next to and (deferred) at them. (An event at the very time a
+    // step of RK-Merson ended on its step limit was once lost this way.)
+    struct Case {
+        double accuracy, eventPeriod;
+    };
+    for (const Case c : {Case{1e-6, 0.05}, Case{1e-5, 0.02}, Case{1e-6, 0.01}}) {
+        std::vector<double> eventsRk;
+        for (const char* name : {"rk-merson", "auto"}) {
+            PitchedPlate m(0.25, 1.0);
+            std::vector<double> times, events;
+            m.system.addEventReporter(new Times(0.01, times));
+            m.system.addEventHandler(new Counter(c.eventPeriod, events));
+            State s = m.system.realizeTopology();
+            SystemStepper st(m.system, method(name, c.accuracy));
+            st.initialize(s);
+            while (st.getTime() < 3.0 * (1 - 1e-14)) st.stepTo(3.0);
+            const std::string what = std::string(name) + " at " + std::to_string(c.accuracy) +
+                                     ", events every " + std::to_string(c.eventPeriod) + " s";
+            if (std::string(name) == "auto") EXPECT_GE(st.getNumMethodSwitches(), 3) << what;
+            ASSERT_EQ(times.size(), 301u) << what;  // t = 0, 0.01, ..., 3
+            for (size_t k = 0; k < times.size(); ++k)
+                ASSERT_NEAR(times[k], 0.01 * double(k), 1e-12) << what << " report " << k;
+            // Events at each period up to 3.0, each once (and at 0 if
+            // Simbody's handler fires there: the fixed method is the reference).
+            ASSERT_GE(double(events.size()), 3.0 / c.eventPeriod - 0.5) << what;
+            for (size_t k = 1; k < events.size(); ++k)
+                EXPECT_NEAR(events[k] - events[k - 1], c.eventPeriod, 1e-12)
+                    << what << " event " << k;
+            // One at the final time is the method's to handle or leave
+            // (Simbody's TimeStepper returns there first, generalized-alpha
+            // handles it); before it the two lists are the same.
+            if (!events.empty() && events.back() > 3.0 - 1e-9) events.pop_back();
+            if (std::string(name) == "rk-merson")
+                eventsRk = events;
+            else
+                EXPECT_EQ(events, eventsRk) << what;
+        }
     }
 }
 

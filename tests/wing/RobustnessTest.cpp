@@ -308,9 +308,12 @@ TEST(Interrupt, SigintStopsCompareReferencesAndKeepsTheRunsDone) {
 // ========================================================= failed runs ==
 
 TEST(FailedRun, EnergyGrowingWithoutBoundStopsTheRun) {
-    // Accuracy 0.5: the integration creates energy within the first tenth of
-    // a second (more than half the energy that moved).
-    const std::string file = writeFile("energy.toml", scenario("nonlinear", 2.0, "accuracy = 0.5"));
+    // RK-Merson at accuracy 0.5: the integration creates energy within the
+    // first tenth of a second (more than half the energy that moved). (auto
+    // keeps its RK-Merson steps inside their stability limit, and runs this
+    // stably: AutoAtALooseAccuracyKeepsTheFlagshipsPlateStable.)
+    const std::string file = writeFile(
+        "energy.toml", scenario("nonlinear", 2.0, "method = \"rk-merson\"\naccuracy = 0.5"));
     const std::string out = scratch() + "/energy";
     const CliRun r = runToEnd({"run", file, "--out", out, "--no-render"}, "energy.err");
     EXPECT_EQ(r.exitCode, 1) << r.err;
@@ -324,7 +327,8 @@ TEST(FailedRun, EnergyGrowingWithoutBoundStopsTheRun) {
     // The same run with the check off completes (the check, not the
     // integrator, stopped it).
     const std::string off = writeFile(
-        "energy-off.toml", scenario("nonlinear", 0.2, "accuracy = 0.5\nmax_energy_growth = 0"));
+        "energy-off.toml",
+        scenario("nonlinear", 0.2, "method = \"rk-merson\"\naccuracy = 0.5\nmax_energy_growth = 0"));
     const CliRun r2 =
         runToEnd({"run", off, "--out", scratch() + "/energy-off", "--no-render"}, "energy-off.err");
     EXPECT_EQ(r2.exitCode, 0) << r2.err;

@@ -89,11 +89,12 @@ constexpr int kProbeSteps[2] = {16, 24};  // [RK-Merson, generalized-alpha]
 constexpr double kStayCost = 16;
 constexpr int kMaxStayDoublings = 4;
 // A stay also ends once it has covered kStayTime times the simulated time of
-// the other's last probe and spent kStayCostMin times that probe's cost: what
+// the other's last probe and spent kStayCostMin times that probe's cost (the
+// doublings notwithstanding, so probes still cost at most 1/16 of a run): what
 // makes the other method the cheaper is the motion, which changes with
 // simulated time (a fold that ends, a plate ringing down).
 constexpr double kStayTime = 8;
-constexpr double kStayCostMin = 8;
+constexpr double kStayCostMin = 16;
 constexpr double kSwitchRatio = 1.2;    // hysteresis: the other must be this much cheaper
 constexpr double kFastEvaluationCost = 0.6;
 // Generalized-alpha runs at accuracy / kGaAccuracyFactor: at equal accuracy
@@ -471,10 +472,15 @@ void SystemStepper::initialize(const SimTK::State& initial) {
             // The stiffest |λ| at the start, from generalized-alpha's Jacobian
             // there (its evaluations count as auto's), so that RK-Merson's
             // first probe is capped at its stability limit too.
-            d.ga->resume(d.integ->getState());
-            d.gaStarted = true;
-            d.capMersonStep(d.ga->measureStiffness());
-            d.integ->reinitialize(SimTK::Stage::Time, false);
+            // (A System whose Jacobian cannot be evaluated here, a force
+            // that throws at a perturbed state, runs on without the cap.)
+            try {
+                d.ga->resume(d.integ->getState());
+                d.gaStarted = true;
+                d.capMersonStep(d.ga->measureStiffness());
+                d.integ->reinitialize(SimTK::Stage::Time, false);
+            } catch (const std::exception&) {
+            }
         }
         d.openSegment(d.gaUsable ? "probe" : "only");
         d.startWindow(Impl::Phase::ProbeFirst);
@@ -607,6 +613,10 @@ std::string SystemStepper::describeMethodHistory() const {
         last = g.method;
     }
     if (!chosen.empty()) out += "; chosen: " + chosen;
+    if (impl_->mersonStepCap > 0)
+        out += "; rk-merson steps <= " + num(impl_->mersonStepCap) +
+               " s (its stability limit for the stiffest |lambda|, " +
+               num(impl_->stiffestEigenvalue) + " 1/s, times " + num(kStabilitySafety) + ")";
     const std::string note = getAutomaticChoiceNote();
     if (!note.empty()) out += "; " + note;
     return out;

@@ -21,11 +21,19 @@
  * generalized-alpha (implicit: cheap where the step of an explicit method is
  * held by the stability of stiff, barely excited plate modes) by measuring
  * both on the run itself: RK-Merson starts; after a short probe of each
- * (24 steps' warm-up, which a restarted generalized-alpha needs, 24 measured) the one with the lower cost per simulated
- * second continues; once it has spent 16 times what the other's probe cost
- * (32, 64, ... up to 256 times while the probes confirm it, so the probes
- * cost at most 1/16 of a run) the other is probed again and takes over if it
- * is 1.2x cheaper, so the choice follows the motion. Cost is counted, not timed: evaluations of
+ * (RK-Merson 8 steps' warm-up and 16 measured, generalized-alpha 24 and 24,
+ * since it restarts with short steps) the one with the lower cost per
+ * simulated second continues; once it has spent 16 times what the other's
+ * probe cost (32, 64, ... up to 256 times while the probes confirm it, so the
+ * probes cost at most 1/16 of a run), or has covered 8 times the simulated
+ * time of the other's probe and spent 16 times its cost, the other is probed
+ * again and takes over if it is 1.2x cheaper, so the choice follows the
+ * motion. RK-Merson's steps are capped at 0.9 of its stability limit
+ * (h |λ| = 3.46) for the stiffest |λ| of the linearized dynamics, measured
+ * from generalized-alpha's Jacobian before the first step and at every
+ * hand-over from generalized-alpha, so a loose accuracy cannot take it past
+ * stability (its RMS error estimate lets a few stiff plate states grow
+ * unseen). Cost is counted, not timed: evaluations of
  * the accelerations (realizations, Newton-matrix factorizations, 0.6 per
  * fast-path evaluation), so a run is reproducible on any machine load.
  * Generalized-alpha runs at accuracy / 100: at equal accuracy its error is
@@ -34,7 +42,8 @@
  * it has for RK-Merson, Simbody's default. A hand-over
  * continues from the last step's State (GeneralizedAlphaStepper::resume, or
  * Simbody's Integrator::reinitialize), never at an interpolated state or at a
- * report or event due at that instant, so no report or event is repeated or
+ * report or event due at that instant that the holding method has not
+ * given yet, so no report or event is repeated or
  * lost and the whole State (discrete variables, Measures) carries over. A
  * System with event triggers runs RK-Merson only; if generalized-alpha fails,
  * RK-Merson takes over for good (getAutomaticChoiceNote() says why).
@@ -152,7 +161,9 @@ public:
      * System, or it failed and RK-Merson took over). */
     std::string getAutomaticChoiceNote() const;
     /** One line for a run's output: the time each method integrated, the
-     * hand-overs and the chosen stretches; a fixed method: its name. */
+     * hand-overs, the chosen stretches and the cap on RK-Merson's steps (its
+     * stability limit for the stiffest |λ| measured, times 0.9); a fixed
+     * method: its name. */
     std::string describeMethodHistory() const;
 
 private:

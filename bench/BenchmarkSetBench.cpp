@@ -14,7 +14,8 @@
 //             no external force: the drift of its angular momentum is printed
 //   pendulum  the ten-link Ball-joint chain with a plate fin of
 //             examples/ExampleComposePendulum.cpp (element/internal/PendulumChainFin.h)
-// For each run: wall time (median of --repeats), steps, evaluations of the
+// For each run: wall time (median of --repeats; with repeats, 9 at least for
+// a run under 0.1 s), steps, evaluations of the
 // accelerations (SystemStepper::getNumRealizations: realize(Acceleration)
 // plus generalized-alpha's fast-path evaluations; for swing and fold, whose
 // builders count them, the whole System's realize(Acceleration) calls, without
@@ -844,8 +845,15 @@ int main(int argc, char** argv) {
                 } else {
                     IntegrationOptions io = IntegrationOptions::forMethod(method);
                     io.accuracy = acc;
+                    // With repeats, a run under 0.1 s is repeated 9 times at
+                    // least: a 10 ms run's wall time varies by 30 % here.
                     std::vector<double> walls;
-                    for (int k = 0; k < repeats; ++k) {
+                    auto times = [&] {
+                        return repeats > 1 && !walls.empty() && walls[0] < 0.1
+                                   ? std::max(repeats, 9)
+                                   : repeats;
+                    };
+                    for (int k = 0; k < times(); ++k) {
                         o = model.run(io);
                         walls.push_back(o.wall);
                         if (o.status != "ok" || o.wall > 2) break;

@@ -14,8 +14,8 @@
 //             no external force: the drift of its angular momentum is printed
 //   pendulum  the ten-link Ball-joint chain with a plate fin of
 //             examples/ExampleComposePendulum.cpp (element/internal/PendulumChainFin.h)
-// For each run: wall time (median of --repeats; with repeats, 9 at least for
-// a run under 0.1 s), steps, evaluations of the
+// For each run: wall time (the least of --repeats; with repeats, 9 at least
+// for a run under 0.1 s), steps, evaluations of the
 // accelerations (SystemStepper::getNumRealizations: realize(Acceleration)
 // plus generalized-alpha's fast-path evaluations; for swing and fold, whose
 // builders count them, the whole System's realize(Acceleration) calls, without
@@ -691,11 +691,6 @@ std::string joined(const std::vector<std::string>& v) {
     return s;
 }
 
-double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v[v.size() / 2];
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -800,7 +795,7 @@ int main(int argc, char** argv) {
                 joined(modelNames).c_str(), joined(methods).c_str());
     for (double a : accuracies) std::printf(" %.0e", a);
     std::printf(
-        "; wall time the median of %d run(s) (a run over 2 s is not repeated); "
+        "; wall time the least of %d run(s) (9 for a run under 0.1 s; a run over 2 s is not repeated); "
         "--max-wall %g s\n",
         repeats, gMaxWall);
     std::printf("%-9s %-18s %8s | %9s %8s %9s | %10s %10s | %s\n", "model", "method", "accuracy",
@@ -858,7 +853,11 @@ int main(int argc, char** argv) {
                         walls.push_back(o.wall);
                         if (o.status != "ok" || o.wall > 2) break;
                     }
-                    o.wall = median(walls);
+                    // The least of the repeats: the work is deterministic (the
+                    // same steps every time) and a shared machine only adds
+                    // to it, in bursts that a median of consecutive runs
+                    // does not remove (1.5x seen here on whole models).
+                    o.wall = *std::min_element(walls.begin(), walls.end());
                     if (o.status == "ok") measureErrors(o, ref);
                     char b[160];
                     if (o.status == "refused")

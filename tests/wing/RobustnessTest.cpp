@@ -332,6 +332,9 @@ TEST(FailedRun, EnergyGrowingWithoutBoundStopsTheRun) {
     const CliRun r2 =
         runToEnd({"run", off, "--out", scratch() + "/energy-off", "--no-render"}, "energy-off.err");
     EXPECT_EQ(r2.exitCode, 0) << r2.err;
+    // ... and says that its energy balance is off.
+    EXPECT_THAT(r2.err, HasSubstr("warning: the energy balance E - E0 - W + D is off by up to"));
+    EXPECT_THAT(r2.err, HasSubstr("the integration is not accurate"));
 }
 
 TEST(FailedRun, EnergyPumpedInByAnUnaccountedForceIsDetected) {

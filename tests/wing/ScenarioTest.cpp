@@ -811,6 +811,10 @@ TEST(Scenario, CommandLineRunAndErrors) {
     EXPECT_EQ(j["fidelity"].get<std::string>(), "nonlinear");
     EXPECT_NE(readFile(scratch() + "/cli.log").find("100%"),
               std::string::npos);  // progress on stderr
+    // An accurate run: no warning about its energy balance (RobustnessTest
+    // has the run that gets one).
+    EXPECT_EQ(readFile(scratch() + "/cli.log").find("energy balance"), std::string::npos)
+        << readFile(scratch() + "/cli.log");
 
     {
         std::ofstream f(file);

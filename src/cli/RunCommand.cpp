@@ -29,10 +29,6 @@ namespace cli {
 
 namespace {
 
-// flexfold run warns when the energy balance is off by more than this
-// fraction of the energy scale at any sample.
-constexpr double kEnergyWarningFraction = 0.01;
-
 std::string stemOf(const std::string& path) {
     return std::filesystem::path(path).stem().string();
 }
@@ -101,25 +97,10 @@ void runScenarioCommand(const ScenarioCommandArgs& a) {
         }
     }
 
-    // The energy balance off by more than 1 % of the energy that moved: a run
-    // the energy check (max_energy_growth, which stops a run only at 50 % by
-    // default) lets finish, but whose integration is not accurate (a stiff
-    // mode that went unstable for a while and was damped, say). Converged runs
-    // close it to 1e-6 of the scale or better (docs/integration.md).
-    if (res.energyScale_J > 0 &&
-        res.maxAbsEnergyResidual_J > kEnergyWarningFraction * res.energyScale_J &&
-        res.maxAbsEnergyResidual_J > 1e-9 * (1 + std::abs(res.initialEnergy_J))) {
-        char b[320];
-        std::snprintf(b, sizeof b,
-                      "flexfold run: warning: the energy balance E - E0 - W + D is off by up to "
-                      "%.3g J, %.3g %% of the energy scale %.3g J (more than %g %%): the "
-                      "integration is not accurate; tighten [integrator] accuracy or set "
-                      "max_step_s\n",
-                      res.maxAbsEnergyResidual_J,
-                      100 * res.maxAbsEnergyResidual_J / res.energyScale_J, res.energyScale_J,
-                      100 * kEnergyWarningFraction);
-        std::cerr << b;
-    }
+    // A run the energy stop let finish whose balance was off by more than
+    // 1 % of the energy that moved (ScenarioResult::energyBalanceWarning).
+    if (const std::string w = res.energyBalanceWarning(); !w.empty())
+        std::cerr << "flexfold run: warning: " << w << "\n";
 
     std::printf("flexfold run: %s  %s  %d steps  wall %.1f s\n",
                 res.complete ? "complete" : "PARTIAL", toString(spec.fidelity), res.steps,

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstdio>
 
 namespace flexfold {
 
@@ -102,6 +103,24 @@ Json attachments(const ScenarioSpec& spec, const std::vector<ScenarioSupportReco
 
 }  // namespace
 
+std::string ScenarioResult::energyBalanceWarning() const {
+    // The stop (max_energy_growth, 50 % by default) catches a balance that
+    // runs away; this catches one that went wrong for a while (a stiff mode
+    // unstable, then damped: docs/robustness.md section 2).
+    constexpr double kFraction = 0.01;
+    if (!(energyScale_J > 0) || !(maxAbsEnergyResidual_J > kFraction * energyScale_J) ||
+        !(maxAbsEnergyResidual_J > 1e-9 * (1 + std::abs(initialEnergy_J))))
+        return "";
+    char b[320];
+    std::snprintf(b, sizeof b,
+                  "the energy balance E - E0 - W + D is off by up to %.3g J, %.3g %% of the "
+                  "energy scale %.3g J (more than %g %%): the integration is not accurate; "
+                  "tighten [integrator] accuracy or set max_step_s",
+                  maxAbsEnergyResidual_J, 100 * maxAbsEnergyResidual_J / energyScale_J,
+                  energyScale_J, 100 * kFraction);
+    return b;
+}
+
 std::string ScenarioResult::toJson(const ScenarioSpec& spec) const {
     // ordered_json keeps the keys in the order a reader expects; non-finite
     // numbers are written as null.
@@ -152,6 +171,7 @@ std::string ScenarioResult::toJson(const ScenarioSpec& spec) const {
     e["max_abs_residual_J"] = maxAbsEnergyResidual_J;
     e["scale_J"] = energyScale_J;
     e["relative_residual"] = energyScale_J > 0 ? energyResidual_J / energyScale_J : 0.0;
+    e["warning"] = energyBalanceWarning();
     j["energy"] = e;
     const PlateValidity& v = plateValidity;
     nlohmann::ordered_json pv;

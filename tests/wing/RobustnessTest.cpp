@@ -335,6 +335,9 @@ TEST(FailedRun, EnergyGrowingWithoutBoundStopsTheRun) {
     // ... and says that its energy balance is off.
     EXPECT_THAT(r2.err, HasSubstr("warning: the energy balance E - E0 - W + D is off by up to"));
     EXPECT_THAT(r2.err, HasSubstr("the integration is not accurate"));
+    const nlohmann::json j =
+        nlohmann::json::parse(readFile(scratch() + "/energy-off/summary.json"));
+    EXPECT_THAT(j["energy"]["warning"].get<std::string>(), HasSubstr("is off by up to"));
 }
 
 TEST(FailedRun, EnergyPumpedInByAnUnaccountedForceIsDetected) {

@@ -809,6 +809,7 @@ TEST(Scenario, CommandLineRunAndErrors) {
     EXPECT_TRUE(std::filesystem::exists(out + "/timeseries.csv"));
     const nlohmann::json j = nlohmann::json::parse(readFile(out + "/summary.json"));
     EXPECT_EQ(j["fidelity"].get<std::string>(), "nonlinear");
+    EXPECT_EQ(j["energy"]["warning"].get<std::string>(), "");
     EXPECT_NE(readFile(scratch() + "/cli.log").find("100%"),
               std::string::npos);  // progress on stderr
     // An accurate run: no warning about its energy balance (RobustnessTest

@@ -61,6 +61,12 @@ struct ScenarioResult {
     double energyResidual_J = 0;        ///< at the end of the run
     double maxAbsEnergyResidual_J = 0;  ///< the largest |residual| over the samples
     double energyScale_J = 0;  ///< for the relative residual: max(max |W(t)|, D, max KE + strain)
+    /** "" or a warning that the energy balance was off by more than 1 % of
+     * energyScale_J at some sample (maxAbsEnergyResidual_J): the run
+     * finished, but its integration is not accurate (flexfold run prints it;
+     * summary.json's energy.warning). Converged runs close the balance to
+     * 1e-6 of the scale or better. */
+    std::string energyBalanceWarning() const;
     /** The outer plate's worst validity over the samples (PlateValidity.h). */
     PlateValidity plateValidity;
     double timeOfWorstValidity_s = 0;

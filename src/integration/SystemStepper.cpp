@@ -216,20 +216,22 @@ struct SystemStepper::Impl {
         g.evaluations = costOf(active) - g.cost0_;
     }
 
-    // RK-Merson's largest step: the user's maximum, and its stability limit
-    // for the stiffest |λ| generalized-alpha's last Jacobian measured.
     // What RK-Merson's TimeStepper last returned (handOver reads it).
     SimTK::Integrator::SuccessfulStepStatus lastRkStatus =
         SimTK::Integrator::InvalidSuccessfulStepStatus;
-    double mersonStepCap = 0;  // 0: none yet
-    double stiffestEigenvalue = 0;
+    // RK-Merson's largest step: the user's maximum, and its stability limit
+    // for the stiffest |λ| generalized-alpha's last Jacobian measured.
+    double stiffestEigenvalue = 0;  // 0: none measured yet
+    double mersonStepCap() const {
+        return stiffestEigenvalue > 0 ? kStabilitySafety * kMersonStabilityLimit / stiffestEigenvalue
+                                      : 0;
+    }
     void capMersonStep() { capMersonStep(ga->estimateLargestEigenvalueMagnitude()); }
     void capMersonStep(double lam) {
         if (!(lam > 0) || !std::isfinite(lam)) return;
         stiffestEigenvalue = lam;
-        mersonStepCap = kStabilitySafety * kMersonStabilityLimit / lam;
-        const double cap =
-            options.maxStep_s > 0 ? std::min(options.maxStep_s, mersonStepCap) : mersonStepCap;
+        const double cap = options.maxStep_s > 0 ? std::min(options.maxStep_s, mersonStepCap())
+                                                 : mersonStepCap();
         integ->setMaximumStepSize(cap);
     }
 
@@ -461,6 +463,11 @@ void SystemStepper::initialize(const SimTK::State& initial) {
         d.stayDoublings = 0;
         d.probeCost[0] = d.probeCost[1] = 0;
         d.probeTime[0] = d.probeTime[1] = 0;
+        // A new run measures its own stiffness: no cap from an earlier one.
+        d.stiffestEigenvalue = 0;
+        d.lastRkStatus = SimTK::Integrator::InvalidSuccessfulStepStatus;
+        d.integ->setMaximumStepSize(d.options.maxStep_s > 0 ? d.options.maxStep_s
+                                                            : SimTK::Infinity);
         d.ts->initialize(initial);
         const int triggers = d.integ->getState().getNEventTriggers();
         d.gaUsable = triggers == 0;
@@ -613,8 +620,8 @@ std::string SystemStepper::describeMethodHistory() const {
         last = g.method;
     }
     if (!chosen.empty()) out += "; chosen: " + chosen;
-    if (impl_->mersonStepCap > 0)
-        out += "; rk-merson steps <= " + num(impl_->mersonStepCap) +
+    if (impl_->mersonStepCap() > 0)
+        out += "; rk-merson steps <= " + num(impl_->mersonStepCap()) +
                " s (its stability limit for the stiffest |lambda|, " +
                num(impl_->stiffestEigenvalue) + " 1/s, times " + num(kStabilitySafety) + ")";
     const std::string note = getAutomaticChoiceNote();
